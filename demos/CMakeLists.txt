@@ -1,0 +1,15 @@
+# Thin command-line programs over the library; binaries land in build/bin.
+foreach(prog mft_eval mft_bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${prog}.c)
+    string(REPLACE "_" "-" exe ${prog})
+    add_executable(${exe} ${prog}.c)
+    target_link_libraries(${exe} PRIVATE mftyre mft_warnings)
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+# mft-bench times the ODE wheel step too when the binding is built (demos/bench_wheel.c).
+if(TARGET mft-bench AND MFT_HAVE_ODE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_wheel.c)
+  target_sources(mft-bench PRIVATE bench_wheel.c)
+  target_link_libraries(mft-bench PRIVATE mftyre_ode)
+  target_compile_definitions(mft-bench PRIVATE MFT_BENCH_WHEEL=1)
+endif()

@@ -1,0 +1,23 @@
+# Every tests/test_*.c is one runner; tests/test_ode_*.c need the ODE binding.
+file(GLOB MFT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${MFT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^test_ode" AND NOT MFT_HAVE_ODE)
+    continue()
+  endif()
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/core)
+  target_link_libraries(${name} PRIVATE mftyre mft_warnings)
+  if(name MATCHES "^test_ode")
+    target_link_libraries(${name} PRIVATE mftyre_ode)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    MFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MFT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    MFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+
+if(MFT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
