@@ -174,6 +174,12 @@ MFT_API mft_status mft_params_finalize(mft_params *p, mft_error *err);
 /// 1 when `model` evaluated with turn slip (turn_slip != 0) or without reads key id.
 MFT_API int mft_param_used(mft_model model, int turn_slip, int id);
 
+/// Calls warn (file "", line 0) once for every key that p's model reads (with turn slip when
+/// turn_slip) but the file did not give: "KEY not given, using MFeval's default V unit".
+/// Returns how many there were. warn may be NULL (then it only counts).
+MFT_API int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_warn_fn warn,
+                                       void *user);
+
 /* ---------------------------------------------------------------------------------------------
  * .tir reader and writer (src/core/tir.c)
  * ------------------------------------------------------------------------------------------- */
@@ -301,6 +307,23 @@ MFT_API mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size
 /// Output i (0..29) of o in MFeval's column order, CSV names via mft_output_name(i).
 MFT_API double mft_output_get(const mft_output *o, int i);
 MFT_API const char *mft_output_name(int i);
+
+/* ---------------------------------------------------------------------------------------------
+ * Coefficient checks (src/core/checks.c)
+ * ------------------------------------------------------------------------------------------- */
+
+/// One implausible or unstable coefficient found by mft_check_params.
+typedef struct mft_check_issue {
+    int param;         /* mft_param_id of the key at fault, or -1 when it is a combination */
+    char key[32];      /* the key (or a short name of the quantity, e.g. "Dx") */
+    char reason[192];  /* why, with the offending value and where (load, slip) it happens */
+} mft_check_issue;
+
+/// Checks p for physically implausible or unstable coefficients over the file's load and slip
+/// ranges (negative friction, Cx/Dx/Ey/Bt/Et out of their valid ranges, ...), as MFeval's
+/// coefficientCheck does. Writes at most max issues to issues (may be NULL when max is 0) and
+/// returns how many were found in all (may exceed max). 0 = nothing to report.
+MFT_API int mft_check_params(const mft_params *p, mft_check_issue *issues, int max);
 
 #ifdef __cplusplus
 }

@@ -268,3 +268,22 @@ int mft_mode_code(mft_mode mode)
 {
     return (mode.limits ? 100 : 200) + (mode.alpha_star ? 20 : 10) + (mode.turn_slip ? 2 : 1);
 }
+
+int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_warn_fn warn, void *user)
+{
+    if (!p)
+        return 0;
+    int count = 0;
+    for (int i = 0; i < MFT_PARAM_COUNT; ++i) {
+        if (p->given[i] || !mft_param_used(p->model, turn_slip, i))
+            continue;
+        ++count;
+        if (warn) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "%s not given, using MFeval's default %.17g %s",
+                     param_table[i].name, param_table[i].def, param_table[i].unit);
+            warn(user, "", 0, msg);
+        }
+    }
+    return count;
+}
