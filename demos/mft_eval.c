@@ -1,0 +1,461 @@
+/* mft_eval.c: mft-eval, MFeval from the command line. Reads operating points as CSV (a file or
+ * stdin), evaluates the Magic Formula of a .tir file at each one and writes MFeval's 30 outputs
+ * as CSV to stdout. Everything the program says besides the table goes to stderr. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mftyre/mftyre.h"
+
+/* Exit codes (also listed in --help). */
+enum {
+    EXIT_OK = 0,
+    EXIT_FAIL = 1,   /* unreadable tyre file, bad input data, evaluation error */
+    EXIT_USAGE = 2,  /* bad command line (unknown option, bad mode or side) */
+    EXIT_ISSUES = 3  /* --check found implausible coefficients */
+};
+
+/* Input columns: the six MFeval requires, then the two it takes optionally. */
+enum { COL_FZ, COL_KAPPA, COL_ALPHA, COL_GAMMA, COL_PHIT, COL_VX, COL_P, COL_OMEGA, COL_COUNT };
+enum { COL_REQUIRED = COL_P };
+
+static const struct {
+    const char *name;
+    const char *unit;
+    const char *doc;
+} input_cols[COL_COUNT] = {
+    {"Fz", "N", "vertical load (negative is taken as 0)"},
+    {"kappa", "-", "longitudinal slip (-1 = locked wheel)"},
+    {"alpha", "rad", "slip angle"},
+    {"gamma", "rad", "inclination (camber) angle"},
+    {"phit", "1/m", "turn slip"},
+    {"Vx", "m/s", "longitudinal speed of the wheel centre"},
+    {"P", "Pa", "inflation pressure (optional; 0 = the file's INFLPRES)"},
+    {"omega", "rad/s", "wheel spin speed (optional; 0 = estimated from Vx and kappa)"},
+};
+
+/* Most issues --check prints one by one; the count of the rest is still reported. */
+#define MAX_CHECK_ISSUES 64
+/* More columns than this in a header is certainly an error (there are 8 known ones). */
+#define MAX_HEADER_COLS 64
+
+static void usage(FILE *f)
+{
+    fputs("usage: mft-eval [--mode NNN] [--side left|right] [--check] TIR [INPUT.csv]\n"
+          "       mft-eval --help\n",
+          f);
+}
+
+static void help(void)
+{
+    usage(stdout);
+    puts("\n"
+         "Evaluates the Magic Formula tyre model of the tyre property file TIR (MF 6.1, 6.2 or\n"
+         "5.2; FITTYP 61, 62, 6 or 21) at every row of INPUT.csv (stdin when absent or \"-\"),\n"
+         "exactly as MFeval 4.3.1 does, and writes one CSV row of outputs per input row.\n"
+         "\n"
+         "Options:\n"
+         "  --mode NNN          MFeval use mode (default 111). Digits:\n"
+         "                        hundreds 1 = limit checks (inputs saturated to the file's\n"
+         "                                     ranges, low-speed model), 2 = no limit checks\n"
+         "                        tens     1 = plain alpha and gamma, 2 = alpha* = tan(alpha)\n"
+         "                                     sign(Vx), gamma* = sin(gamma)\n"
+         "                        units    1 = combined slip, 2 = combined slip + turn slip\n"
+         "                      Valid: 111 121 211 221 112 122 212 222.\n"
+         "  --side left|right   side of the vehicle the tyre is mounted on; when it differs\n"
+         "                      from the file's TYRESIDE the model is mirrored. Default: use the\n"
+         "                      file as it is.\n"
+         "  --check             print the coefficient check report (one line per issue,\n"
+         "                      \"KEY: reason\", or \"no issues\") and exit; no evaluation.\n"
+         "  --help              this text.\n"
+         "\n"
+         "Conventions: SI units throughout; ISO-W (TYDEX W) contact-patch axes: x forward along\n"
+         "the wheel heading in the road plane, y to the left, z up. Positive alpha gives negative\n"
+         "Fy for a normal tyre.\n"
+         "\n"
+         "Input: a CSV whose first line (header) names the columns, in any order. Blank lines,\n"
+         "lines starting with '#' and CR-LF line ends are accepted. Columns:");
+    for (int i = 0; i < COL_COUNT; ++i)
+        printf("  %-6s %-6s %s%s\n", input_cols[i].name, input_cols[i].unit, input_cols[i].doc,
+               i < COL_REQUIRED ? " (required)" : "");
+    puts("\nOutput: a CSV with a header and one row per input row (%.17g), columns:");
+#define HELP_OUTPUT_(field, csv, unit, doc) printf("  %-7s %-6s %s\n", csv, unit, doc);
+    MFT_OUTPUT_LIST(HELP_OUTPUT_)
+#undef HELP_OUTPUT_
+    puts("iKya is dFy/dalpha at each point (central difference: two more evaluations).\n"
+         "\n"
+         "Diagnostics on stderr: reader warnings prefixed \"warning: \", and every key the\n"
+         "model uses that the file does not give (MFeval's default is used).\n"
+         "\n"
+         "Exit status: 0 success; 1 unreadable tyre file, bad input line (its line number and\n"
+         "what is wrong are printed) or evaluation error; 2 bad command line; 3 --check found\n"
+         "issues.");
+}
+
+static void print_warning(void *user, const char *file, int line, const char *message)
+{
+    (void)user;
+    if (file && file[0] && line > 0)
+        fprintf(stderr, "warning: %s:%d: %s\n", file, line, message);
+    else if (file && file[0])
+        fprintf(stderr, "warning: %s: %s\n", file, message);
+    else
+        fprintf(stderr, "warning: %s\n", message);
+}
+
+/* Reads one line of any length into *buf (grown with realloc), without the '\n' and without a
+ * trailing '\r'. Returns its length, or -1 at end of file with nothing read, -2 out of memory. */
+static long read_line(FILE *f, char **buf, size_t *cap)
+{
+    size_t len = 0;
+    int c;
+    while ((c = fgetc(f)) != EOF) {
+        if (c == '\n')
+            break;
+        if (len + 1 >= *cap) {
+            size_t ncap = *cap ? *cap * 2 : 256;
+            char *nbuf = realloc(*buf, ncap);
+            if (!nbuf)
+                return -2;
+            *buf = nbuf;
+            *cap = ncap;
+        }
+        (*buf)[len++] = (char)c;
+    }
+    if (c == EOF && len == 0)
+        return -1;
+    if (!*buf) {
+        *buf = malloc(1);
+        if (!*buf)
+            return -2;
+        *cap = 1;
+    }
+    if (len > 0 && (*buf)[len - 1] == '\r')
+        --len;
+    (*buf)[len] = '\0';
+    return (long)len;
+}
+
+/* Splits s in place at commas; trims blanks around each field. Returns the field count, or
+ * max + 1 when there are more than max fields. */
+static int split_fields(char *s, char **fields, int max)
+{
+    int n = 0;
+    for (;;) {
+        while (*s == ' ' || *s == '\t')
+            ++s;
+        char *start = s;
+        while (*s && *s != ',')
+            ++s;
+        char *end = s;
+        while (end > start && (end[-1] == ' ' || end[-1] == '\t'))
+            --end;
+        int last = *s == '\0';
+        *end = '\0';
+        if (n >= max)
+            return max + 1;
+        fields[n++] = start;
+        if (last)
+            return n;
+        ++s;
+    }
+}
+
+static int skip_line(const char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        ++s;
+    return *s == '\0' || *s == '#';
+}
+
+static int name_equal(const char *a, const char *b)
+{
+    for (; *a && *b; ++a, ++b)
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+/* Maps the header's columns to the inputs: map[i] = COL_* of field i. Prints an error and
+ * returns 0 on an unknown, duplicated or missing column. */
+static int parse_header(char *line, const char *src, long lineno, int *map, int *ncols)
+{
+    char *fields[MAX_HEADER_COLS];
+    int n = split_fields(line, fields, MAX_HEADER_COLS);
+    if (n > MAX_HEADER_COLS) {
+        fprintf(stderr, "%s:%ld: header has more than %d columns\n", src, lineno,
+                MAX_HEADER_COLS);
+        return 0;
+    }
+    int seen[COL_COUNT] = {0};
+    for (int i = 0; i < n; ++i) {
+        const char *name = fields[i];
+        /* A byte-order mark is not part of the first name. */
+        if (i == 0 && (unsigned char)name[0] == 0xEF && (unsigned char)name[1] == 0xBB &&
+            (unsigned char)name[2] == 0xBF)
+            name += 3;
+        int col = -1;
+        for (int c = 0; c < COL_COUNT; ++c)
+            if (name_equal(name, input_cols[c].name))
+                col = c;
+        if (col < 0) {
+            fprintf(stderr,
+                    "%s:%ld: unknown column \"%s\" (expected Fz, kappa, alpha, gamma, phit, Vx "
+                    "and optionally P, omega)\n",
+                    src, lineno, name);
+            return 0;
+        }
+        if (seen[col]) {
+            fprintf(stderr, "%s:%ld: column \"%s\" appears twice\n", src, lineno, name);
+            return 0;
+        }
+        seen[col] = 1;
+        map[i] = col;
+    }
+    for (int c = 0; c < COL_REQUIRED; ++c) {
+        if (!seen[c]) {
+            fprintf(stderr, "%s:%ld: missing required column \"%s\"\n", src, lineno,
+                    input_cols[c].name);
+            return 0;
+        }
+    }
+    *ncols = n;
+    return 1;
+}
+
+/* Parses one data row into in. Prints an error naming the line and column and returns 0 when
+ * a field is not a finite number or the field count is wrong. */
+static int parse_row(char *line, const char *src, long lineno, const int *map, int ncols,
+                     mft_input *in)
+{
+    char *fields[COL_COUNT];
+    int n = split_fields(line, fields, ncols);
+    if (n != ncols) {
+        if (n > ncols)
+            fprintf(stderr, "%s:%ld: more than %d columns (the header has %d)\n", src, lineno,
+                    ncols, ncols);
+        else
+            fprintf(stderr, "%s:%ld: %d columns, the header has %d\n", src, lineno, n, ncols);
+        return 0;
+    }
+    double v[COL_COUNT] = {0};
+    for (int i = 0; i < n; ++i) {
+        const char *name = input_cols[map[i]].name;
+        char *end = NULL;
+        errno = 0;
+        double x = strtod(fields[i], &end);
+        if (fields[i][0] == '\0' || end == fields[i] || *end != '\0') {
+            fprintf(stderr, "%s:%ld: column %s: \"%s\" is not a number\n", src, lineno, name,
+                    fields[i]);
+            return 0;
+        }
+        if (!isfinite(x)) {
+            fprintf(stderr, "%s:%ld: column %s: %s is not finite\n", src, lineno, name,
+                    fields[i]);
+            return 0;
+        }
+        v[map[i]] = x;
+    }
+    in->Fz = v[COL_FZ];
+    in->kappa = v[COL_KAPPA];
+    in->alpha = v[COL_ALPHA];
+    in->gamma = v[COL_GAMMA];
+    in->phit = v[COL_PHIT];
+    in->Vx = v[COL_VX];
+    in->P = v[COL_P];
+    in->omega = v[COL_OMEGA];
+    return 1;
+}
+
+/* %.17g, with MFeval's spelling of the non-finite values so the output reads like its CSVs. */
+static void print_value(FILE *f, double x)
+{
+    if (isnan(x))
+        fputs("NaN", f);
+    else if (isinf(x))
+        fputs(x > 0 ? "Inf" : "-Inf", f);
+    else
+        fprintf(f, "%.17g", x);
+}
+
+static int run_check(const mft_params *p)
+{
+    mft_check_issue issues[MAX_CHECK_ISSUES];
+    int n = mft_check_params(p, issues, MAX_CHECK_ISSUES);
+    if (n <= 0) {
+        puts("no issues");
+        return EXIT_OK;
+    }
+    int shown = n < MAX_CHECK_ISSUES ? n : MAX_CHECK_ISSUES;
+    for (int i = 0; i < shown; ++i)
+        printf("%s: %s\n", issues[i].key, issues[i].reason);
+    if (n > shown)
+        printf("(%d more issues not shown)\n", n - shown);
+    return EXIT_ISSUES;
+}
+
+static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode)
+{
+    char *line = NULL;
+    size_t cap = 0;
+    long lineno = 0, len;
+    int map[MAX_HEADER_COLS], ncols = 0, have_header = 0, rc = EXIT_OK;
+
+    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
+        printf("%s%s", i ? "," : "", mft_output_name(i));
+    putchar('\n');
+
+    while ((len = read_line(f, &line, &cap)) >= 0) {
+        ++lineno;
+        if (strlen(line) != (size_t)len) {
+            fprintf(stderr, "%s:%ld: NUL byte in the line\n", src, lineno);
+            rc = EXIT_FAIL;
+            break;
+        }
+        if (skip_line(line))
+            continue;
+        if (!have_header) {
+            if (!parse_header(line, src, lineno, map, &ncols)) {
+                rc = EXIT_FAIL;
+                break;
+            }
+            have_header = 1;
+            continue;
+        }
+        mft_input in;
+        if (!parse_row(line, src, lineno, map, ncols, &in)) {
+            rc = EXIT_FAIL;
+            break;
+        }
+        mft_output out;
+        mft_error err;
+        mft_status st = mft_eval(p, &in, mode, &out, &err);
+        if (st != MFT_OK) {
+            char msg[600];
+            fprintf(stderr, "%s:%ld: evaluation failed: %s\n", src, lineno,
+                    mft_error_format(&err, msg, sizeof msg));
+            rc = EXIT_FAIL;
+            break;
+        }
+        for (int i = 0; i < MFT_OUTPUT_COUNT; ++i) {
+            if (i)
+                putchar(',');
+            print_value(stdout, mft_output_get(&out, i));
+        }
+        putchar('\n');
+    }
+    if (len == -2) {
+        fprintf(stderr, "%s:%ld: out of memory reading the line\n", src, lineno + 1);
+        rc = EXIT_FAIL;
+    } else if (rc == EXIT_OK && ferror(f)) {
+        fprintf(stderr, "%s: read error\n", src);
+        rc = EXIT_FAIL;
+    } else if (rc == EXIT_OK && !have_header) {
+        fprintf(stderr, "%s: no header line (expected e.g. Fz,kappa,alpha,gamma,phit,Vx)\n",
+                src);
+        rc = EXIT_FAIL;
+    }
+    free(line);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "mft-eval: cannot write the output\n");
+        rc = EXIT_FAIL;
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    int code = 111, check = 0;
+    mft_side side = MFT_SIDE_ASIS;
+    const char *tir = NULL, *input = NULL;
+
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            help();
+            return EXIT_OK;
+        } else if (strcmp(a, "--check") == 0) {
+            check = 1;
+        } else if (strcmp(a, "--mode") == 0 || strcmp(a, "--side") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "mft-eval: %s needs a value\n", a);
+                usage(stderr);
+                return EXIT_USAGE;
+            }
+            const char *v = argv[++i];
+            if (a[2] == 'm') {
+                char *end = NULL;
+                errno = 0;
+                long m = strtol(v, &end, 10);
+                if (end == v || *end != '\0' || errno != 0 || m < 0 || m > 999) {
+                    fprintf(stderr, "mft-eval: --mode \"%s\": expected three digits like 111\n",
+                            v);
+                    return EXIT_USAGE;
+                }
+                code = (int)m;
+            } else if (name_equal(v, "left")) {
+                side = MFT_SIDE_LEFT;
+            } else if (name_equal(v, "right")) {
+                side = MFT_SIDE_RIGHT;
+            } else {
+                fprintf(stderr, "mft-eval: --side \"%s\": expected left or right\n", v);
+                return EXIT_USAGE;
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "mft-eval: unknown option \"%s\"\n", a);
+            usage(stderr);
+            return EXIT_USAGE;
+        } else if (!tir) {
+            tir = a;
+        } else if (!input) {
+            input = a;
+        } else {
+            fprintf(stderr, "mft-eval: too many arguments (\"%s\")\n", a);
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (!tir) {
+        fprintf(stderr, "mft-eval: no tyre property file given\n");
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+
+    mft_mode mode;
+    mft_error err;
+    char msg[600];
+    if (mft_mode_decode(code, &mode, &err) != MFT_OK) {
+        fprintf(stderr, "mft-eval: %s\n", err.message);
+        return EXIT_USAGE;
+    }
+    mode.side = side;
+    mode.want_iKya = 1;
+
+    mft_params params;
+    mft_tir_options opts = {print_warning, NULL};
+    if (mft_tir_load(tir, &opts, &params, &err) != MFT_OK) {
+        fprintf(stderr, "mft-eval: %s\n", mft_error_format(&err, msg, sizeof msg));
+        return EXIT_FAIL;
+    }
+    if (check)
+        return run_check(&params);
+    mft_params_report_defaults(&params, mode.turn_slip, print_warning, NULL);
+
+    FILE *f = stdin;
+    const char *src = "<stdin>";
+    if (input && strcmp(input, "-") != 0) {
+        f = fopen(input, "rb");
+        if (!f) {
+            fprintf(stderr, "mft-eval: %s: cannot open: %s\n", input, strerror(errno));
+            return EXIT_FAIL;
+        }
+        src = input;
+    }
+    int rc = evaluate(f, src, &params, mode);
+    if (f != stdin)
+        fclose(f);
+    return rc;
+}
