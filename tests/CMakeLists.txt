@@ -21,3 +21,11 @@ endforeach()
 if(MFT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# test_cli runs the mft-eval binary; it needs the program's path and a scratch directory.
+if(TARGET test_cli AND TARGET mft-eval)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli-tmp)
+  target_compile_definitions(test_cli PRIVATE MFT_EVAL_EXE="$<TARGET_FILE:mft-eval>"
+    MFT_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli-tmp")
+  add_dependencies(test_cli mft-eval)
+endif()

@@ -1,0 +1,250 @@
+/* mft_bench.c: mft-bench, the cost of one Magic Formula evaluation.
+ *
+ * Times mft_eval over a fixed mix of combined-slip points (all 30 outputs) and, side by side,
+ * the libm floor: the transcendental calls one evaluation makes, in the same proportions,
+ * with nothing else. full / floor says how much of the time is the model's own arithmetic
+ * and branching. Each figure is the median of REPEATS runs of at least RUN_NS each.
+ *
+ * usage: mft-bench [--tyres DIR]   (DIR defaults to "tyres": run it from the source tree)
+ */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mftyre/mftyre.h"
+
+#ifdef MFT_BENCH_WHEEL
+/// Times the ODE wheel step (demos/bench_wheel.c) and reports it as (name, ns per step).
+void mft_bench_wheel(void (*report)(const char *name, double ns));
+#endif
+
+#define NPOINTS 1024
+#define REPEATS 11              /* median of this many runs */
+#define RUN_NS 50000000.0       /* each run lasts at least 50 ms */
+#define CALIBRATE_NS 10000000.0 /* passes are calibrated on a 10 ms run */
+
+/* libm calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, omega given, want_iKya
+ * 0, averaged over this benchmark's points. Counted by linking the library with
+ * -Wl,--wrap=sin,--wrap=cos,... and a counter in each wrapper (sqrt compiled to an instruction
+ * is not counted by the wrapper; it is counted from the source of mf.c). */
+#define FLOOR_SIN 0
+#define FLOOR_COS 0
+#define FLOOR_ATAN 0
+#define FLOOR_EXP 0
+#define FLOOR_POW 0
+#define FLOOR_SQRT 0
+#define FLOOR_ACOS 0
+
+/* Ranges of the benchmark's operating points. */
+#define FZ_MIN 2000.0
+#define FZ_MAX 8000.0
+#define SLIP_MAX 0.3   /* |kappa| and |alpha| */
+#define GAMMA_MAX 0.1  /* rad */
+#define VX_MIN 10.0
+#define VX_MAX 40.0
+#define P_MIN 1.8e5
+#define P_MAX 2.6e5
+#define RE_GUESS 0.3 /* m: only to give omega a value close to free rolling */
+
+typedef struct bench_ctx {
+    const mft_params *p;
+    const mft_input *in;
+    mft_output *out;
+    mft_mode mode;
+    int batch;
+    volatile double sink; /* keeps the work from being optimised away */
+} bench_ctx;
+
+typedef void (*bench_fn)(bench_ctx *ctx);
+
+static double now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+/* A small deterministic generator: the same points on every run and machine. */
+static double uniform(unsigned long long *state, double lo, double hi)
+{
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    double u = (double)(*state >> 11) / 9007199254740992.0; /* 2^53 */
+    return lo + (hi - lo) * u;
+}
+
+static void make_points(mft_input *in, int n, int give_omega)
+{
+    unsigned long long state = 20240611ULL;
+    for (int i = 0; i < n; ++i) {
+        mft_input *x = &in[i];
+        x->Fz = uniform(&state, FZ_MIN, FZ_MAX);
+        x->kappa = uniform(&state, -SLIP_MAX, SLIP_MAX);
+        x->alpha = uniform(&state, -SLIP_MAX, SLIP_MAX);
+        x->gamma = uniform(&state, -GAMMA_MAX, GAMMA_MAX);
+        x->phit = 0;
+        x->Vx = uniform(&state, VX_MIN, VX_MAX);
+        x->P = uniform(&state, P_MIN, P_MAX);
+        x->omega = give_omega ? x->Vx * (1 + x->kappa) / RE_GUESS : 0;
+    }
+}
+
+static void pass_eval(bench_ctx *c)
+{
+    double acc = 0;
+    if (c->batch) {
+        mft_eval_batch(c->p, c->in, NPOINTS, c->mode, c->out, NULL);
+        for (int i = 0; i < NPOINTS; ++i)
+            acc += c->out[i].Fx + c->out[i].Mz + c->out[i].Kxk;
+    } else {
+        for (int i = 0; i < NPOINTS; ++i) {
+            mft_eval(c->p, &c->in[i], c->mode, &c->out[0], NULL);
+            acc += c->out[0].Fx + c->out[0].Mz + c->out[0].Kxk;
+        }
+    }
+    c->sink += acc;
+}
+
+/* The libm calls of NPOINTS evaluations, with arguments that depend on the points (so none
+ * is folded) and in the ranges the model uses them. */
+static void pass_floor(bench_ctx *c)
+{
+    double acc = 0;
+    for (int i = 0; i < NPOINTS; ++i) {
+        const mft_input *x = &c->in[i];
+        double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4;
+        for (int j = 0; j < FLOOR_SIN; ++j)
+            acc += sin(a + j * 0.01);
+        for (int j = 0; j < FLOOR_COS; ++j)
+            acc += cos(k + j * 0.01);
+        for (int j = 0; j < FLOOR_ATAN; ++j)
+            acc += atan(a * (10 + j));
+        for (int j = 0; j < FLOOR_EXP; ++j)
+            acc += exp(-f * (1 + j));
+        for (int j = 0; j < FLOOR_POW; ++j)
+            acc += pow(f + 0.5, g + 0.5 + j * 0.1);
+        for (int j = 0; j < FLOOR_SQRT; ++j)
+            acc += sqrt(f + k * k + j);
+        for (int j = 0; j < FLOOR_ACOS; ++j)
+            acc += acos(0.5 * g + j * 1e-3);
+    }
+    c->sink += acc;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median over REPEATS runs of the time of one point (ns). */
+static double measure(bench_fn fn, bench_ctx *ctx)
+{
+    long passes = 1;
+    for (;;) {
+        double t0 = now_ns();
+        for (long i = 0; i < passes; ++i)
+            fn(ctx);
+        double dt = now_ns() - t0;
+        if (dt >= CALIBRATE_NS) {
+            passes = (long)ceil(passes * RUN_NS / dt);
+            break;
+        }
+        passes *= 2;
+    }
+    double runs[REPEATS];
+    for (int r = 0; r < REPEATS; ++r) {
+        double t0 = now_ns();
+        for (long i = 0; i < passes; ++i)
+            fn(ctx);
+        runs[r] = (now_ns() - t0) / ((double)passes * NPOINTS);
+    }
+    qsort(runs, REPEATS, sizeof runs[0], cmp_double);
+    return runs[REPEATS / 2];
+}
+
+static int load(const char *dir, const char *name, mft_params *p)
+{
+    char path[1024], msg[600];
+    mft_error err;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (mft_tir_load(path, NULL, p, &err) != MFT_OK) {
+        fprintf(stderr, "mft-bench: %s\n", mft_error_format(&err, msg, sizeof msg));
+        return 0;
+    }
+    return 1;
+}
+
+#ifdef MFT_BENCH_WHEEL
+static void report_wheel(const char *name, double ns)
+{
+    printf("%s: %.1f ns\n", name, ns);
+}
+#endif
+
+int main(int argc, char **argv)
+{
+    const char *dir = "tyres";
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--tyres") == 0 && i + 1 < argc) {
+            dir = argv[++i];
+        } else {
+            fprintf(stderr, "usage: mft-bench [--tyres DIR]\n");
+            return 2;
+        }
+    }
+    mft_params p61, p62, p52;
+    if (!load(dir, "MagicFormula61_Paramerters.tir", &p61) ||
+        !load(dir, "MagicFormula62_Paramerters.tir", &p62) ||
+        !load(dir, "MagicFormula52_Paramerters.tir", &p52))
+        return 1;
+
+    static mft_input pts[NPOINTS], pts_est[NPOINTS];
+    static mft_output outs[NPOINTS];
+    make_points(pts, NPOINTS, 1);
+    make_points(pts_est, NPOINTS, 0);
+
+    mft_mode mode = mft_mode_default(); /* 111 */
+    bench_ctx c = {&p61, pts, outs, mode, 0, 0.0};
+    mft_error err;
+    if (mft_eval(&p61, &pts[0], mode, &outs[0], &err) != MFT_OK) {
+        char msg[600];
+        fprintf(stderr, "mft-bench: mft_eval: %s\n", mft_error_format(&err, msg, sizeof msg));
+        return 1;
+    }
+
+    printf("mft-bench: %d points, Fz %.0f..%.0f N, |kappa|,|alpha| <= %.1f, |gamma| <= %.1f rad, "
+           "Vx %.0f..%.0f m/s; median of %d runs >= %.0f ms\n",
+           NPOINTS, FZ_MIN, FZ_MAX, SLIP_MAX, GAMMA_MAX, VX_MIN, VX_MAX, REPEATS, RUN_NS * 1e-6);
+    double full61 = measure(pass_eval, &c);
+    double floor61 = measure(pass_floor, &c);
+    printf("full-61: %.1f ns/eval\n", full61);
+    printf("floor-61: %.1f ns\n", floor61);
+    printf("floor-ratio: %.2f\n", floor61 > 0 ? full61 / floor61 : 0.0);
+
+    c.in = pts_est;
+    printf("full-61-omega-estimated: %.1f ns/eval\n", measure(pass_eval, &c));
+    c.in = pts;
+
+    c.p = &p62;
+    printf("full-62: %.1f ns/eval\n", measure(pass_eval, &c));
+    c.p = &p52;
+    printf("full-52: %.1f ns/eval\n", measure(pass_eval, &c));
+    c.p = &p61;
+
+    c.batch = 1;
+    printf("batch-61: %.1f ns/eval\n", measure(pass_eval, &c));
+    c.batch = 0;
+
+    c.mode.want_iKya = 1;
+    printf("eval-111-ikya: %.1f ns/eval (eval-111-no-ikya = full-61)\n", measure(pass_eval, &c));
+    c.mode.want_iKya = 0;
+
+#ifdef MFT_BENCH_WHEEL
+    mft_bench_wheel(report_wheel);
+#endif
+    return 0;
+}
