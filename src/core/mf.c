@@ -1,16 +1,934 @@
-/* mf.c: placeholder until the evaluator lands. */
+/* mf.c: Magic Formula 5.2 / 6.1.2 / 6.2 steady-state evaluation, as MFeval 4.3.1 computes it.
+ *
+ * Equation numbers: (4.Exx) Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012, section 4.3.2;
+ * (4.nn) the same chapter's turn-slip section 4.3.3; (A3.x) its appendix 3; (Axx) and (n)
+ * Besselink, Schmeitz, Pacejka, "An improved Magic Formula/Swift tyre model that can handle
+ * inflation pressure changes", Vehicle System Dynamics 48 (2010); "MFeval" marks a choice of
+ * MFeval's that reproduces TNO's solver where the book differs (see docs/mfeval-choices.md).
+ *
+ * One point at a time, no allocation, no state: the vectorised MATLAB code's masks become
+ * branches. MATLAB's sign(0) = 0 is kept where MFeval uses it bare (sign_m) and replaced by +1
+ * where MFeval does so itself (sign_p).
+ */
+#include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "mftyre/mftyre.h"
 #include "core_internal.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* (4.E6a): small numbers that keep the low-speed and zero-load singularities away. */
+#define MF_EPSILON 1e-6
+/* MATLAB's eps, which MFeval adds to a given omega in the effective radius (MFeval). */
+#define MATLAB_EPS 2.220446049250313e-16
+/* Deflection used for the vertical stiffness at zero load (MFeval: avoids 0/0). */
+#define RHO_AT_ZERO_LOAD 1e-6
+/* Friction decay with slip speed (4.E7): TNO's MF 6.1 files have no LMUV: 0. */
+#define LMUV 0.0
+/* Digressive friction factor (4.E8): Amu = 1 matches TNO (the book suggests 10). */
+#define AMU 1.0
+/* Stop rule of the effective-radius fixed point when omega is estimated (MFeval). */
+#define RE_TOL 1e-9
+/* A cap on that loop; it converges in 2-4 passes for any real file. */
+#define RE_MAX_ITER 100
+/* MF 6.2 loaded radius: our solve stops at this residual (N) or step (m). */
+#define RL62_FZ_TOL 1e-9
+#define RL62_STEP_TOL 1e-14
+#define RL62_MAX_ITER 100
+/* Step of the central difference that gives iKya = dFy/dalpha (rad). */
+#define IKYA_STEP 1e-6
+
+static double sign_m(double x) /* MATLAB sign: -1, 0, +1 */
+{
+    return (double)((x > 0) - (x < 0));
+}
+
+static double sign_p(double x) /* sign with sign(0) = +1, as MFeval patches it */
+{
+    return x < 0 ? -1.0 : 1.0;
+}
+
+static double sq(double x)
+{
+    return x * x;
+}
+
+/* The operating point after MFeval's input processing (parseInputs) and the basic
+ * quantities of calculateBasic. */
+typedef struct mf_point {
+    const mft_params *p;
+    int limits, alpha_star_mode, turn_slip, mf52;
+    /* inputs: u* = as given (Fz clipped at 0); the others limited / reduced */
+    double uFz, Fz, Fz_low, ukappa, kappa, kappa_low, ualpha, alpha, ugamma, gamma, uphit, phit;
+    double Vcx, P, omega, phi, epsilong;
+    int low_speed;
+    double reduction_smooth;
+    /* calculateBasic */
+    double Fz0_prime, dfz, dpi, alpha_star, gamma_star, alpha_prime, LMUX_star, LMUY_star,
+        LMUX_prime, LMUY_prime;
+    unsigned flags;
+} mf_point;
+
+/* Pure lateral force and the quantities Mz needs (calculateFy0). */
+typedef struct mf_fy0 {
+    double Fy0, muy, Kya, Kyg0, SHy, SVy, By, Cy, zeta2;
+} mf_fy0;
+
+/* --- effective rolling radius ------------------------------------------------------------ */
+
+/* (A3.x) / Besselink (1), (5), (7): free-spinning radius R_omega and effective rolling radius
+ * Re. When omega is not given MFeval iterates omega = (1 + kappa) Vx / Re from Re = 0.965 R0
+ * until Re moves less than RE_TOL; we run the same iteration so the numbers match. */
+static void effective_radius(const mft_params *p, double Vcx, double uFz, double ukappa,
+                             double dpi, int omega_given, double omega_in, double *Re,
+                             double *Romega, double *omega)
+{
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
+    const double Cz = p->VERTICAL_STIFFNESS * (1 + p->PFZ1 * dpi);                    /* (5) */
+    const double defl = (Fz0 / Cz) * (p->DREFF * atan(p->BREFF * (uFz / Fz0)) +
+                                      p->FREFF * (uFz / Fz0)); /* (7), load part */
+    if (omega_given) {
+        double w = omega_in + MATLAB_EPS;
+        double Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq((w * R0) / V0)); /* (1) */
+        *omega = w;
+        *Romega = Rw;
+        *Re = Rw - defl; /* (7) */
+        return;
+    }
+    double re = R0 * 0.965, re_old = R0, w = 0, Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq(0.0));
+    for (int i = 0; i < RE_MAX_ITER && fabs(re_old - re) > RE_TOL; ++i) {
+        re_old = re;
+        w = (ukappa * Vcx + Vcx) / re;                   /* (2.5) */
+        Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq((w * R0) / V0)); /* (1) */
+        re = Rw - defl;                                  /* (7) */
+    }
+    *omega = w;
+    *Romega = Rw;
+    *Re = re;
+}
+
+/* --- input processing (MFeval parseInputs) ---------------------------------------------- */
+
+static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mode, mf_point *c)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->limits = mode.limits;
+    c->alpha_star_mode = mode.alpha_star;
+    c->turn_slip = mode.turn_slip;
+    c->mf52 = p->model == MFT_MODEL_MF52;
+
+    double Fz = in->Fz < 0 ? 0 : in->Fz;
+    double kappa = in->kappa, alpha = in->alpha, gamma = in->gamma, phit = in->phit;
+    const double Vcx = in->Vx;
+    c->uFz = Fz;
+    c->ukappa = kappa;
+    c->kappa_low = kappa;
+    c->ualpha = alpha;
+    c->ugamma = gamma;
+    c->uphit = phit;
+    c->Vcx = Vcx;
+    double P = in->P != 0 ? in->P : p->INFLPRES; /* P = 0 means "not given" (MFeval) */
+    double Fz_low = Fz;
+    c->reduction_smooth = 1;
+
+    if (mode.limits) {
+        const double VXLOW = p->VXLOW;
+        phit = phit * cos(alpha); /* MFeval: empirically matches TNO */
+        c->low_speed = fabs(Vcx) <= VXLOW;
+        if (c->low_speed) {
+            double Wvlow = 0.5 * (1 + cos(M_PI * (Vcx / VXLOW)));
+            c->reduction_smooth = 1 - Wvlow;
+            double reduction_linear = fabs(Vcx / VXLOW);
+            c->kappa_low = kappa * reduction_linear;
+            phit = phit * reduction_linear;
+            kappa = kappa * reduction_linear;
+            c->flags |= MFT_LIM_LOW_SPEED;
+        }
+        double Vsy = tan(alpha) * Vcx;
+        if (Vcx < 0)
+            phit = -phit;
+        double speed_sum = fabs(Vcx) + fabs(Vsy);
+        if (speed_sum < VXLOW)
+            alpha = alpha * (speed_sum / VXLOW);
+        if (alpha < p->ALPMIN || alpha > p->ALPMAX) {
+            alpha = alpha < p->ALPMIN ? p->ALPMIN : p->ALPMAX;
+            c->flags |= MFT_LIM_ALPHA;
+        }
+        if (gamma < p->CAMMIN || gamma > p->CAMMAX) {
+            gamma = gamma < p->CAMMIN ? p->CAMMIN : p->CAMMAX;
+            c->flags |= MFT_LIM_GAMMA;
+        }
+        if (Fz > p->FZMAX) {
+            Fz = p->FZMAX;
+            c->flags |= MFT_LIM_FZ_HIGH;
+        }
+        Fz_low = Fz;
+        if (Fz < p->FZMIN) {
+            Fz_low = p->FZMIN;
+            c->flags |= MFT_LIM_FZ_LOW;
+        }
+        if (P < p->PRESMIN || P > p->PRESMAX) {
+            P = P < p->PRESMIN ? p->PRESMIN : p->PRESMAX;
+            c->flags |= MFT_LIM_P;
+        }
+        if (kappa < p->KPUMIN || kappa > p->KPUMAX) {
+            kappa = kappa < p->KPUMIN ? p->KPUMIN : p->KPUMAX;
+            c->flags |= MFT_LIM_KAPPA;
+        }
+    }
+    if (Vcx == 0)
+        c->ualpha = 0; /* MFeval: reported slip angle at standstill */
+
+    c->Fz = Fz;
+    c->Fz_low = Fz_low;
+    c->kappa = kappa;
+    c->alpha = alpha;
+    c->gamma = gamma;
+    c->phit = phit;
+    c->P = P;
+
+    /* calculateBasic */
+    c->Fz0_prime = p->LFZO * p->FNOMIN;                 /* (4.E1) */
+    c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime;        /* (4.E2a) */
+    c->dpi = (P - p->NOMPRES) / p->NOMPRES;             /* (4.E2b) */
+    if (mode.alpha_star) {
+        c->alpha_star = tan(alpha) * sign_m(Vcx); /* (4.E3) */
+        c->gamma_star = sin(gamma);               /* (4.E4) */
+    } else {
+        c->alpha_star = alpha;
+        c->gamma_star = gamma;
+    }
+    const double Vsx = -kappa * fabs(Vcx);              /* (4.E5) */
+    const double Vsy = tan(alpha) * fabs(Vcx);          /* (2.12), ISO sign */
+    const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);      /* (3.39) */
+    const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);      /* Vcy = Vsy (p. 67) */
+    const double Vc_prime = Vc + MF_EPSILON * sign_p(Vc); /* (4.E6a) */
+    c->alpha_prime = acos(Vcx / Vc_prime);              /* (4.E6) */
+    c->LMUX_star = p->LMUX / (1 + LMUV * Vs / p->LONGVL); /* (4.E7) */
+    c->LMUY_star = p->LMUY / (1 + LMUV * Vs / p->LONGVL);
+    c->LMUX_prime = AMU * c->LMUX_star / (1 + (AMU - 1) * c->LMUX_star); /* (4.E8) */
+    c->LMUY_prime = AMU * c->LMUY_star / (1 + (AMU - 1) * c->LMUY_star);
+}
+
+/* Spin phi for turn slip (4.75)-(4.76), after omega is known. Vc' is the speed of the contact
+ * centre (as the equation manual has it), kept at least VXLOW (text p. 184). z up: no minus
+ * sign on the camber term (MFeval). */
+static void turn_slip_spin(mf_point *c)
+{
+    const mft_params *p = c->p;
+    c->epsilong = p->PECP1 * (1 + p->PECP2 * c->dfz); /* (4.90) */
+    const double Vsy = -tan(c->alpha) * fabs(c->Vcx);
+    double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);
+    if (fabs(c->Vcx) < p->VXLOW)
+        Vc_prime = p->VXLOW * sign_p(c->Vcx);
+    const double psi_dot = -c->phit * Vc_prime;                                     /* (4.75) */
+    c->phi = (1 / Vc_prime) * (psi_dot - (1 - c->epsilong) * c->omega * sin(c->gamma)); /* (4.76) */
+}
+
+/* --- forces ------------------------------------------------------------------------------ */
+
+/* Pure longitudinal slip (4.E9)-(4.E18); Kxk is BxCxDx. */
+static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
+{
+    const mft_params *p = c->p;
+    const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, kappa = c->kappa, gamma = c->gamma;
+    double zeta1 = 1;
+    if (c->turn_slip) {
+        double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * cos(atan(p->PDXP3 * kappa)); /* (4.106) */
+        zeta1 = cos(atan(Bxp * p->UNLOADED_RADIUS * c->phi));                     /* (4.105) */
+    }
+    const double Cx = p->PCX1 * p->LCX; /* (4.E11) */
+    double mux = (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
+                 (1 - p->PDX3 * gamma * gamma) * c->LMUX_star; /* (4.E13) */
+    if (Fz == 0)
+        mux = 0;
+    const double Dx = mux * Fz * zeta1; /* (4.E12) */
+    const double Kxk = Fz * (p->PKX1 + p->PKX2 * dfz) * exp(p->PKX3 * dfz) *
+                       (1 + p->PPX1 * dpi + p->PPX2 * dpi * dpi) * p->LKX; /* (4.E15) */
+    const double Bx = Kxk / (Cx * Dx + MF_EPSILON * sign_p(Dx));         /* (4.E16) */
+    double SHx = (p->PHX1 + p->PHX2 * dfz) * p->LHX;                     /* (4.E17) */
+    double SVx = Fz * (p->PVX1 + p->PVX2 * dfz) * p->LVX * c->LMUX_prime * zeta1; /* (4.E18) */
+    if (c->low_speed) {
+        SVx *= c->reduction_smooth;
+        SHx *= c->reduction_smooth;
+    }
+    const double kappax = kappa + SHx; /* (4.E10) */
+    double Ex = (p->PEX1 + p->PEX2 * dfz + p->PEX3 * dfz * dfz) * (1 - p->PEX4 * sign_m(kappax)) *
+                p->LEX; /* (4.E14) */
+    if (c->limits && Ex > 1) {
+        Ex = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    const double Bk = Bx * kappax;
+    double Fx0 = Dx * sin(Cx * atan(Bk - Ex * (Bk - atan(Bk)))) + SVx; /* (4.E9) */
+    if (c->Vcx < 0)
+        Fx0 = -Fx0; /* MFeval: backward running */
+    *mux_out = mux;
+    *Kxk_out = Kxk;
+    return Fx0;
+}
+
+/* Pure side slip (4.E19)-(4.E30) with the turn-slip factors (4.77)-(4.89), evaluated at the
+ * given gamma* (MFeval evaluates it again at gamma = 0 for the aligning moment). */
+static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
+{
+    const mft_params *p = c->p;
+    const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, Fz0_prime = c->Fz0_prime;
+    const double R0 = p->UNLOADED_RADIUS;
+    double zeta2 = 1, zeta3 = 1, zeta0 = 1, zeta4 = 1;
+    if (c->turn_slip) {
+        const double phi = c->phi;
+        zeta3 = cos(atan(p->PKYP1 * R0 * R0 * phi * phi));                              /* (4.79) */
+        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * cos(atan(p->PDYP3 * tan(c->alpha))); /* (4.78) */
+        zeta2 = cos(atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi)))));   /* (4.77) */
+    }
+    const double Kya_arg = (Fz / Fz0_prime) /
+                           ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) * (1 + p->PPY2 * dpi));
+    const double Kya = p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
+                       (1 - p->PKY3 * fabs(gamma_star)) * sin(p->PKY4 * atan(Kya_arg)) * zeta3 *
+                       p->LKY; /* (4.E25) */
+    const double SVyg = Fz * (p->PVY3 + p->PVY4 * dfz) * gamma_star * p->LKYC * c->LMUY_prime *
+                        zeta2; /* (4.E28) */
+    double Kyg0;
+    if (c->mf52) {
+        /* MF 5.2 equation manual (no pressure terms) */
+        double Kya0_52 = p->PKY1 * Fz0_prime * sin(p->PKY4 * atan(Fz / (p->PKY2 * Fz0_prime))) *
+                         p->LKYC;
+        Kyg0 = (p->PHY3 * Kya0_52 + Fz * (p->PVY3 + p->PVY4 * dfz)) * p->LKYC;
+    } else {
+        Kyg0 = Fz * (p->PKY6 + p->PKY7 * dfz) * (1 + p->PPY5 * dpi) * p->LKYC; /* (4.E30) */
+    }
+    if (c->turn_slip) {
+        /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
+        const double Kya0 =
+            p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
+            sin(p->PKY4 * atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
+            p->LKY;
+        const double Kya_prime = Kya + MF_EPSILON * sign_p(Kya);    /* (4.E39) */
+        const double Kyao_prime = Kya0 + MF_EPSILON * sign_p(Kya0);
+        const double CHyp = p->PHYP1;                                     /* (4.85) */
+        const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * sign_m(c->Vcx); /* (4.86) */
+        double EHyp = p->PHYP4;                                           /* (4.87) */
+        if (c->limits && EHyp > 1) {
+            EHyp = 1;
+            c->flags |= MFT_LIM_COEFF;
+        }
+        const double KyRp0 = Kyg0 / (1 - c->epsilong);               /* (4.89) */
+        const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
+        double SHyp = 0; /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
+        if (DHyp != 0) {
+            const double x = BHyp * R0 * c->phi;
+            SHyp = DHyp * sin(CHyp * atan(x - EHyp * (x - atan(x)))) * sign_m(c->Vcx); /* (4.80) */
+        }
+        zeta0 = 0;                          /* (4.83) */
+        zeta4 = 1 + SHyp - SVyg / Kya_prime; /* (4.84) */
+    }
+    double SHy;
+    if (c->mf52)
+        SHy = (p->PHY1 + p->PHY2 * dfz) * p->LHY + p->PHY3 * gamma_star * p->LKYC;
+    else
+        SHy = (p->PHY1 + p->PHY2 * dfz) * p->LHY +
+              ((Kyg0 * gamma_star - SVyg) / (Kya + MF_EPSILON * sign_p(Kya))) * zeta0 + zeta4 -
+              1; /* (4.E27) */
+    double SVy = Fz * (p->PVY1 + p->PVY2 * dfz) * p->LVY * c->LMUY_prime * zeta2 + SVyg; /* (4.E29) */
+    if (c->low_speed) {
+        SVy *= c->reduction_smooth;
+        SHy *= c->reduction_smooth;
+    }
+    const double alphay = c->alpha_star + SHy; /* (4.E20) */
+    const double Cy = p->PCY1 * p->LCY;        /* (4.E21) */
+    double muy = (p->PDY1 + p->PDY2 * dfz) * (1 + p->PPY3 * dpi + p->PPY4 * dpi * dpi) *
+                 (1 - p->PDY3 * gamma_star * gamma_star) * c->LMUY_star; /* (4.E23) */
+    const double Dy = muy * Fz * zeta2;                                  /* (4.E22) */
+    double Ey = (p->PEY1 + p->PEY2 * dfz) *
+                (1 + p->PEY5 * gamma_star * gamma_star -
+                 (p->PEY3 + p->PEY4 * gamma_star) * sign_p(alphay)) *
+                p->LEY; /* (4.E24) */
+    if (c->limits && Ey > 1) {
+        Ey = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    const double By = Kya / (Cy * Dy + MF_EPSILON * sign_p(Dy)); /* (4.E26) */
+    const double Ba = By * alphay;
+    double Fy0 = Dy * sin(Cy * atan(Ba - Ey * (Ba - atan(Ba)))) + SVy; /* (4.E19) */
+    if (c->alpha_star_mode && c->Vcx < 0)
+        Fy0 = -Fy0;
+    if (Fz == 0)
+        muy = 0;
+    r->Fy0 = Fy0;
+    r->muy = muy;
+    r->Kya = Kya;
+    r->Kyg0 = Kyg0;
+    r->SHy = SHy;
+    r->SVy = SVy;
+    r->By = By;
+    r->Cy = Cy;
+    r->zeta2 = zeta2;
+}
+
+/* Weighting of Fx under side slip (4.E50)-(4.E57). */
+static double gxa(mf_point *c)
+{
+    const mft_params *p = c->p;
+    const double Cxa = p->RCX1;                  /* (4.E55) */
+    double Exa = p->REX1 + p->REX2 * c->dfz;     /* (4.E56) */
+    if (c->limits && Exa > 1) {
+        Exa = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    const double SHxa = p->RHX1; /* (4.E57) */
+    const double Bxa = (p->RBX1 + p->RBX3 * c->gamma_star * c->gamma_star) *
+                       cos(atan(p->RBX2 * c->kappa)) * p->LXAL; /* (4.E54) */
+    const double alphas = c->alpha_star + SHxa;                 /* (4.E53) */
+    const double b0 = Bxa * SHxa, b = Bxa * alphas;
+    const double Gxa0 = cos(Cxa * atan(b0 - Exa * (b0 - atan(b0)))); /* (4.E52) */
+    return cos(Cxa * atan(b - Exa * (b - atan(b)))) / Gxa0;         /* (4.E51) */
+}
+
+/* Weighting of Fy under longitudinal slip (4.E59)-(4.E65) and the kappa-induced side force
+ * (4.E66)-(4.E67) for a given muy. */
+static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
+{
+    const mft_params *p = c->p;
+    const double dfz = c->dfz, gs = c->gamma_star, as = c->alpha_star, kappa = c->kappa;
+    const double DVyk = muy * c->Fz * (p->RVY1 + p->RVY2 * dfz + p->RVY3 * gs) *
+                        cos(atan(p->RVY4 * as)) * zeta2; /* (4.E67) */
+    double SVyk = DVyk * sin(p->RVY5 * atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
+    const double SHyk = p->RHY1 + p->RHY2 * dfz;                          /* (4.E65) */
+    double Eyk = p->REY1 + p->REY2 * dfz;                                 /* (4.E64) */
+    if (c->limits && Eyk > 1) {
+        Eyk = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    const double Cyk = p->RCY1;                                                     /* (4.E63) */
+    const double Byk = (p->RBY1 + p->RBY4 * gs * gs) * cos(atan(p->RBY2 * (as - p->RBY3))) *
+                       p->LYKA;                                                     /* (4.E62) */
+    const double kappas = kappa + SHyk;                                             /* (4.E61) */
+    const double b0 = Byk * SHyk, b = Byk * kappas;
+    const double Gyk0 = cos(Cyk * atan(b0 - Eyk * (b0 - atan(b0)))); /* (4.E60) */
+    const double Gyk = cos(Cyk * atan(b - Eyk * (b - atan(b)))) / Gyk0; /* (4.E59) */
+    if (c->low_speed)
+        SVyk *= c->reduction_smooth;
+    *SVyk_out = SVyk;
+    return Gyk;
+}
+
+/* cos(Cr * u) where Cr = (2/pi) acos(x) may be complex (|x| > 1 in turn slip): MFeval keeps
+ * MATLAB's complex result and reports its real part. For x > 1, acos(x) = +-i acosh(x) and
+ * cos(i c u) = cosh(c u); for x < -1, acos(x) = pi -+ i acosh(-x) and the real part is
+ * cos(2u) cosh(c u). Both are independent of the branch's sign. */
+static double cos_cr(double x, double u)
+{
+    if (x >= -1 && x <= 1)
+        return cos((2 / M_PI) * acos(x) * u);
+    const double c = (2 / M_PI) * acosh(fabs(x)) * u;
+    return x > 1 ? cosh(c) : cos(2 * u) * cosh(c);
+}
+
+/* Overturning moment: Besselink 2010 eq. (49) with QSX12-QSX14 (MFeval, matches TNO). MFeval
+ * writes it in two algebraically equal arrangements depending on which QSX are non-zero; one
+ * is enough. Below FZMIN the load is reduced by (Fz/FZMIN)^2 (MFeval). */
+static double overturning_moment(const mf_point *c, double Fy)
+{
+    const mft_params *p = c->p;
+    double Fz = c->Fz;
+    if (Fz < p->FZMIN)
+        Fz = Fz * sq(Fz / p->FZMIN);
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, gamma = c->gamma;
+    return R0 * Fz * p->LMX *
+               (p->QSX1 * p->LVMX - p->QSX2 * gamma * (1 + p->PPMX1 * c->dpi) -
+                p->QSX12 * gamma * fabs(gamma) + p->QSX3 * Fy / Fz0 +
+                p->QSX4 * cos(p->QSX5 * atan(sq(p->QSX6 * Fz / Fz0))) *
+                    sin(p->QSX7 * gamma + p->QSX8 * atan(p->QSX9 * Fy / Fz0)) +
+                p->QSX10 * atan(p->QSX11 * Fz / Fz0) * gamma) +
+           R0 * Fy * p->LMX * (p->QSX13 + p->QSX14 * fabs(gamma)); /* (49) */
+}
+
+/* Rolling resistance moment: paper (A48) for MF 6.x (the book's (4.E70) has the wrong sign
+ * for ISO and Fz for Fz0), the equation manual's for MF 5.2, then MFeval's low-speed shaping. */
+static double rolling_moment(const mf_point *c, double Fx)
+{
+    const mft_params *p = c->p;
+    double Fz = c->uFz;
+    if (Fz < p->FZMIN)
+        Fz = Fz * (Fz / p->FZMIN);
+    const double Vcx = c->Vcx, kappa = c->ukappa, gamma = c->gamma;
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
+    const double v = Vcx / V0;
+    double My;
+    if (c->mf52)
+        My = -R0 * Fz * p->LMY *
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * pow(v, 4));
+    else
+        My = -R0 * Fz0 * p->LMY *
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * pow(v, 4) +
+              (p->QSY5 + p->QSY6 * (Fz / Fz0)) * gamma * gamma) *
+             (pow(Fz / Fz0, p->QSY7) * pow(c->P / p->NOMPRES, p->QSY8)); /* (A48) */
+    if (Vcx < 0)
+        My = -My;
+    if (Vcx == 0)
+        return 0;
+    /* MFeval: between kappa = -1 and VXLOW/|Vx| - 1 the moment follows a sine ramp. */
+    const double high = p->VXLOW / fabs(Vcx) - 1;
+    const double low = -1 - p->VXLOW - high;
+    if (kappa >= low && kappa <= high) {
+        const double x0 = -1, x1 = high, y1 = M_PI / 2;
+        const double reduction = (y1 * (kappa - x0)) / (x1 - x0); /* linear interpolation */
+        My *= sin(reduction);
+    }
+    if (kappa < low)
+        My = -My;
+    return My;
+}
+
+/* --- vertical ---------------------------------------------------------------------------- */
+
+static double q_fz1(const mft_params *p) /* Besselink (4) solved for Q_FZ1 */
+{
+    return sqrt(sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2);
+}
+
+/* MF 5.2 / 6.1 deflection: (A3.3) solved for rho (a quadratic in rho/R0). MFeval gets 0/0
+ * when Q_FZ2 = 0 and reports rho = 0 and Cz = Inf; the equation is then linear and we solve
+ * it as such (a loaded tyre deflects). */
+static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega, double *rho,
+                          double *Rl, double *Cz)
+{
+    const mft_params *p = c->p;
+    const double Fz = c->Fz_low, R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
+    const double speed = p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega);
+    const double fx = sq(p->Q_FCX * Fx / Fz0), fy = sq(p->Q_FCY * Fy / Fz0);
+    const double external = (1 + speed - fx - fy) * (1 + p->PFZ1 * c->dpi) * Fz0;
+    const double A = p->Q_FZ2, B = q_fz1(p), C = -(Fz / external);
+    double x;
+    if (A != 0)
+        x = (-B + sqrt(B * B - 4 * A * C)) / (2 * A);
+    else
+        x = -C / B;
+    double rho_zfr = x * R0;
+    if (!(rho_zfr > 0))
+        rho_zfr = 0; /* MATLAB max(NaN, 0) = 0 */
+    double rl = Romega - rho_zfr; /* (A3.2) */
+    *Rl = rl > 0 ? rl : 0;
+    double rho_z = Fz == 0 ? RHO_AT_ZERO_LOAD : rho_zfr;
+    *rho = rho_z;
+    *Cz = Fz / rho_z;
+}
+
+/* MF 6.2 vertical force for a loaded radius Rl (equation manual 6.2): camber and Fy effects. */
+static double fz62(const mf_point *c, double Fx, double Fy, double Romega, double Rl,
+                   double *rho_out)
+{
+    const mft_params *p = c->p;
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, gamma = c->gamma;
+    const double Sfyg =
+        (p->Q_FYS1 + p->Q_FYS2 * (Rl / Romega) + p->Q_FYS3 * sq(Rl / Romega)) * gamma;
+    const double rho_zfr = Romega - Rl > 0 ? Romega - Rl : 0;
+    const double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
+    double rho_zg = sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma) * (rtw / 8) *
+                        fabs(tan(gamma)) / sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma) -
+                    (p->Q_CAM3 * rho_zfr * fabs(gamma));
+    if (isnan(rho_zg))
+        rho_zg = 0; /* gamma = 0 gives 0/0 */
+    double rho_z = rho_zfr + rho_zg;
+    if (!(rho_z > 1e-12))
+        rho_z = 1e-12;
+    const double fcorr =
+        (1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - sq((p->Q_FCX * Fx) / Fz0) -
+         sq(pow(rho_z / R0, p->Q_FCY2) * (p->Q_FCY * (Fy - Sfyg) / Fz0))) *
+        (1 + p->PFZ1 * c->dpi);
+    *rho_out = rho_z;
+    return fcorr * (q_fz1(p) * (rho_z / R0) + p->Q_FZ2 * sq(rho_z / R0)) * Fz0;
+}
+
+/* MF 6.2: solve fz62(Rl) = Fz for Rl. Fz falls as Rl grows; bracket [lo, Romega] and use a
+ * safeguarded secant (regula falsi with the Illinois modification), converging per point to
+ * RL62_FZ_TOL newtons or RL62_STEP_TOL metres. MFeval runs an unbracketed secant capped at 20
+ * calls and a 1e-6 FNOMIN tolerance, which stops unconverged in about 1 % of points. */
+static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, double *rho,
+                          double *Rl, double *Cz)
+{
+    const double Fz = c->uFz;
+    double rho_z;
+    double hi = Romega, lo = Romega;
+    double f_hi = fz62(c, Fx, Fy, Romega, hi, &rho_z) - Fz;
+    double f_lo = f_hi;
+    double step = 0.05 * c->p->UNLOADED_RADIUS;
+    int ok = 1;
+    /* Walk down until the load exceeds Fz (the bracket). */
+    for (int i = 0; i < 60 && f_lo < 0; ++i) {
+        hi = lo;
+        f_hi = f_lo;
+        lo = lo - step;
+        step *= 2;
+        f_lo = fz62(c, Fx, Fy, Romega, lo, &rho_z) - Fz;
+    }
+    double x = hi;
+    if (f_lo < 0 || !isfinite(f_lo)) {
+        ok = 0;
+    } else if (f_hi >= 0) {
+        x = hi; /* Fz = 0 at the free radius */
+    } else {
+        int side = 0;
+        for (int i = 0; i < RL62_MAX_ITER; ++i) {
+            x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+            double fx_ = fz62(c, Fx, Fy, Romega, x, &rho_z) - Fz;
+            if (fabs(fx_) <= RL62_FZ_TOL || hi - lo <= RL62_STEP_TOL)
+                break;
+            if (fx_ > 0) { /* too much load: radius too small */
+                lo = x;
+                f_lo = fx_;
+                if (side == -1)
+                    f_hi *= 0.5;
+                side = -1;
+            } else {
+                hi = x;
+                f_hi = fx_;
+                if (side == 1)
+                    f_lo *= 0.5;
+                side = 1;
+            }
+            if (i == RL62_MAX_ITER - 1)
+                ok = 0;
+        }
+    }
+    if (!ok)
+        c->flags |= MFT_LIM_RL_UNCONVERGED;
+    fz62(c, Fx, Fy, Romega, x, &rho_z);
+    *Rl = x;
+    if (c->Fz == 0)
+        rho_z = RHO_AT_ZERO_LOAD;
+    *rho = rho_z;
+    *Cz = c->Fz / rho_z;
+}
+
+/* Contact patch (Besselink (9), (10); MF 5.2 from its equation manual). MFeval caps the load at
+ * the one that bottoms the tyre on the rim. */
+static void contact_patch(const mf_point *c, double *a, double *b)
+{
+    const mft_params *p = c->p;
+    const double R0 = p->UNLOADED_RADIUS, w = p->WIDTH, Cz0 = p->VERTICAL_STIFFNESS,
+                 Fz0 = p->FNOMIN;
+    const double NCz = Cz0 * (1 + p->PFZ1 * c->dpi); /* (5) */
+    double Fz = c->uFz;
+    const double Rl_approx = R0 - (Fz / NCz);
+    if (Rl_approx - (p->RIM_RADIUS + p->BOTTOM_OFFST) < 0)
+        Fz = (R0 - p->RIM_RADIUS - p->BOTTOM_OFFST) * NCz;
+    if (c->mf52) {
+        double Q_A1 = p->Q_A1, Q_A2 = p->Q_A2;
+        if (Q_A1 == 0 && Q_A2 == 0) {
+            /* MFeval's fit of TNO's defaults against R0 Cz0 / Fz0 */
+            const double y = log10(R0 * (Cz0 / Fz0));
+            Q_A1 = -0.0388 * y * y * y + 0.2509 * y * y + -0.6283 * y + 0.6279;
+            Q_A2 = 1.693 * Q_A1 * Q_A1;
+        }
+        *a = R0 * (Q_A2 * (Fz / Fz0) + Q_A1 * sqrt(Fz / Fz0));
+        *b = w / 2;
+    } else {
+        const double f = Fz / (NCz * R0);
+        *a = R0 * (p->Q_RA2 * f + p->Q_RA1 * sqrt(f)); /* (9) */
+        *b = w * (p->Q_RB2 * f + p->Q_RB1 * cbrt(f));  /* (10) */
+    }
+}
+
+/* Carcass stiffnesses and relaxation lengths (Besselink (17)-(19); MF 5.2 equation manual). */
+static void relaxation(const mf_point *c, double Kxk, double Kya, mft_output *o)
+{
+    const mft_params *p = c->p;
+    const double dfz = c->dfz, dpi = c->dpi, Fz = c->Fz, R0 = p->UNLOADED_RADIUS;
+    o->Cx = p->LONGITUDINAL_STIFFNESS * (1 + p->PCFX1 * dfz + p->PCFX2 * dfz * dfz) *
+            (1 + p->PCFX3 * dpi); /* (17) */
+    o->Cy = p->LATERAL_STIFFNESS * (1 + p->PCFY1 * dfz + p->PCFY2 * dfz * dfz) *
+            (1 + p->PCFY3 * dpi); /* (18) */
+    if (c->mf52) {
+        o->sigmax = (p->PTX1 + p->PTX2 * dfz) * exp(-p->PTX3 * dfz) * p->LSGKP * R0 * Fz / p->FNOMIN;
+        const double sigmayg = 1 - p->PKY3 * fabs(c->gamma);
+        const double PTYfzn = p->PTY2 * c->Fz0_prime;
+        o->sigmay = p->PTY1 * sin(2 * atan(Fz / PTYfzn)) * sigmayg * R0 * p->LFZO * p->LSGAL;
+    } else {
+        o->sigmax = fabs(Kxk / o->Cx); /* (19) */
+        o->sigmay = fabs(Kya / o->Cy);
+    }
+}
+
+/* --- the whole evaluation ---------------------------------------------------------------- */
+
+static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *o)
+{
+    mf_point pt, *c = &pt;
+    process_inputs(p, in, mode, c);
+    const double R0 = p->UNLOADED_RADIUS;
+
+    double Re, Romega;
+    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, &Re,
+                     &Romega, &c->omega);
+    if (c->turn_slip)
+        turn_slip_spin(c);
+
+    double mux, Kxk;
+    const double Fx0 = fx0(c, &mux, &Kxk);
+    mf_fy0 f;
+    fy0(c, c->gamma_star, &f);
+    const double zeta2 = c->turn_slip ? f.zeta2 : 1;
+
+    /* Fx and Fy under combined slip (4.E50), (4.E58) */
+    const double Fx = gxa(c) * Fx0;
+    double SVyk;
+    const double Gyk = gyk(c, f.muy, zeta2, &SVyk);
+    const double Fy = Gyk * f.Fy0 + SVyk;
+
+    /* Aligning moment, pure-slip parameters (calculateMz0). MFeval uses FZMIN as the load
+     * below it when limits apply (but 0 at zero load). */
+    const double Fz = c->limits ? (c->Fz <= 0 ? 0 : c->Fz_low) : c->Fz;
+    const double dfz = c->dfz, gamma = c->gamma, gs = c->gamma_star, as = c->alpha_star;
+    const double SHt = p->QHZ1 + p->QHZ2 * dfz + (p->QHZ3 + p->QHZ4 * dfz) * gs; /* (4.E35) */
+    const double Kya_prime = f.Kya + MF_EPSILON * sign_p(f.Kya);                /* (4.E39) */
+    const double SHf = f.SHy + f.SVy / Kya_prime;                               /* (4.E38) */
+    const double alphar = as + SHf;                                             /* (4.E37) */
+    const double alphat = as + SHt;                                             /* (4.E34) */
+    const double zeta5 = c->turn_slip ? cos(atan(p->QDTP1 * R0 * c->phi)) : 1;  /* (4.91) */
+    /* (A60) instead of (4.E43): gamma, not |gamma*|, on QDZ3 (matches TNO); zeta5 added */
+    const double Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
+                      (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) *
+                      p->LTR * zeta5;
+    /* (A58) instead of (4.E40), which needs a QBZ6 no file has */
+    const double Bt = (p->QBZ1 + p->QBZ2 * dfz + p->QBZ3 * dfz * dfz) *
+                      (1 + p->QBZ4 * gamma + p->QBZ5 * fabs(gamma)) * p->LKY / c->LMUY_star;
+    const double Ct = p->QCZ1; /* (4.E41) */
+    double Et = (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
+                (1 + (p->QEZ4 + p->QEZ5 * gs) * (2 / M_PI) * atan(Bt * Ct * alphat)); /* (4.E44) */
+    if (c->limits && Et > 1) {
+        Et = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    double zeta0 = 1, zeta6 = 1, zeta8 = 1, Cr_arg = 1; /* Cr = zeta7 = (2/pi) acos(Cr_arg) */
+    int Cr_is_one = 1;
+    if (c->turn_slip) {
+        zeta0 = 0;
+        zeta6 = cos(atan(p->QBRP1 * R0 * c->phi)); /* (4.102) */
+        double Mzp_inf = p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
+        if (Mzp_inf < 0)
+            Mzp_inf = 1e-6; /* MFeval: must stay > 0 */
+        const double CDrp = p->QDRP1;                      /* (4.96) */
+        const double DDrp = Mzp_inf / sin(0.5 * M_PI * CDrp); /* (4.94) */
+        const double Kzgr0 = Fz * R0 *
+                             (p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma))) *
+                             p->LKZC; /* (4.99) as MFeval has it */
+        const double BDrp = Kzgr0 / (CDrp * DDrp * (1 - c->epsilong)); /* equation manual */
+        const double Drp = DDrp == 0 ? 0 : DDrp * sin(CDrp * atan(BDrp * R0 * c->phit));
+        const double Mzp90 = Mzp_inf * (2 / M_PI) * atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
+        double x = Mzp90 / fabs(Drp);
+        if (Drp == 0 || !isfinite(x)) {
+            /* MFeval: 0/0 or x/0 -> NaN. Take the limit phit -> 0 of the ratio (both vanish
+             * linearly in phit), and the saturated argument 1 (Cr = 0) when that has none. */
+            double lim = Mzp_inf * (2 / M_PI) * p->QCRP2 * Gyk * (1 - c->epsilong) / fabs(Kzgr0);
+            x = isfinite(lim) && Kzgr0 != 0 ? lim : 1;
+            c->flags |= MFT_LIM_NONFINITE;
+        }
+        Cr_arg = x;
+        Cr_is_one = 0;
+        zeta8 = 1 + Drp;
+    }
+    const double sVx = sign_m(c->Vcx);
+    const double Dr = Fz * R0 *
+                          ((p->QDZ6 + p->QDZ7 * dfz) * p->LRES * zeta2 +
+                           ((p->QDZ8 + p->QDZ9 * dfz) * (1 + p->PPZ2 * c->dpi) +
+                            (p->QDZ10 + p->QDZ11 * dfz) * fabs(gs)) *
+                               gs * p->LKZC * zeta0) *
+                          c->LMUY_star * sVx * cos(as) +
+                      zeta8 - 1; /* (4.E47) */
+    const double Br = (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f.By * f.Cy) * zeta6; /* (4.E45) */
+
+    /* Combined-slip aligning moment (calculateMz) with (A54)-(A56) for (4.E76)-(4.E78). */
+    const double kr = (Kxk / Kya_prime) * (Kxk / Kya_prime) * c->kappa * c->kappa;
+    const double alphar_eq = atan(sqrt(sq(tan(alphar)) + kr)) * sign_m(alphar); /* (A54) */
+    const double alphat_eq = atan(sqrt(sq(tan(alphat)) + kr)) * sign_m(alphat); /* (A55) */
+    const double s = R0 * (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
+                     p->LS; /* (A56) */
+    const double u = atan(Br * alphar_eq);
+    double Mzr = Dr * (Cr_is_one ? cos(u) : cos_cr(Cr_arg, u)); /* (4.E75) */
+    /* Fy at gamma = 0 (but turn slip kept) weighted by Gyk at the actual camber (MFeval) */
+    mf_fy0 f0;
+    fy0(c, 0, &f0);
+    const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
+    const double bt = Bt * alphat_eq;
+    double t = Dt * cos(Ct * atan(bt - Et * (bt - atan(bt)))) * cos(c->alpha_prime); /* (4.E73) */
+    t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
+    if (c->low_speed) {
+        t *= c->reduction_smooth;
+        Mzr *= c->reduction_smooth;
+    }
+    double Mz;
+    if (c->mf52)
+        Mz = -t * (Fy - SVyk) + Mzr + s * Fx; /* MF 5.2 equation manual */
+    else
+        Mz = -t * Fy_prime + Mzr + s * Fx; /* (4.E71), (4.E72) */
+
+    o->Fx = Fx;
+    o->Fy = Fy;
+    o->Fz = c->uFz;
+    o->Mx = overturning_moment(c, Fy);
+    o->My = rolling_moment(c, Fx);
+    o->Mz = Mz;
+    o->kappa = c->kappa_low;
+    o->alpha = c->ualpha;
+    o->gamma = c->ugamma;
+    o->phit = c->phit;
+    o->Vx = c->Vcx;
+    o->P = c->P;
+    o->Re = Re;
+    if (p->model == MFT_MODEL_MF62)
+        deflection_62(c, Fx, Fy, Romega, &o->rho, &o->Rl, &o->Cz);
+    else
+        deflection_61(c, Fx, Fy, Romega, &o->rho, &o->Rl, &o->Cz);
+    double a, b;
+    contact_patch(c, &a, &b);
+    o->a2 = 2 * a;
+    o->b2 = 2 * b;
+    o->t = t;
+    o->mux = mux;
+    o->muy = f.muy;
+    if (c->limits && f.muy < 0) {
+        o->muy = fabs(f.muy);
+        c->flags |= MFT_LIM_MUY_NEG;
+    }
+    o->omega = c->omega;
+    o->Mzr = Mzr;
+    o->Kya = f.Kya;
+    o->Kxk = Kxk;
+    o->iKya = 0;
+    relaxation(c, Kxk, f.Kya, o);
+    o->limits = c->flags;
+}
+
+/* Replaces what is not finite by 0 and says so: MFeval returns NaN/Inf for some degenerate
+ * parameter sets (zero stiffness, zero width); a simulation must never see those. */
+static const size_t output_offset[MFT_OUTPUT_COUNT] = {
+#define MFT_OUTPUT_OFFSET_(field, csv, unit, doc) offsetof(mft_output, field),
+    MFT_OUTPUT_LIST(MFT_OUTPUT_OFFSET_)
+#undef MFT_OUTPUT_OFFSET_
+};
+
+static double *output_ptr(mft_output *o, int i)
+{
+    return (double *)((char *)o + output_offset[i]);
+}
+
+static void sanitize(mft_output *o)
+{
+    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i) {
+        double *v = output_ptr(o, i);
+        if (!isfinite(*v)) {
+            *v = 0;
+            o->limits |= MFT_LIM_NONFINITE;
+        }
+    }
+}
+
+/* Mirror for a tyre mounted on the other side than the file's: lateral inputs flip, and so
+ * do the lateral outputs (Fy, Mx, Mz, Mzr and the echoed inputs). */
+static int needs_mirror(const mft_params *p, mft_mode mode)
+{
+    return mode.side != MFT_SIDE_ASIS && mode.side != p->tyreside;
+}
+
+static void mirror_outputs(mft_output *o)
+{
+    o->Fy = -o->Fy;
+    o->Mx = -o->Mx;
+    o->Mz = -o->Mz;
+    o->Mzr = -o->Mzr;
+    o->alpha = -o->alpha;
+    o->gamma = -o->gamma;
+    o->phit = -o->phit;
+}
+
 mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *out,
                     mft_error *err)
 {
-    (void)p;
-    (void)in;
-    (void)mode;
-    memset(out, 0, sizeof *out);
-    mft_set_error(err, MFT_ERR_MODEL, "", 0, "not implemented");
-    return MFT_ERR_MODEL;
+    if (!p || !in || !out) {
+        if (out)
+            memset(out, 0, sizeof *out);
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_eval: NULL argument");
+        return MFT_ERR_ARGUMENT;
+    }
+    if (p->model == MFT_MODEL_NONE) {
+        memset(out, 0, sizeof *out);
+        mft_set_error(err, MFT_ERR_MODEL, "", 0,
+                      "parameter set has no supported model (FITTYP %g): load it with "
+                      "mft_tir_load or call mft_params_finalize",
+                      p->FITTYP);
+        return MFT_ERR_MODEL;
+    }
+    const double v[] = {in->Fz, in->kappa, in->alpha, in->gamma, in->phit, in->Vx, in->P, in->omega};
+    static const char *const names[] = {"Fz", "kappa", "alpha", "gamma", "phit", "Vx", "P", "omega"};
+    for (int i = 0; i < 8; ++i) {
+        if (!isfinite(v[i])) {
+            memset(out, 0, sizeof *out);
+            mft_set_error(err, MFT_ERR_INPUT, "", 0, "input %s = %g is not finite", names[i], v[i]);
+            return MFT_ERR_INPUT;
+        }
+    }
+    mft_input x = *in;
+    const int mirror = needs_mirror(p, mode);
+    if (mirror) {
+        x.alpha = -x.alpha;
+        x.gamma = -x.gamma;
+        x.phit = -x.phit;
+    }
+    evaluate(p, &x, mode, out);
+    if (mode.want_iKya) {
+        /* iKya: dFy/dalpha by a central difference on the full model (MFeval's is a
+         * difference between consecutive rows, meaningless for one point). */
+        mft_output o2;
+        mft_input xp = x, xm = x;
+        xp.alpha += IKYA_STEP;
+        xm.alpha -= IKYA_STEP;
+        evaluate(p, &xp, mode, &o2);
+        double fp = o2.Fy;
+        evaluate(p, &xm, mode, &o2);
+        out->iKya = (fp - o2.Fy) / (2 * IKYA_STEP);
+    }
+    sanitize(out);
+    if (mirror)
+        mirror_outputs(out);
+    return MFT_OK;
+}
+
+mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
+                          mft_output *out, mft_status *status)
+{
+    if (n > 0 && (!in || !out))
+        return MFT_ERR_ARGUMENT;
+    mft_status first = MFT_OK;
+    for (size_t i = 0; i < n; ++i) {
+        mft_status s = mft_eval(p, &in[i], mode, &out[i], NULL);
+        if (status)
+            status[i] = s;
+        if (s != MFT_OK && first == MFT_OK)
+            first = s;
+    }
+    return first;
+}
+
+double mft_output_get(const mft_output *o, int i)
+{
+    if (!o || i < 0 || i >= MFT_OUTPUT_COUNT)
+        return 0;
+    return *output_ptr((mft_output *)o, i);
+}
+
+const char *mft_output_name(int i)
+{
+    static const char *const names[MFT_OUTPUT_COUNT] = {
+#define MFT_OUTPUT_NAME_(field, csv, unit, doc) csv,
+        MFT_OUTPUT_LIST(MFT_OUTPUT_NAME_)
+#undef MFT_OUTPUT_NAME_
+    };
+    return (i >= 0 && i < MFT_OUTPUT_COUNT) ? names[i] : NULL;
 }
