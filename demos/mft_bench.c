@@ -42,8 +42,8 @@ void mft_bench_wheel(void (*report)(const char *name, double ns));
 /* Ranges of the benchmark's operating points. */
 #define FZ_MIN 2000.0
 #define FZ_MAX 8000.0
-#define SLIP_MAX 0.3   /* |kappa| and |alpha| */
-#define GAMMA_MAX 0.1  /* rad */
+#define SLIP_MAX 0.3  /* |kappa| and |alpha| */
+#define GAMMA_MAX 0.1 /* rad */
 #define VX_MIN 10.0
 #define VX_MAX 40.0
 #define P_MIN 1.8e5

@@ -13,9 +13,9 @@
 /* Exit codes (also listed in --help). */
 enum {
     EXIT_OK = 0,
-    EXIT_FAIL = 1,   /* unreadable tyre file, bad input data, evaluation error */
-    EXIT_USAGE = 2,  /* bad command line (unknown option, bad mode or side) */
-    EXIT_ISSUES = 3  /* --check found implausible coefficients */
+    EXIT_FAIL = 1,  /* unreadable tyre file, bad input data, evaluation error */
+    EXIT_USAGE = 2, /* bad command line (unknown option, bad mode or side) */
+    EXIT_ISSUES = 3 /* --check found implausible coefficients */
 };
 
 /* Input columns: the six MFeval requires, then the two it takes optionally. */
@@ -186,8 +186,7 @@ static int parse_header(char *line, const char *src, long lineno, int *map, int 
     char *fields[MAX_HEADER_COLS];
     int n = split_fields(line, fields, MAX_HEADER_COLS);
     if (n > MAX_HEADER_COLS) {
-        fprintf(stderr, "%s:%ld: header has more than %d columns\n", src, lineno,
-                MAX_HEADER_COLS);
+        fprintf(stderr, "%s:%ld: header has more than %d columns\n", src, lineno, MAX_HEADER_COLS);
         return 0;
     }
     int seen[COL_COUNT] = {0};
@@ -253,8 +252,7 @@ static int parse_row(char *line, const char *src, long lineno, const int *map, i
             return 0;
         }
         if (!isfinite(x)) {
-            fprintf(stderr, "%s:%ld: column %s: %s is not finite\n", src, lineno, name,
-                    fields[i]);
+            fprintf(stderr, "%s:%ld: column %s: %s is not finite\n", src, lineno, name, fields[i]);
             return 0;
         }
         v[map[i]] = x;
@@ -354,8 +352,7 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
         fprintf(stderr, "%s: read error\n", src);
         rc = EXIT_FAIL;
     } else if (rc == EXIT_OK && !have_header) {
-        fprintf(stderr, "%s: no header line (expected e.g. Fz,kappa,alpha,gamma,phit,Vx)\n",
-                src);
+        fprintf(stderr, "%s: no header line (expected e.g. Fz,kappa,alpha,gamma,phit,Vx)\n", src);
         rc = EXIT_FAIL;
     }
     free(line);
@@ -391,8 +388,7 @@ int main(int argc, char **argv)
                 errno = 0;
                 long m = strtol(v, &end, 10);
                 if (end == v || *end != '\0' || errno != 0 || m < 0 || m > 999) {
-                    fprintf(stderr, "mft-eval: --mode \"%s\": expected three digits like 111\n",
-                            v);
+                    fprintf(stderr, "mft-eval: --mode \"%s\": expected three digits like 111\n", v);
                     return EXIT_USAGE;
                 }
                 code = (int)m;

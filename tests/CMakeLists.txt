@@ -29,3 +29,10 @@ if(TARGET test_cli AND TARGET mft-eval)
     MFT_CLI_TMP="${CMAKE_CURRENT_BINARY_DIR}/cli-tmp")
   add_dependencies(test_cli mft-eval)
 endif()
+
+# The README's C example must compile and run (it is docs/example.c, built like a user would).
+add_executable(docs_example ${PROJECT_SOURCE_DIR}/docs/example.c)
+target_link_libraries(docs_example PRIVATE mftyre mft_warnings)
+add_test(NAME docs_example COMMAND docs_example tyres/MagicFormula61_Paramerters.tir
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_example PROPERTIES PASS_REGULAR_EXPRESSION "^Fx -?[0-9.]+ N  Fy")

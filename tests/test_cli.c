@@ -146,12 +146,9 @@ static void check_output_matches(const char *what, const char *tir, const mft_in
 /* The points of the main test: combined slip, camber, low speed, zero speed, P and omega
  * given or not. */
 static const mft_input points[] = {
-    {4000, 0.05, 0.05, 0, 0, 16, 0, 0},
-    {6500, -0.12, -0.08, 0.03, 0, 25, 2.1e5, 0},
-    {3000, 0.2, 0.1, -0.05, 0, 30, 0, 105},
-    {4500, 0.01, 0.02, 0, 0, 0.5, 0, 0},
-    {4500, 0, 0.02, 0, 0, 0, 0, 0},
-    {0, 0.1, 0.1, 0, 0, 10, 0, 0},
+    {4000, 0.05, 0.05, 0, 0, 16, 0, 0},     {6500, -0.12, -0.08, 0.03, 0, 25, 2.1e5, 0},
+    {3000, 0.2, 0.1, -0.05, 0, 30, 0, 105}, {4500, 0.01, 0.02, 0, 0, 0.5, 0, 0},
+    {4500, 0, 0.02, 0, 0, 0, 0, 0},         {0, 0.1, 0.1, 0, 0, 10, 0, 0},
 };
 #define NPOINTS_ (int)(sizeof points / sizeof points[0])
 
@@ -181,16 +178,15 @@ static void test_eval_matches_library(void)
 
     CHECK_INT(run("--mode 221 --side right \"" TYRE61 "\" \"" MFT_CLI_TMP "/in.csv\"", NULL),
               EXIT_OK);
-    check_output_matches("mode 221, right side", TYRE61, points, NPOINTS_, 221,
-                         MFT_SIDE_RIGHT);
+    check_output_matches("mode 221, right side", TYRE61, points, NPOINTS_, 221, MFT_SIDE_RIGHT);
 
     /* Turn slip on, on another model. */
     const char *tyre62 = MFT_SOURCE_DIR "/tyres/MagicFormula62_Paramerters.tir";
     write_file(MFT_CLI_TMP "/in2.csv", "Fz,kappa,alpha,gamma,phit,Vx\n5000,0.03,-0.04,0.02,"
                                        "0.05,20\n");
     const mft_input p2[] = {{5000, 0.03, -0.04, 0.02, 0.05, 20, 0, 0}};
-    CHECK_INT(run("--mode 112 \"" MFT_SOURCE_DIR "/tyres/MagicFormula62_Paramerters.tir\" \"" MFT_CLI_TMP
-                  "/in2.csv\"",
+    CHECK_INT(run("--mode 112 \"" MFT_SOURCE_DIR
+                  "/tyres/MagicFormula62_Paramerters.tir\" \"" MFT_CLI_TMP "/in2.csv\"",
                   NULL),
               EXIT_OK);
     check_output_matches("MF 6.2 mode 112", tyre62, p2, 1, 112, MFT_SIDE_ASIS);
@@ -226,18 +222,17 @@ static void test_bad_input(void)
     check_bad_input("Fz,kappa,alpha,kappa,gamma,phit,Vx\n", "\"kappa\" appears twice", NULL);
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,0,0,16\n\n4000,0,x1,0,0,16\n",
                     "bad.csv:4:", "alpha: \"x1\" is not a number");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\r\n4000,0,0,0,0,16,7\r\n", "bad.csv:2:",
-                    "more than 6 columns");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,0,16\n", "bad.csv:2:",
-                    "5 columns, the header has 6");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,,0,16\n", "bad.csv:2:",
-                    "gamma: \"\" is not a number");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,0,0,inf\n", "bad.csv:2:",
-                    "Vx: inf is not finite");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\nnan,0,0,0,0,16\n", "bad.csv:2:",
-                    "Fz: nan is not finite");
-    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n1e999,0,0,0,0,16\n", "bad.csv:2:",
-                    "not finite");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\r\n4000,0,0,0,0,16,7\r\n",
+                    "bad.csv:2:", "more than 6 columns");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,0,16\n",
+                    "bad.csv:2:", "5 columns, the header has 6");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,,0,16\n",
+                    "bad.csv:2:", "gamma: \"\" is not a number");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0,0,0,0,inf\n",
+                    "bad.csv:2:", "Vx: inf is not finite");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\nnan,0,0,0,0,16\n",
+                    "bad.csv:2:", "Fz: nan is not finite");
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n1e999,0,0,0,0,16\n", "bad.csv:2:", "not finite");
     check_bad_input("# only a comment\n", "no header line", NULL);
     /* The rows before a bad one are still written, the bad one is not. */
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.05,0,0,16\n4000,0,0,0,0,abc\n",

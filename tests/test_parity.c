@@ -49,9 +49,9 @@ typedef struct manifest_entry {
 } manifest_entry;
 
 typedef struct column_worst {
-    double err;   /* worst |ours - ref| / max(|ref|, floor), NaN-free */
-    double tol;   /* tolerance it is held to */
-    long row;     /* 1-based data row of the worst error, 0 = nothing compared */
+    double err; /* worst |ours - ref| / max(|ref|, floor), NaN-free */
+    double tol; /* tolerance it is held to */
+    long row;   /* 1-based data row of the worst error, 0 = nothing compared */
     long compared;
 } column_worst;
 
@@ -234,8 +234,8 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
         char rlpath[1100];
         snprintf(rlpath, sizeof rlpath, "%s.rlok", path);
         rl = read_lines(rlpath, &nrl);
-        CHECK_MSG(rl != NULL && nrl == nlines, "%s: %ld lines in .rlok, %ld in the CSV",
-                  e->file, nrl, nlines);
+        CHECK_MSG(rl != NULL && nrl == nlines, "%s: %ld lines in .rlok, %ld in the CSV", e->file,
+                  nrl, nlines);
         if (!rl || nrl != nlines) {
             free_lines(rl, nrl);
             free_lines(lines, nlines);
@@ -281,8 +281,14 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
         const double *row = &ref[r * MAX_FIELDS];
         if (isnan(row[0]))
             continue; /* malformed, already counted */
-        mft_input in = {row[0], row[1], row[2], row[3], row[4], row[5],
-                        e->ninputs > 6 ? row[6] : 0.0, e->ninputs > 7 ? row[7] : 0.0};
+        mft_input in = {row[0],
+                        row[1],
+                        row[2],
+                        row[3],
+                        row[4],
+                        row[5],
+                        e->ninputs > 6 ? row[6] : 0.0,
+                        e->ninputs > 7 ? row[7] : 0.0};
         mft_output out;
         s = mft_eval(&p, &in, mode, &out, &err);
         if (s != MFT_OK) {
@@ -317,8 +323,8 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
             }
         }
     }
-    CHECK_MSG(eval_failures == 0, "%s: mft_eval failed on %ld of %ld rows", e->file,
-              eval_failures, nrows);
+    CHECK_MSG(eval_failures == 0, "%s: mft_eval failed on %ld of %ld rows", e->file, eval_failures,
+              nrows);
     CHECK_MSG(nonfinite == 0, "%s: %ld non-finite outputs (first: row %ld column %s)", e->file,
               nonfinite, first_nonfinite_row, mft_output_name(first_nonfinite_col));
 
@@ -328,8 +334,8 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
         t->rows += nrows;
     }
     if (!st->quiet)
-        printf("%s (%s, mode %d, %ld rows): worst scaled error per column (row)\n", e->file,
-               e->tir, e->mode, nrows);
+        printf("%s (%s, mode %d, %ld rows): worst scaled error per column (row)\n", e->file, e->tir,
+               e->mode, nrows);
     int shown = 0;
     for (int c = 0; c < MFT_OUTPUT_COUNT; ++c) {
         if (c == OUT_IKYA)
