@@ -199,6 +199,15 @@ MFT_API mft_status mft_tir_parse(const char *text, size_t len, const char *name,
                                  const mft_tir_options *opts, mft_params *p, mft_error *err);
 /// Writes p as a .tir in SI units: every key, in table order, under its section.
 MFT_API mft_status mft_tir_write(const char *path, const mft_params *p, mft_error *err);
+/// The text mft_tir_write writes, into buf (at most size bytes, NUL-terminated): [MDI_HEADER],
+/// [UNITS] naming SI units, then every section and key of params.def in table order (MASS1 as
+/// MASS in [INERTIA]), numbers as "%.17g" so that parse(format(p)) gives p's doubles bit for
+/// bit and p's strings; every key is written, so all keys read back count as given.
+/// *length (may be NULL) gets the full length without the NUL; buf NULL with size 0 only
+/// measures. MFT_ERR_NOMEM when size is too small, MFT_ERR_VALUE for a non-finite number or a
+/// text that cannot be quoted (both ' and ", or a line break).
+MFT_API mft_status mft_tir_format(const mft_params *p, char *buf, size_t size, size_t *length,
+                                  mft_error *err);
 
 /* ---------------------------------------------------------------------------------------------
  * Evaluation (src/core/mf.c)
