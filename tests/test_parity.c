@@ -23,6 +23,10 @@
 #define TOL_CLOSED 1e-9
 #define TOL_ITERATED 1e-6
 #define SCALE_FLOOR 1e-3
+/* MF 6.2 loaded radius: MFeval's secant stops at |Fz(Rl) - Fz| <= RL_STOP * FNOMIN (reference
+ * README); RL_SLACK allows for its last step overshooting by as much again. */
+#define RL_STOP 1e-6
+#define RL_SLACK 2.0
 
 #define MAX_INPUTS 8
 #define MAX_FIELDS (MAX_INPUTS + MFT_OUTPUT_COUNT)
@@ -274,7 +278,7 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     memset(worst, 0, sizeof worst);
     for (int c = 0; c < MFT_OUTPUT_COUNT; ++c)
         worst[c].tol = is_iterated(c, e->ninputs) ? TOL_ITERATED : TOL_CLOSED;
-    long eval_failures = 0, nonfinite = 0, first_nonfinite_row = 0;
+    long eval_failures = 0, nonfinite = 0, first_nonfinite_row = 0, degenerate = 0;
     int first_nonfinite_col = 0;
 
     for (long r = 0; ref && rlok && r < nrows; ++r) {
@@ -313,9 +317,26 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
             }
             if (mf62 && from_rl_solve(c) && !rlok[r])
                 continue;
+            double cz_ref = row[e->ninputs + OUT_CZ];
+            if ((c == OUT_RHO || c == OUT_RL) && !isfinite(cz_ref)) {
+                /* MFeval's Cz = Inf rows (Q_FZ2 = 0, turn slip at Vx = 0) come with rho = 0
+                 * and Rl = R0: the same degeneracy, nothing to match (ours are finite). */
+                ++degenerate;
+                continue;
+            }
             double denom = fmax(fabs(want), SCALE_FLOOR * colmax[c]);
             double d = fabs(got - want);
             double scaled = d == 0 ? 0 : denom > 0 ? d / denom : HUGE_VAL;
+            if (mf62 && from_rl_solve(c) && isfinite(cz_ref) && cz_ref > 0) {
+                /* MFeval stops its loaded-radius secant at |Fz(Rl) - Fz| <= RL_STOP * FNOMIN:
+                 * its Rl and rho are only that good, i.e. within RL_STOP * FNOMIN / Cz. The
+                 * error is judged against tol + that allowance and shown in units of tol. */
+                double eps_rho = RL_SLACK * RL_STOP * p.FNOMIN / cz_ref;
+                double rho_ref =
+                    fmax(fabs(row[e->ninputs + OUT_RHO]), SCALE_FLOOR * colmax[OUT_RHO]);
+                double extra = (c == OUT_RHO || c == OUT_RL) ? eps_rho / denom : eps_rho / rho_ref;
+                scaled *= worst[c].tol / (worst[c].tol + extra);
+            }
             ++worst[c].compared;
             if (worst[c].row == 0 || scaled > worst[c].err) {
                 worst[c].err = scaled;
