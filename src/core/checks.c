@@ -1,0 +1,586 @@
+/* checks.c: coefficient checks. Reports the coefficients of a parameter set that make the
+ * Magic Formula physically implausible or unstable over the file's own operating ranges, the
+ * restrictions Pacejka (2012) marks on the factors of section 4.3.2 and MFeval's
+ * coefficientCheck tests: Cx > 0, Dx > 0, Ex <= 1, Cy > 0, Dy > 0, Ey <= 1, Bt > 0, Ct > 0,
+ * Et <= 1 and the combined-slip Bxa > 0, Exa <= 1, Gxa > 0, Byk > 0, Eyk <= 1, Gyk > 0; plus
+ * the structural values that make the evaluator divide by zero or take a square root of a
+ * negative number. docs/checks.md lists every check with its equation and range.
+ *
+ * The factors are computed with the evaluator's equations (mf.c, MFeval's Solver.m), not
+ * with coefficientCheck's own copies where those differ (its Bt and its pressure reference);
+ * docs/checks.md says where and why.
+ *
+ * Each check walks a grid over the ranges it depends on (FZMIN..FZMAX, KPUMIN..KPUMAX,
+ * ALPMIN..ALPMAX, CAMMIN..CAMMAX, PRESMIN..PRESMAX), keeps the worst value and reports it once,
+ * with its place. No allocation: the grid is a few small arrays on the stack.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mftyre/mftyre.h"
+#include "core_internal.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Points per range axis. MFeval's coefficientCheck uses linspace(min, max, 11); 21 points
+ * contain those 11 (every second one) and halve the step, so whatever MFeval flags is
+ * flagged here too. The 4-D combined-slip grids are 21^4 = 194481 points: a few ms. */
+#define GRID_N 21
+
+/* The axes a factor can depend on. */
+enum { AX_FZ, AX_KAPPA, AX_ALPHA, AX_GAMMA, AX_P, AX_COUNT };
+
+typedef struct axis {
+    const char *name; /* quantity, as printed */
+    const char *unit; /* with its leading blank, "" when dimensionless */
+    int lo_id, hi_id; /* the range keys */
+    double v[GRID_N]; /* grid values */
+} axis;
+
+typedef struct grid {
+    const mft_params *p;
+    axis ax[AX_COUNT];
+    double dfz[GRID_N]; /* (4.E2a) at each Fz of the grid */
+    double dpi[GRID_N]; /* (4.E2b) at each P of the grid */
+    int mf52;           /* no pressure terms to print */
+} grid;
+
+/* The worst value of one factor and where it is (grid index per axis, -1 = not involved). */
+typedef struct worst {
+    double v;
+    int at[AX_COUNT];
+    int sign; /* sign of alpha_y for Ey (+1/-1), 0 = none */
+    int seen;
+} worst;
+
+typedef struct report {
+    mft_check_issue *issues;
+    int max;
+    int count;
+} report;
+
+static void add_issue(report *r, int param, const char *key, const char *fmt, ...)
+    MFT_PRINTF(4, 5);
+
+static void add_issue(report *r, int param, const char *key, const char *fmt, ...)
+{
+    if (r->issues && r->count < r->max) {
+        mft_check_issue *is = &r->issues[r->count];
+        is->param = param;
+        snprintf(is->key, sizeof is->key, "%s", key);
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(is->reason, sizeof is->reason, fmt, ap);
+        va_end(ap);
+    }
+    ++r->count;
+}
+
+static const char *key_name(int id)
+{
+    const mft_param_info *info = mft_param_info_get(id);
+    return info ? info->name : "?";
+}
+
+/* Issue on one key of the table, named by its id. */
+#define ADD_KEY(r, id, ...) add_issue((r), (id), key_name(id), __VA_ARGS__)
+
+static double sign_m(double x) /* MATLAB sign, as the Solver uses it in (4.E14): sign(0) = 0 */
+{
+    return (double)((x > 0) - (x < 0));
+}
+
+static double sq(double x)
+{
+    return x * x;
+}
+
+/* --- the factors, with the evaluator's equations ----------------------------------------- */
+
+static double mux_of(const mft_params *p, double dfz, double dpi, double gamma)
+{
+    return (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
+           (1 - p->PDX3 * gamma * gamma) * p->LMUX; /* (4.E13), LMUV = 0 */
+}
+
+static double Ex_of(const mft_params *p, double dfz, double kappa)
+{
+    const double SHx = (p->PHX1 + p->PHX2 * dfz) * p->LHX; /* (4.E17) */
+    const double kappax = kappa + SHx;                     /* (4.E10) */
+    return (p->PEX1 + p->PEX2 * dfz + p->PEX3 * dfz * dfz) * (1 - p->PEX4 * sign_m(kappax)) *
+           p->LEX; /* (4.E14) */
+}
+
+static double muy_of(const mft_params *p, double dfz, double dpi, double gamma)
+{
+    return (p->PDY1 + p->PDY2 * dfz) * (1 + p->PPY3 * dpi + p->PPY4 * dpi * dpi) *
+           (1 - p->PDY3 * gamma * gamma) * p->LMUY; /* (4.E23), LMUV = 0 */
+}
+
+static double Ey_of(const mft_params *p, double dfz, double gamma, double sign_alphay)
+{
+    return (p->PEY1 + p->PEY2 * dfz) *
+           (1 + p->PEY5 * gamma * gamma - (p->PEY3 + p->PEY4 * gamma) * sign_alphay) *
+           p->LEY; /* (4.E24) */
+}
+
+/* (A58), which MFeval uses in place of (4.E40): the book's QBZ6 is in no .tir file. */
+static double Bt_of(const mft_params *p, double dfz, double gamma)
+{
+    return (p->QBZ1 + p->QBZ2 * dfz + p->QBZ3 * dfz * dfz) *
+           (1 + p->QBZ4 * gamma + p->QBZ5 * fabs(gamma)) * p->LKY / p->LMUY;
+}
+
+static double Et_of(const mft_params *p, double dfz, double gamma, double alpha)
+{
+    const double Bt = Bt_of(p, dfz, gamma);
+    const double Ct = p->QCZ1;                                                  /* (4.E41) */
+    const double SHt = p->QHZ1 + p->QHZ2 * dfz + (p->QHZ3 + p->QHZ4 * dfz) * gamma; /* (4.E35) */
+    const double alphat = alpha + SHt;                                          /* (4.E34) */
+    return (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
+           (1 + (p->QEZ4 + p->QEZ5 * gamma) * (2 / M_PI) * atan(Bt * Ct * alphat)); /* (4.E44) */
+}
+
+/* The weighting function of (4.E51)/(4.E59): cos(C atan(B x - E (B x - atan(B x)))). */
+static double weighting(double B, double C, double E, double x)
+{
+    const double Bx = B * x;
+    return cos(C * atan(Bx - E * (Bx - atan(Bx))));
+}
+
+static double Bxa_of(const mft_params *p, double kappa, double gamma)
+{
+    return (p->RBX1 + p->RBX3 * gamma * gamma) * cos(atan(p->RBX2 * kappa)) * p->LXAL; /* (4.E54) */
+}
+
+static double Exa_of(const mft_params *p, double dfz)
+{
+    return p->REX1 + p->REX2 * dfz; /* (4.E56) */
+}
+
+static double Byk_of(const mft_params *p, double alpha, double gamma)
+{
+    return (p->RBY1 + p->RBY4 * gamma * gamma) * cos(atan(p->RBY2 * (alpha - p->RBY3))) *
+           p->LYKA; /* (4.E62) */
+}
+
+static double Eyk_of(const mft_params *p, double dfz)
+{
+    return p->REY1 + p->REY2 * dfz; /* (4.E64) */
+}
+
+/* --- worst value over the grid ----------------------------------------------------------- */
+
+static void worst_init(worst *w)
+{
+    memset(w, 0, sizeof *w);
+    for (int a = 0; a < AX_COUNT; ++a)
+        w->at[a] = -1;
+}
+
+/* lower: the check is "> 0", keep the minimum; else it is "<= 1", keep the maximum. A NaN is
+ * the worst of all (the evaluator would produce it), the first one found is kept. */
+static void consider(worst *w, int lower, double v, int iFz, int ik, int ia, int ig, int iP,
+                     int sign)
+{
+    int take;
+    if (!w->seen)
+        take = 1;
+    else if (isnan(w->v))
+        take = 0;
+    else if (isnan(v))
+        take = 1;
+    else
+        take = lower ? v < w->v : v > w->v;
+    if (!take)
+        return;
+    w->v = v;
+    w->at[AX_FZ] = iFz;
+    w->at[AX_KAPPA] = ik;
+    w->at[AX_ALPHA] = ia;
+    w->at[AX_GAMMA] = ig;
+    w->at[AX_P] = iP;
+    w->sign = sign;
+    w->seen = 1;
+}
+
+static int fails(const worst *w, int lower)
+{
+    return lower ? !(w->v > 0) : !(w->v <= 1);
+}
+
+/* Writes " at Fz = 8000 N, kappa = 0.4" for the axes w depends on into place and, when the
+ * worst point lies on a range bound the file did not give, " [FZMAX not in the file: default]"
+ * into note. */
+static void describe_place(const grid *g, const worst *w, char *place, size_t psize, char *note,
+                           size_t nsize)
+{
+    size_t n = 0;
+    place[0] = note[0] = '\0';
+    const char *sep = " at ";
+    for (int a = 0; a < AX_COUNT && n < psize; ++a) {
+        if (w->at[a] < 0 || (a == AX_P && g->mf52))
+            continue;
+        n += (size_t)snprintf(place + n, psize - n, "%s%s = %.6g%s", sep, g->ax[a].name,
+                              g->ax[a].v[w->at[a]], g->ax[a].unit);
+        sep = ", ";
+    }
+    if (w->sign && n < psize)
+        snprintf(place + n, psize - n, "%salpha_y %s 0", sep, w->sign > 0 ? ">" : "<");
+    n = 0;
+    const char *dsep = " [";
+    for (int a = 0; a < AX_COUNT && n < nsize; ++a) {
+        const axis *ax = &g->ax[a];
+        const int i = w->at[a];
+        if (i < 0 || (a == AX_P && g->mf52) || ax->v[0] == ax->v[GRID_N - 1])
+            continue;
+        const int id = i == 0 ? ax->lo_id : i == GRID_N - 1 ? ax->hi_id : -1;
+        if (id < 0 || g->p->given[id])
+            continue;
+        n += (size_t)snprintf(note + n, nsize - n, "%s%s", dsep, key_name(id));
+        dsep = ", ";
+    }
+    if (n > 0 && n < nsize)
+        snprintf(note + n, nsize - n, " not in the file: default]");
+}
+
+/* Reports w when it fails: "<what> = <value> > 1 at <place> <eq>: <why> [<note>]". param/key
+ * name the coefficient blamed (-1 and the quantity for a combination). */
+static void judge(report *r, const grid *g, const worst *w, int lower, int param,
+                  const char *key, const char *what, const char *eq, const char *why)
+{
+    if (!w->seen || !fails(w, lower))
+        return;
+    char place[112], note[80];
+    describe_place(g, w, place, sizeof place, note, sizeof note);
+    add_issue(r, param, key, "%s = %.6g %s%s %s%s%s%s", what, w->v, lower ? "<= 0" : "> 1", place,
+              eq, why ? ": " : "", why ? why : "", note);
+}
+
+/* The coefficient to blame when the value at the nominal point (dfz = 0, dpi = 0, gamma = 0,
+ * no slip) already fails: the base coefficient when it has the wrong sign, else the scale
+ * factor when it has, else -1 (a combination; the quantity is named instead). */
+static int blame_positive(double base, int base_id, double scale, int scale_id)
+{
+    if (base * scale > 0)
+        return -1;
+    if (!(base > 0))
+        return base_id;
+    if (!(scale > 0))
+        return scale_id;
+    return -1;
+}
+
+static void judge_blamed(report *r, const grid *g, const worst *w, int blame, const char *quantity,
+                         const char *what, const char *eq, const char *why)
+{
+    judge(r, g, w, 1, blame, blame >= 0 ? key_name(blame) : quantity, what, eq, why);
+}
+
+/* --- the checks --------------------------------------------------------------------------- */
+
+static void check_longitudinal(report *r, const grid *g)
+{
+    const mft_params *p = g->p;
+    worst w;
+
+    /* Cx > 0 (4.E11): one number. */
+    const double Cx = p->PCX1 * p->LCX;
+    if (!(Cx > 0)) {
+        int blame = !(p->PCX1 > 0) ? MFT_P_PCX1 : MFT_P_LCX;
+        ADD_KEY(r, blame, "Cx = PCX1*LCX = %.6g <= 0 (4.E11): the shape factor must be > 0", Cx);
+    }
+
+    /* Dx > 0 (4.E12): Dx = mux Fz, so mux > 0 over load, camber and pressure. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int k = 0; k < GRID_N; ++k)
+            for (int m = 0; m < GRID_N; ++m)
+                consider(&w, 1, mux_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1,
+                         -1, k, m, 0);
+    judge_blamed(r, g, &w, blame_positive(p->PDX1, MFT_P_PDX1, p->LMUX, MFT_P_LMUX), "Dx",
+                 "mux = Dx/Fz", "(4.E12, 4.E13)", "friction must be > 0");
+
+    /* Ex <= 1 (4.E14) over load and slip (the sign of kappa_x selects PEX4). */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int j = 0; j < GRID_N; ++j)
+            consider(&w, 0, Ex_of(p, g->dfz[i], g->ax[AX_KAPPA].v[j]), i, j, -1, -1, -1, 0);
+    judge(r, g, &w, 0, -1, "Ex", "Ex", "(4.E14)", "clipped to 1");
+}
+
+static void check_lateral(report *r, const grid *g)
+{
+    const mft_params *p = g->p;
+    worst w;
+
+    /* Cy > 0 (4.E21). */
+    const double Cy = p->PCY1 * p->LCY;
+    if (!(Cy > 0)) {
+        int blame = !(p->PCY1 > 0) ? MFT_P_PCY1 : MFT_P_LCY;
+        ADD_KEY(r, blame, "Cy = PCY1*LCY = %.6g <= 0 (4.E21): the shape factor must be > 0", Cy);
+    }
+
+    /* Dy > 0 (4.E22): muy > 0. MFeval only reports a negative muy as |muy|. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int k = 0; k < GRID_N; ++k)
+            for (int m = 0; m < GRID_N; ++m)
+                consider(&w, 1, muy_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1,
+                         -1, k, m, 0);
+    judge_blamed(r, g, &w, blame_positive(p->PDY1, MFT_P_PDY1, p->LMUY, MFT_P_LMUY), "Dy",
+                 "muy = Dy/Fz", "(4.E22, 4.E23)", "friction must be > 0");
+
+    /* Ey <= 1 (4.E24) over load and camber, for both signs of alpha_y. */
+    static const int signs[2] = {-1, 1};
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int k = 0; k < GRID_N; ++k)
+            for (int s = 0; s < 2; ++s)
+                consider(&w, 0, Ey_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], signs[s]), i, -1, -1,
+                         k, -1, signs[s]);
+    judge(r, g, &w, 0, -1, "Ey", "Ey", "(4.E24)", "clipped to 1");
+}
+
+static void check_aligning(report *r, const grid *g)
+{
+    const mft_params *p = g->p;
+    worst w;
+
+    /* Bt > 0 (4.E40) over load and camber. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int k = 0; k < GRID_N; ++k)
+            consider(&w, 1, Bt_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k]), i, -1, -1, k, -1, 0);
+    int blame = -1;
+    if (!(p->QBZ1 * p->LKY / p->LMUY > 0))
+        blame = !(p->QBZ1 > 0) ? MFT_P_QBZ1 : !(p->LKY > 0) ? MFT_P_LKY : MFT_P_LMUY;
+    judge_blamed(r, g, &w, blame, "Bt", "Bt", "(4.E40, A58)", "the trail slope must be > 0");
+
+    /* Ct > 0 (4.E41). */
+    if (!(p->QCZ1 > 0))
+        ADD_KEY(r, MFT_P_QCZ1, "Ct = QCZ1 = %.6g <= 0 (4.E41): the trail shape factor must be > 0",
+                p->QCZ1);
+
+    /* Et <= 1 (4.E44) over load, camber and slip angle. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        for (int k = 0; k < GRID_N; ++k)
+            for (int a = 0; a < GRID_N; ++a)
+                consider(&w, 0,
+                         Et_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], g->ax[AX_ALPHA].v[a]), i, -1,
+                         a, k, -1, 0);
+    judge(r, g, &w, 0, -1, "Et", "Et", "(4.E44)", "clipped to 1");
+}
+
+static void check_combined_x(report *r, const grid *g)
+{
+    const mft_params *p = g->p;
+    worst w;
+
+    /* Bxa > 0 (4.E54) over slip and camber. */
+    worst_init(&w);
+    for (int j = 0; j < GRID_N; ++j)
+        for (int k = 0; k < GRID_N; ++k)
+            consider(&w, 1, Bxa_of(p, g->ax[AX_KAPPA].v[j], g->ax[AX_GAMMA].v[k]), -1, j, -1, k,
+                     -1, 0);
+    judge_blamed(r, g, &w, blame_positive(p->RBX1, MFT_P_RBX1, p->LXAL, MFT_P_LXAL), "Bxa",
+                 "Bxa", "(4.E54)", NULL);
+
+    /* Exa <= 1 (4.E56) over load. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        consider(&w, 0, Exa_of(p, g->dfz[i]), i, -1, -1, -1, -1, 0);
+    judge(r, g, &w, 0, -1, "Exa", "Exa", "(4.E56)", "clipped to 1");
+
+    /* Gxa > 0 (4.E51) over load, slip, camber and slip angle: Fx must not reverse. Exa is
+     * clipped to 1 as the evaluator does in its default (limit-checking) modes. */
+    const double Cxa = p->RCX1, SHxa = p->RHX1; /* (4.E55), (4.E57) */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i) {
+        const double Exa = fmin(Exa_of(p, g->dfz[i]), 1);
+        for (int j = 0; j < GRID_N; ++j)
+            for (int k = 0; k < GRID_N; ++k) {
+                const double Bxa = Bxa_of(p, g->ax[AX_KAPPA].v[j], g->ax[AX_GAMMA].v[k]);
+                const double Gxa0 = weighting(Bxa, Cxa, Exa, SHxa); /* (4.E52) */
+                for (int a = 0; a < GRID_N; ++a) {
+                    const double alphas = g->ax[AX_ALPHA].v[a] + SHxa; /* (4.E53) */
+                    consider(&w, 1, weighting(Bxa, Cxa, Exa, alphas) / Gxa0, i, j, a, k, -1, 0);
+                }
+            }
+    }
+    judge(r, g, &w, 1, -1, "Gxa", "Gxa", "(4.E51)", "combined slip reverses Fx");
+}
+
+static void check_combined_y(report *r, const grid *g)
+{
+    const mft_params *p = g->p;
+    worst w;
+
+    /* Byk > 0 (4.E62) over slip angle and camber. */
+    worst_init(&w);
+    for (int a = 0; a < GRID_N; ++a)
+        for (int k = 0; k < GRID_N; ++k)
+            consider(&w, 1, Byk_of(p, g->ax[AX_ALPHA].v[a], g->ax[AX_GAMMA].v[k]), -1, -1, a, k,
+                     -1, 0);
+    judge_blamed(r, g, &w, blame_positive(p->RBY1, MFT_P_RBY1, p->LYKA, MFT_P_LYKA), "Byk",
+                 "Byk", "(4.E62)", NULL);
+
+    /* Eyk <= 1 (4.E64) over load. */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i)
+        consider(&w, 0, Eyk_of(p, g->dfz[i]), i, -1, -1, -1, -1, 0);
+    judge(r, g, &w, 0, -1, "Eyk", "Eyk", "(4.E64)", "clipped to 1");
+
+    /* Gyk > 0 (4.E59) over load, slip, camber and slip angle: Fy must not reverse. */
+    const double Cyk = p->RCY1; /* (4.E63) */
+    worst_init(&w);
+    for (int i = 0; i < GRID_N; ++i) {
+        const double Eyk = fmin(Eyk_of(p, g->dfz[i]), 1);
+        const double SHyk = p->RHY1 + p->RHY2 * g->dfz[i]; /* (4.E65) */
+        for (int a = 0; a < GRID_N; ++a)
+            for (int k = 0; k < GRID_N; ++k) {
+                const double Byk = Byk_of(p, g->ax[AX_ALPHA].v[a], g->ax[AX_GAMMA].v[k]);
+                const double Gyk0 = weighting(Byk, Cyk, Eyk, SHyk); /* (4.E60) */
+                for (int j = 0; j < GRID_N; ++j) {
+                    const double kappas = g->ax[AX_KAPPA].v[j] + SHyk; /* (4.E61) */
+                    consider(&w, 1, weighting(Byk, Cyk, Eyk, kappas) / Gyk0, i, j, a, k, -1, 0);
+                }
+            }
+    }
+    judge(r, g, &w, 1, -1, "Gyk", "Gyk", "(4.E59)", "combined slip reverses Fy");
+}
+
+/* --- structure ------------------------------------------------------------------------------ */
+
+static void check_positive(report *r, const mft_params *p, int id, const char *why)
+{
+    double v = *mft_param_cptr(p, id);
+    if (!(v > 0))
+        ADD_KEY(r, id, "%s = %.6g <= 0: %s", key_name(id), v, why);
+}
+
+static void check_range(report *r, const mft_params *p, int lo_id, int hi_id)
+{
+    double lo = *mft_param_cptr(p, lo_id), hi = *mft_param_cptr(p, hi_id);
+    if (lo > hi)
+        ADD_KEY(r, lo_id, "%s = %.6g > %s = %.6g: the valid range is empty (the checks use the "
+                "interval between them)",
+                key_name(lo_id), lo, key_name(hi_id), hi);
+}
+
+static void fill_axis(axis *ax, const char *name, const char *unit, int lo_id, int hi_id,
+                      double lo, double hi)
+{
+    ax->name = name;
+    ax->unit = unit;
+    ax->lo_id = lo_id;
+    ax->hi_id = hi_id;
+    for (int i = 0; i < GRID_N; ++i)
+        ax->v[i] = lo + (hi - lo) * i / (GRID_N - 1); /* MATLAB linspace */
+    ax->v[GRID_N - 1] = hi;
+}
+
+int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
+{
+    report rep = {issues, max > 0 ? max : 0, 0};
+    report *r = &rep;
+    if (!p)
+        return 0;
+
+    /* The model: as finalized, else from FITTYP; the MF 6.1 equations when there is none. */
+    mft_model model = p->model;
+    if (model == MFT_MODEL_NONE) {
+        const double f = p->FITTYP;
+        model = f == 61 ? MFT_MODEL_MF61
+                : f == 62 ? MFT_MODEL_MF62
+                : (f == 6 || f == 21) ? MFT_MODEL_MF52
+                          : MFT_MODEL_NONE;
+        if (model == MFT_MODEL_NONE) {
+            ADD_KEY(r, MFT_P_FITTYP,
+                    "FITTYP = %.6g is not a model mftyre evaluates (61, 62, 6 or 21); checked "
+                    "with the MF 6.1 equations",
+                    f);
+            model = MFT_MODEL_MF61;
+        }
+    }
+
+    /* Non-finite values of keys the model reads: nothing else can be judged. */
+    int nonfinite = 0;
+    for (int id = 0; id < MFT_PARAM_COUNT; ++id) {
+        if (!mft_param_used(model, 1, id))
+            continue;
+        double v = *mft_param_cptr(p, id);
+        if (!isfinite(v)) {
+            ADD_KEY(r, id, "%s = %g is not a finite number", key_name(id), v);
+            nonfinite = 1;
+        }
+    }
+    if (nonfinite)
+        return r->count;
+
+    /* Structural values: the evaluator divides by these or needs them positive. */
+    check_positive(r, p, MFT_P_FNOMIN, "Fz0 divides every load-dependent term (4.E2a)");
+    check_positive(r, p, MFT_P_LFZO, "Fz0' = LFZO*FNOMIN divides every load-dependent term (4.E1)");
+    check_positive(r, p, MFT_P_UNLOADED_RADIUS, "the free radius R0 must be > 0");
+    check_positive(r, p, MFT_P_WIDTH, "the contact patch width is 0 or negative");
+    check_positive(r, p, MFT_P_VERTICAL_STIFFNESS,
+                   "the vertical stiffness Cz0 must be > 0 (deflection, loaded and effective "
+                   "radius)");
+    if (p->FNOMIN > 0) {
+        /* Q_FZ1 = sqrt((Cz0 R0 / Fz0)^2 - 4 Q_FZ2), Besselink et al. (2010) eq. (4). */
+        const double disc = sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) -
+                            4 * p->Q_FZ2;
+        if (disc < 0)
+            ADD_KEY(r, MFT_P_Q_FZ2,
+                    "(Cz0*R0/Fz0)^2 - 4*Q_FZ2 = %.6g < 0: Q_FZ1 = sqrt of it is imaginary "
+                    "(Q_FZ2 = %.6g too large for VERTICAL_STIFFNESS = %.6g)",
+                    disc, p->Q_FZ2, p->VERTICAL_STIFFNESS);
+    }
+    check_positive(r, p, MFT_P_NOMPRES, "pi0 divides every pressure-dependent term (4.E2b)");
+    check_positive(r, p, MFT_P_INFLPRES, "the pressure used when none is given must be > 0");
+    check_positive(r, p, MFT_P_LONGVL, "the reference speed V0 divides speed terms");
+    check_positive(r, p, MFT_P_VXLOW, "the low-speed blend divides by VXLOW (NaN at standstill)");
+    check_range(r, p, MFT_P_FZMIN, MFT_P_FZMAX);
+    if (!(p->FZMAX > 0))
+        ADD_KEY(r, MFT_P_FZMAX, "FZMAX = %.6g <= 0: no positive load is valid", p->FZMAX);
+    check_range(r, p, MFT_P_KPUMIN, MFT_P_KPUMAX);
+    check_range(r, p, MFT_P_ALPMIN, MFT_P_ALPMAX);
+    check_range(r, p, MFT_P_CAMMIN, MFT_P_CAMMAX);
+    check_range(r, p, MFT_P_PRESMIN, MFT_P_PRESMAX);
+
+    /* Without a positive Fz0' and pi0 the load and pressure terms are not numbers. */
+    const double Fz0_prime = p->LFZO * p->FNOMIN; /* (4.E1) */
+    if (!(Fz0_prime > 0) || !(p->NOMPRES > 0))
+        return r->count;
+
+    /* The grid. Negative loads are taken as 0 by the evaluator. */
+    grid g;
+    g.p = p;
+    g.mf52 = model == MFT_MODEL_MF52;
+    fill_axis(&g.ax[AX_FZ], "Fz", " N", MFT_P_FZMIN, MFT_P_FZMAX, fmax(p->FZMIN, 0),
+              fmax(p->FZMAX, 0));
+    fill_axis(&g.ax[AX_KAPPA], "kappa", "", MFT_P_KPUMIN, MFT_P_KPUMAX, p->KPUMIN, p->KPUMAX);
+    fill_axis(&g.ax[AX_ALPHA], "alpha", " rad", MFT_P_ALPMIN, MFT_P_ALPMAX, p->ALPMIN, p->ALPMAX);
+    fill_axis(&g.ax[AX_GAMMA], "gamma", " rad", MFT_P_CAMMIN, MFT_P_CAMMAX, p->CAMMIN, p->CAMMAX);
+    fill_axis(&g.ax[AX_P], "P", " Pa", MFT_P_PRESMIN, MFT_P_PRESMAX, p->PRESMIN, p->PRESMAX);
+    for (int i = 0; i < GRID_N; ++i) {
+        g.dfz[i] = (g.ax[AX_FZ].v[i] - Fz0_prime) / Fz0_prime;    /* (4.E2a) */
+        g.dpi[i] = (g.ax[AX_P].v[i] - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
+    }
+
+    check_longitudinal(r, &g);
+    check_lateral(r, &g);
+    check_aligning(r, &g);
+    /* Files fitted without combined-slip data leave these coefficients zero; MFeval then skips
+     * the combined checks, and so do we. */
+    if (p->RBX1 != 0 || p->RBX3 != 0)
+        check_combined_x(r, &g);
+    if (p->RBY1 != 0 || p->RBY3 != 0 || p->RBY4 != 0)
+        check_combined_y(r, &g);
+    return r->count;
+}
