@@ -27,17 +27,21 @@ void mft_bench_wheel(void (*report)(const char *name, double ns));
 #define RUN_NS 50000000.0       /* each run lasts at least 50 ms */
 #define CALIBRATE_NS 10000000.0 /* passes are calibrated on a 10 ms run */
 
-/* libm calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, omega given, want_iKya
- * 0, averaged over this benchmark's points. Counted by linking the library with
- * -Wl,--wrap=sin,--wrap=cos,... and a counter in each wrapper (sqrt compiled to an instruction
- * is not counted by the wrapper; it is counted from the source of mf.c). */
-#define FLOOR_SIN 0
-#define FLOOR_COS 0
-#define FLOOR_ATAN 0
-#define FLOOR_EXP 0
-#define FLOOR_POW 0
-#define FLOOR_SQRT 0
-#define FLOOR_ACOS 0
+/* libm calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, want_iKya 0, on this
+ * benchmark's points (the same with omega given or estimated). Counted on mf.c as of commit
+ * 87ce649 by compiling it with -fno-builtin (so sqrt is a call too) and linking with
+ * -Wl,--wrap=sin,--wrap=cos,... with a counter in each wrapper: every point makes exactly these
+ * calls. (MF 6.2 makes 14.2 tan, 12.2 pow, 18.2 sqrt on average: its loaded-radius solve; MF 5.2
+ * 10 sin, 28 atan, 2 exp, no pow/cbrt. want_iKya triples every count.) */
+#define FLOOR_SIN 7
+#define FLOOR_COS 9
+#define FLOOR_TAN 4
+#define FLOOR_ATAN 27
+#define FLOOR_EXP 1
+#define FLOOR_POW 2
+#define FLOOR_SQRT 10
+#define FLOOR_ACOS 0 /* acos is only called in turn-slip modes */
+#define FLOOR_CBRT 1
 
 /* Ranges of the benchmark's operating points. */
 #define FZ_MIN 2000.0
@@ -120,6 +124,8 @@ static void pass_floor(bench_ctx *c)
             acc += sin(a + j * 0.01);
         for (int j = 0; j < FLOOR_COS; ++j)
             acc += cos(k + j * 0.01);
+        for (int j = 0; j < FLOOR_TAN; ++j)
+            acc += tan(a + j * 0.01);
         for (int j = 0; j < FLOOR_ATAN; ++j)
             acc += atan(a * (10 + j));
         for (int j = 0; j < FLOOR_EXP; ++j)
@@ -130,6 +136,8 @@ static void pass_floor(bench_ctx *c)
             acc += sqrt(f + k * k + j);
         for (int j = 0; j < FLOOR_ACOS; ++j)
             acc += acos(0.5 * g + j * 1e-3);
+        for (int j = 0; j < FLOOR_CBRT; ++j)
+            acc += cbrt(f + j);
     }
     c->sink += acc;
 }
