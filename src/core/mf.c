@@ -57,6 +57,24 @@ static double sq(double x)
     return x * x;
 }
 
+/* cos(atan(x)) without the two transcendental calls (the same value to rounding). */
+static double cos_atan(double x)
+{
+    return 1 / sqrt(1 + x * x);
+}
+
+/* c * atan(x) when c may be zero: skips the call (the same value, exactly). */
+static double c_atan(double c, double x)
+{
+    return c == 0 ? 0 : c * atan(x);
+}
+
+/* The Magic Formula's inner argument atan(Bx - E (Bx - atan(Bx))) (4.E9 and its kin). */
+static double mf_atan(double Bx, double E)
+{
+    return atan(Bx - E * (Bx - atan(Bx)));
+}
+
 /* The operating point after MFeval's input processing (parseInputs) and the basic
  * quantities of calculateBasic. */
 typedef struct mf_point {
@@ -68,8 +86,8 @@ typedef struct mf_point {
     int low_speed;
     double reduction_smooth;
     /* calculateBasic */
-    double Fz0_prime, dfz, dpi, alpha_star, gamma_star, alpha_prime, LMUX_star, LMUY_star,
-        LMUX_prime, LMUY_prime;
+    double Fz0_prime, dfz, dpi, alpha_star, gamma_star, cos_alpha_prime, tan_alpha, LMUX_star,
+        LMUY_star, LMUX_prime, LMUY_prime;
     unsigned flags;
 } mf_point;
 
@@ -196,19 +214,21 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->Fz0_prime = p->LFZO * p->FNOMIN;                 /* (4.E1) */
     c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime;        /* (4.E2a) */
     c->dpi = (P - p->NOMPRES) / p->NOMPRES;             /* (4.E2b) */
+    c->tan_alpha = tan(alpha);
     if (mode.alpha_star) {
-        c->alpha_star = tan(alpha) * sign_m(Vcx); /* (4.E3) */
+        c->alpha_star = c->tan_alpha * sign_m(Vcx); /* (4.E3) */
         c->gamma_star = sin(gamma);               /* (4.E4) */
     } else {
         c->alpha_star = alpha;
         c->gamma_star = gamma;
     }
     const double Vsx = -kappa * fabs(Vcx);              /* (4.E5) */
-    const double Vsy = tan(alpha) * fabs(Vcx);          /* (2.12), ISO sign */
+    const double Vsy = c->tan_alpha * fabs(Vcx);        /* (2.12), ISO sign */
     const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);      /* (3.39) */
     const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);      /* Vcy = Vsy (p. 67) */
     const double Vc_prime = Vc + MF_EPSILON * sign_p(Vc); /* (4.E6a) */
-    c->alpha_prime = acos(Vcx / Vc_prime);              /* (4.E6) */
+    /* (4.E6) alpha' = acos(Vcx / Vc'); only cos(alpha') is ever used */
+    c->cos_alpha_prime = Vcx / Vc_prime;
     c->LMUX_star = p->LMUX / (1 + LMUV * Vs / p->LONGVL); /* (4.E7) */
     c->LMUY_star = p->LMUY / (1 + LMUV * Vs / p->LONGVL);
     c->LMUX_prime = AMU * c->LMUX_star / (1 + (AMU - 1) * c->LMUX_star); /* (4.E8) */
@@ -222,7 +242,7 @@ static void turn_slip_spin(mf_point *c)
 {
     const mft_params *p = c->p;
     c->epsilong = p->PECP1 * (1 + p->PECP2 * c->dfz); /* (4.90) */
-    const double Vsy = -tan(c->alpha) * fabs(c->Vcx);
+    const double Vsy = -c->tan_alpha * fabs(c->Vcx);
     double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);
     if (fabs(c->Vcx) < p->VXLOW)
         Vc_prime = p->VXLOW * sign_p(c->Vcx);
@@ -239,8 +259,8 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
     const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, kappa = c->kappa, gamma = c->gamma;
     double zeta1 = 1;
     if (c->turn_slip) {
-        double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * cos(atan(p->PDXP3 * kappa)); /* (4.106) */
-        zeta1 = cos(atan(Bxp * p->UNLOADED_RADIUS * c->phi));                     /* (4.105) */
+        double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * cos_atan(p->PDXP3 * kappa); /* (4.106) */
+        zeta1 = cos_atan(Bxp * p->UNLOADED_RADIUS * c->phi);                     /* (4.105) */
     }
     const double Cx = p->PCX1 * p->LCX; /* (4.E11) */
     double mux = (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
@@ -264,8 +284,7 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
         Ex = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    const double Bk = Bx * kappax;
-    double Fx0 = Dx * sin(Cx * atan(Bk - Ex * (Bk - atan(Bk)))) + SVx; /* (4.E9) */
+    double Fx0 = Dx * sin(Cx * mf_atan(Bx * kappax, Ex)) + SVx; /* (4.E9) */
     if (c->Vcx < 0)
         Fx0 = -Fx0; /* MFeval: backward running */
     *mux_out = mux;
@@ -283,9 +302,9 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     double zeta2 = 1, zeta3 = 1, zeta0 = 1, zeta4 = 1;
     if (c->turn_slip) {
         const double phi = c->phi;
-        zeta3 = cos(atan(p->PKYP1 * R0 * R0 * phi * phi));                              /* (4.79) */
-        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * cos(atan(p->PDYP3 * tan(c->alpha))); /* (4.78) */
-        zeta2 = cos(atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi)))));   /* (4.77) */
+        zeta3 = cos_atan(p->PKYP1 * R0 * R0 * phi * phi);                              /* (4.79) */
+        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * cos_atan(p->PDYP3 * c->tan_alpha); /* (4.78) */
+        zeta2 = cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi))));   /* (4.77) */
     }
     const double Kya_arg = (Fz / Fz0_prime) /
                            ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) * (1 + p->PPY2 * dpi));
@@ -322,8 +341,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
         double SHyp = 0; /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
         if (DHyp != 0) {
-            const double x = BHyp * R0 * c->phi;
-            SHyp = DHyp * sin(CHyp * atan(x - EHyp * (x - atan(x)))) * sign_m(c->Vcx); /* (4.80) */
+            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * sign_m(c->Vcx); /* (4.80) */
         }
         zeta0 = 0;                          /* (4.83) */
         zeta4 = 1 + SHyp - SVyg / Kya_prime; /* (4.84) */
@@ -354,8 +372,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         c->flags |= MFT_LIM_COEFF;
     }
     const double By = Kya / (Cy * Dy + MF_EPSILON * sign_p(Dy)); /* (4.E26) */
-    const double Ba = By * alphay;
-    double Fy0 = Dy * sin(Cy * atan(Ba - Ey * (Ba - atan(Ba)))) + SVy; /* (4.E19) */
+    double Fy0 = Dy * sin(Cy * mf_atan(By * alphay, Ey)) + SVy; /* (4.E19) */
     if (c->alpha_star_mode && c->Vcx < 0)
         Fy0 = -Fy0;
     if (Fz == 0)
@@ -383,11 +400,11 @@ static double gxa(mf_point *c)
     }
     const double SHxa = p->RHX1; /* (4.E57) */
     const double Bxa = (p->RBX1 + p->RBX3 * c->gamma_star * c->gamma_star) *
-                       cos(atan(p->RBX2 * c->kappa)) * p->LXAL; /* (4.E54) */
-    const double alphas = c->alpha_star + SHxa;                 /* (4.E53) */
-    const double b0 = Bxa * SHxa, b = Bxa * alphas;
-    const double Gxa0 = cos(Cxa * atan(b0 - Exa * (b0 - atan(b0)))); /* (4.E52) */
-    return cos(Cxa * atan(b - Exa * (b - atan(b)))) / Gxa0;         /* (4.E51) */
+                       cos_atan(p->RBX2 * c->kappa) * p->LXAL; /* (4.E54) */
+    const double alphas = c->alpha_star + SHxa;                /* (4.E53) */
+    const double b0 = Bxa * SHxa;
+    const double Gxa0 = b0 == 0 ? 1 : cos(Cxa * mf_atan(b0, Exa)); /* (4.E52) */
+    return cos(Cxa * mf_atan(Bxa * alphas, Exa)) / Gxa0;          /* (4.E51) */
 }
 
 /* Weighting of Fy under longitudinal slip (4.E59)-(4.E65) and the kappa-induced side force
@@ -397,8 +414,8 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
     const mft_params *p = c->p;
     const double dfz = c->dfz, gs = c->gamma_star, as = c->alpha_star, kappa = c->kappa;
     const double DVyk = muy * c->Fz * (p->RVY1 + p->RVY2 * dfz + p->RVY3 * gs) *
-                        cos(atan(p->RVY4 * as)) * zeta2; /* (4.E67) */
-    double SVyk = DVyk * sin(p->RVY5 * atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
+                        cos_atan(p->RVY4 * as) * zeta2; /* (4.E67) */
+    double SVyk = DVyk == 0 ? 0 : DVyk * sin(p->RVY5 * atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
     const double SHyk = p->RHY1 + p->RHY2 * dfz;                          /* (4.E65) */
     double Eyk = p->REY1 + p->REY2 * dfz;                                 /* (4.E64) */
     if (c->limits && Eyk > 1) {
@@ -406,12 +423,12 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
         c->flags |= MFT_LIM_COEFF;
     }
     const double Cyk = p->RCY1;                                                     /* (4.E63) */
-    const double Byk = (p->RBY1 + p->RBY4 * gs * gs) * cos(atan(p->RBY2 * (as - p->RBY3))) *
-                       p->LYKA;                                                     /* (4.E62) */
-    const double kappas = kappa + SHyk;                                             /* (4.E61) */
-    const double b0 = Byk * SHyk, b = Byk * kappas;
-    const double Gyk0 = cos(Cyk * atan(b0 - Eyk * (b0 - atan(b0)))); /* (4.E60) */
-    const double Gyk = cos(Cyk * atan(b - Eyk * (b - atan(b)))) / Gyk0; /* (4.E59) */
+    const double Byk = (p->RBY1 + p->RBY4 * gs * gs) * cos_atan(p->RBY2 * (as - p->RBY3)) *
+                       p->LYKA;                                                    /* (4.E62) */
+    const double kappas = kappa + SHyk;                                            /* (4.E61) */
+    const double b0 = Byk * SHyk;
+    const double Gyk0 = b0 == 0 ? 1 : cos(Cyk * mf_atan(b0, Eyk));  /* (4.E60) */
+    const double Gyk = cos(Cyk * mf_atan(Byk * kappas, Eyk)) / Gyk0; /* (4.E59) */
     if (c->low_speed)
         SVyk *= c->reduction_smooth;
     *SVyk_out = SVyk;
@@ -443,9 +460,10 @@ static double overturning_moment(const mf_point *c, double Fy)
     return R0 * Fz * p->LMX *
                (p->QSX1 * p->LVMX - p->QSX2 * gamma * (1 + p->PPMX1 * c->dpi) -
                 p->QSX12 * gamma * fabs(gamma) + p->QSX3 * Fy / Fz0 +
-                p->QSX4 * cos(p->QSX5 * atan(sq(p->QSX6 * Fz / Fz0))) *
-                    sin(p->QSX7 * gamma + p->QSX8 * atan(p->QSX9 * Fy / Fz0)) +
-                p->QSX10 * atan(p->QSX11 * Fz / Fz0) * gamma) +
+                (p->QSX4 == 0 ? 0
+                              : p->QSX4 * cos(c_atan(p->QSX5, sq(p->QSX6 * Fz / Fz0))) *
+                                    sin(p->QSX7 * gamma + c_atan(p->QSX8, p->QSX9 * Fy / Fz0))) +
+                c_atan(p->QSX10, p->QSX11 * Fz / Fz0) * gamma) +
            R0 * Fy * p->LMX * (p->QSX13 + p->QSX14 * fabs(gamma)); /* (49) */
 }
 
@@ -463,12 +481,12 @@ static double rolling_moment(const mf_point *c, double Fx)
     double My;
     if (c->mf52)
         My = -R0 * Fz * p->LMY *
-             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * pow(v, 4));
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * sq(sq(v)));
     else
         My = -R0 * Fz0 * p->LMY *
-             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * pow(v, 4) +
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * sq(sq(v)) +
               (p->QSY5 + p->QSY6 * (Fz / Fz0)) * gamma * gamma) *
-             (pow(Fz / Fz0, p->QSY7) * pow(c->P / p->NOMPRES, p->QSY8)); /* (A48) */
+             (pow(Fz / Fz0, p->QSY7) * (p->QSY8 == 0 ? 1 : pow(c->P / p->NOMPRES, p->QSY8))); /* (A48) */
     if (Vcx < 0)
         My = -My;
     if (Vcx == 0)
@@ -520,86 +538,119 @@ static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega
     *Cz = Fz / rho_z;
 }
 
-/* MF 6.2 vertical force for a loaded radius Rl (equation manual 6.2): camber and Fy effects. */
-static double fz62(const mf_point *c, double Fx, double Fy, double Romega, double Rl,
-                   double *rho_out)
+/* MF 6.2 vertical force for a loaded radius Rl (equation manual 6.2: camber and Fy effects on
+ * the deflection and stiffness). What does not depend on Rl is computed once per point. */
+typedef struct fz62_ctx {
+    const mft_params *p;
+    double Romega, gamma, abs_gamma, Fy, fcorr0, pressure, cam_k, cam_den, q_fz1;
+} fz62_ctx;
+
+static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, double Romega)
 {
     const mft_params *p = c->p;
     const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, gamma = c->gamma;
-    const double Sfyg =
-        (p->Q_FYS1 + p->Q_FYS2 * (Rl / Romega) + p->Q_FYS3 * sq(Rl / Romega)) * gamma;
-    const double rho_zfr = Romega - Rl > 0 ? Romega - Rl : 0;
+    z->p = p;
+    z->Romega = Romega;
+    z->gamma = gamma;
+    z->abs_gamma = fabs(gamma);
+    z->Fy = Fy;
+    z->fcorr0 = 1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - sq((p->Q_FCX * Fx) / Fz0);
+    z->pressure = 1 + p->PFZ1 * c->dpi;
     const double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
-    double rho_zg = sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma) * (rtw / 8) *
-                        fabs(tan(gamma)) / sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma) -
-                    (p->Q_CAM3 * rho_zfr * fabs(gamma));
-    if (isnan(rho_zg))
-        rho_zg = 0; /* gamma = 0 gives 0/0 */
+    z->cam_k = (rtw / 8) * fabs(tan(gamma));
+    z->cam_den = sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma);
+    z->q_fz1 = q_fz1(p);
+}
+
+static double fz62(const fz62_ctx *z, double Rl, double *rho_out)
+{
+    const mft_params *p = z->p;
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
+    const double r = Rl / z->Romega;
+    const double Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * z->gamma;
+    const double rho_zfr = z->Romega - Rl > 0 ? z->Romega - Rl : 0;
+    /* deflection caused by camber; 0/0 at gamma = 0 means none */
+    double rho_zg = 0;
+    if (z->cam_den != 0)
+        rho_zg = sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma) * z->cam_k / z->cam_den;
+    rho_zg -= p->Q_CAM3 * rho_zfr * z->abs_gamma;
     double rho_z = rho_zfr + rho_zg;
     if (!(rho_z > 1e-12))
         rho_z = 1e-12;
-    const double fcorr =
-        (1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - sq((p->Q_FCX * Fx) / Fz0) -
-         sq(pow(rho_z / R0, p->Q_FCY2) * (p->Q_FCY * (Fy - Sfyg) / Fz0))) *
-        (1 + p->PFZ1 * c->dpi);
+    const double fy_term = p->Q_FCY == 0 ? 0
+                           : (p->Q_FCY2 == 0 ? 1 : pow(rho_z / R0, p->Q_FCY2)) *
+                                 (p->Q_FCY * (z->Fy - Sfyg) / Fz0);
+    const double fcorr = (z->fcorr0 - fy_term * fy_term) * z->pressure;
     *rho_out = rho_z;
-    return fcorr * (q_fz1(p) * (rho_z / R0) + p->Q_FZ2 * sq(rho_z / R0)) * Fz0;
+    return fcorr * (z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * sq(rho_z / R0)) * Fz0;
 }
 
-/* MF 6.2: solve fz62(Rl) = Fz for Rl. Fz falls as Rl grows; bracket [lo, Romega] and use a
- * safeguarded secant (regula falsi with the Illinois modification), converging per point to
- * RL62_FZ_TOL newtons or RL62_STEP_TOL metres. MFeval runs an unbracketed secant capped at 20
- * calls and a 1e-6 FNOMIN tolerance, which stops unconverged in about 1 % of points. */
+/* MF 6.2: solve fz62(Rl) = Fz for Rl below R_omega, where Fz falls as Rl grows. A bracket
+ * [lo, hi] is found from the MF 6.1 deflection as first guess, then regula falsi with the
+ * Illinois modification converges per point to RL62_FZ_TOL newtons or RL62_STEP_TOL metres.
+ * (MFeval runs an unbracketed secant capped at 20 calls to 1e-6 FNOMIN; it stops unconverged
+ * in about 1 % of points and sometimes lands on a root above R_omega, where only the camber
+ * term deflects the tyre: see docs/mfeval-choices.md.) When even Rl = R_omega gives more load
+ * than Fz (light load and camber), the tyre sits at R_omega. */
 static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, double *rho,
                           double *Rl, double *Cz)
 {
-    const double Fz = c->uFz;
-    double rho_z;
-    double hi = Romega, lo = Romega;
-    double f_hi = fz62(c, Fx, Fy, Romega, hi, &rho_z) - Fz;
-    double f_lo = f_hi;
-    double step = 0.05 * c->p->UNLOADED_RADIUS;
-    int ok = 1;
-    /* Walk down until the load exceeds Fz (the bracket). */
-    for (int i = 0; i < 60 && f_lo < 0; ++i) {
-        hi = lo;
-        f_hi = f_lo;
-        lo = lo - step;
-        step *= 2;
-        f_lo = fz62(c, Fx, Fy, Romega, lo, &rho_z) - Fz;
-    }
+    const double Fz = c->uFz, R0 = c->p->UNLOADED_RADIUS;
+    fz62_ctx z;
+    fz62_init(&z, c, Fx, Fy, Romega);
+    double rho_z, guess_rho, guess_Rl, guess_Cz;
+    deflection_61(c, Fx, Fy, Romega, &guess_rho, &guess_Rl, &guess_Cz);
+    (void)guess_Rl;
+    (void)guess_Cz;
+    double hi = Romega, lo, f_hi = fz62(&z, hi, &rho_z) - Fz, f_lo;
     double x = hi;
-    if (f_lo < 0 || !isfinite(f_lo)) {
-        ok = 0;
-    } else if (f_hi >= 0) {
-        x = hi; /* Fz = 0 at the free radius */
+    int ok = 1;
+    if (f_hi >= 0) {
+        x = hi; /* no deflection smaller than the camber's own */
     } else {
-        int side = 0;
-        for (int i = 0; i < RL62_MAX_ITER; ++i) {
-            x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-            double fx_ = fz62(c, Fx, Fy, Romega, x, &rho_z) - Fz;
-            if (fabs(fx_) <= RL62_FZ_TOL || hi - lo <= RL62_STEP_TOL)
-                break;
-            if (fx_ > 0) { /* too much load: radius too small */
-                lo = x;
-                f_lo = fx_;
-                if (side == -1)
-                    f_hi *= 0.5;
-                side = -1;
-            } else {
-                hi = x;
-                f_hi = fx_;
-                if (side == 1)
-                    f_lo *= 0.5;
-                side = 1;
+        /* walk down from the guess until the load exceeds Fz */
+        double step = guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0;
+        lo = Romega - step;
+        f_lo = fz62(&z, lo, &rho_z) - Fz;
+        for (int i = 0; i < 60 && f_lo < 0; ++i) {
+            hi = lo;
+            f_hi = f_lo;
+            step *= 0.25;
+            lo -= step;
+            step *= 8;
+            f_lo = fz62(&z, lo, &rho_z) - Fz;
+        }
+        if (!(f_lo >= 0)) {
+            ok = 0;
+        } else {
+            int side = 0;
+            ok = 0;
+            for (int i = 0; i < RL62_MAX_ITER; ++i) {
+                x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+                const double fx_ = fz62(&z, x, &rho_z) - Fz;
+                if (fabs(fx_) <= RL62_FZ_TOL || hi - lo <= RL62_STEP_TOL) {
+                    ok = 1;
+                    break;
+                }
+                if (fx_ > 0) { /* too much load: radius too small */
+                    lo = x;
+                    f_lo = fx_;
+                    if (side == -1)
+                        f_hi *= 0.5;
+                    side = -1;
+                } else {
+                    hi = x;
+                    f_hi = fx_;
+                    if (side == 1)
+                        f_lo *= 0.5;
+                    side = 1;
+                }
             }
-            if (i == RL62_MAX_ITER - 1)
-                ok = 0;
         }
     }
     if (!ok)
         c->flags |= MFT_LIM_RL_UNCONVERGED;
-    fz62(c, Fx, Fy, Romega, x, &rho_z);
+    fz62(&z, x, &rho_z);
     *Rl = x;
     if (c->Fz == 0)
         rho_z = RHO_AT_ZERO_LOAD;
@@ -691,7 +742,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     const double SHf = f.SHy + f.SVy / Kya_prime;                               /* (4.E38) */
     const double alphar = as + SHf;                                             /* (4.E37) */
     const double alphat = as + SHt;                                             /* (4.E34) */
-    const double zeta5 = c->turn_slip ? cos(atan(p->QDTP1 * R0 * c->phi)) : 1;  /* (4.91) */
+    const double zeta5 = c->turn_slip ? cos_atan(p->QDTP1 * R0 * c->phi) : 1;   /* (4.91) */
     /* (A60) instead of (4.E43): gamma, not |gamma*|, on QDZ3 (matches TNO); zeta5 added */
     const double Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
                       (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) *
@@ -700,8 +751,9 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     const double Bt = (p->QBZ1 + p->QBZ2 * dfz + p->QBZ3 * dfz * dfz) *
                       (1 + p->QBZ4 * gamma + p->QBZ5 * fabs(gamma)) * p->LKY / c->LMUY_star;
     const double Ct = p->QCZ1; /* (4.E41) */
+    const double Et_slope = p->QEZ4 + p->QEZ5 * gs;
     double Et = (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
-                (1 + (p->QEZ4 + p->QEZ5 * gs) * (2 / M_PI) * atan(Bt * Ct * alphat)); /* (4.E44) */
+                (1 + (Et_slope == 0 ? 0 : Et_slope * (2 / M_PI) * atan(Bt * Ct * alphat))); /* (4.E44) */
     if (c->limits && Et > 1) {
         Et = 1;
         c->flags |= MFT_LIM_COEFF;
@@ -710,7 +762,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     int Cr_is_one = 1;
     if (c->turn_slip) {
         zeta0 = 0;
-        zeta6 = cos(atan(p->QBRP1 * R0 * c->phi)); /* (4.102) */
+        zeta6 = cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
         double Mzp_inf = p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
         if (Mzp_inf < 0)
             Mzp_inf = 1e-6; /* MFeval: must stay > 0 */
@@ -750,14 +802,14 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     const double alphat_eq = atan(sqrt(sq(tan(alphat)) + kr)) * sign_m(alphat); /* (A55) */
     const double s = R0 * (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
                      p->LS; /* (A56) */
-    const double u = atan(Br * alphar_eq);
-    double Mzr = Dr * (Cr_is_one ? cos(u) : cos_cr(Cr_arg, u)); /* (4.E75) */
+    double Mzr = Dr * (Cr_is_one ? cos_atan(Br * alphar_eq)
+                                 : cos_cr(Cr_arg, atan(Br * alphar_eq))); /* (4.E75) */
     /* Fy at gamma = 0 (but turn slip kept) weighted by Gyk at the actual camber (MFeval) */
-    mf_fy0 f0;
-    fy0(c, 0, &f0);
+    mf_fy0 f0 = f;
+    if (c->gamma_star != 0)
+        fy0(c, 0, &f0);
     const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
-    const double bt = Bt * alphat_eq;
-    double t = Dt * cos(Ct * atan(bt - Et * (bt - atan(bt)))) * cos(c->alpha_prime); /* (4.E73) */
+    double t = Dt * cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
     t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
     if (c->low_speed) {
         t *= c->reduction_smooth;
