@@ -86,10 +86,25 @@ static const double tir_pi = 3.14159265358979323846;
 
 enum { DIM_LENGTH, DIM_FORCE, DIM_ANGLE, DIM_MASS, DIM_TIME, DIM_PRESSURE, DIM_COUNT };
 
-/// A unit as a ratio: value_SI = value_file * mul / div.
+/// A unit as a ratio: value_SI = value_file * mul / div. When the ratio is a power of ten
+/// (mm, kN, kPa and their products), p10 holds it (10^p10) and exact10 is 1.
 typedef struct unit_factor {
     double mul, div;
+    int p10, exact10;
 } unit_factor;
+
+/* Largest power of ten a double holds exactly (10^22 < 2^53 * 2^22). */
+#define TIR_EXACT_POW10_MAX 22
+
+/* k when x is exactly 10^k with 0 <= k <= TIR_EXACT_POW10_MAX, else -1. */
+static int exact_pow10(double x)
+{
+    double p = 1;
+    for (int k = 0; k <= TIR_EXACT_POW10_MAX; ++k, p *= 10)
+        if (x == p)
+            return k;
+    return -1;
+}
 
 /* Names of the file units the reader knows, compared case-insensitively. */
 static const struct unit_name {
@@ -255,28 +270,49 @@ static int is_number(span t)
     return i == t.n;
 }
 
-/* strtod of a token that passed is_number (shorter than TIR_NUMBER_MAX), whatever the C
- * locale's decimal separator is. */
-static double to_double(span t)
+/* Bound of the exponent kept when a number is rescaled by a power of ten: far beyond the range
+ * of a double, so clamping it never changes the result (0 or an overflow either way). */
+#define TIR_EXPONENT_CLAMP 100000
+
+/* strtod of a token that passed is_number (shorter than TIR_NUMBER_MAX), times 10^shift, whatever
+ * the C locale's decimal separator is. The shift goes into the decimal exponent, so that a value
+ * in mm or kN becomes the correctly rounded SI double (313.5 mm -> exactly the double of 0.3135),
+ * the same as the SI file's text would give. */
+static double to_double(span t, int shift)
 {
-    char buf[TIR_NUMBER_MAX + 16];
+    char buf[TIR_NUMBER_MAX + 32];
     const struct lconv *lc = localeconv();
     const char *dp = (lc && lc->decimal_point && lc->decimal_point[0]) ? lc->decimal_point : ".";
-    size_t dpn = strlen(dp), k = 0;
+    size_t dpn = strlen(dp), k = 0, i = 0;
     if (dpn > 8) { /* no real locale has such a separator; keep the buffer bound */
         dp = ".";
         dpn = 1;
     }
-    for (size_t i = 0; i < t.n; ++i) {
+    for (; i < t.n; ++i) {
         char c = t.s[i];
+        if (c == 'e' || c == 'E' || c == 'd' || c == 'D')
+            break;
         if (c == '.') {
             memcpy(buf + k, dp, dpn);
             k += dpn;
         } else {
-            buf[k++] = (c == 'd' || c == 'D') ? 'e' : c;
+            buf[k++] = c;
         }
     }
-    buf[k] = '\0';
+    long exponent = 0;
+    if (i < t.n) { /* exponent: is_number guarantees [+-]digits */
+        int negative = 0;
+        ++i;
+        if (t.s[i] == '+' || t.s[i] == '-')
+            negative = t.s[i++] == '-';
+        for (; i < t.n; ++i)
+            if (exponent < TIR_EXPONENT_CLAMP)
+                exponent = exponent * 10 + (t.s[i] - '0');
+        if (negative)
+            exponent = -exponent;
+    }
+    exponent += shift;
+    snprintf(buf + k, sizeof buf - k, "e%ld", exponent);
     return strtod(buf, NULL);
 }
 
@@ -416,15 +452,22 @@ static int unit_factor_of(const tir_parser *ps, const char *unit, unit_factor *f
     }
     f->mul = 1;
     f->div = 1;
+    f->p10 = 0;
+    f->exact10 = 1;
     for (int d = 0; d < DIM_COUNT; ++d) {
+        if (!e[d])
+            continue;
+        const unit_factor *b = &ps->base[d];
         for (int k = 0; k < e[d]; ++k) {
-            f->mul *= ps->base[d].mul;
-            f->div *= ps->base[d].div;
+            f->mul *= b->mul;
+            f->div *= b->div;
         }
         for (int k = 0; k < -e[d]; ++k) {
-            f->mul *= ps->base[d].div;
-            f->div *= ps->base[d].mul;
+            f->mul *= b->div;
+            f->div *= b->mul;
         }
+        f->exact10 = f->exact10 && b->exact10;
+        f->p10 += e[d] * b->p10;
     }
     return 1;
 }
@@ -469,8 +512,12 @@ static mft_status set_unit(tir_parser *ps, int dim, span key, span value)
     note_duplicate(ps, &ps->seen_str[sid], kname);
     store_text(ps, mft_param_str_ptr(ps->p, sid), kname, value);
     ps->p->given_str[sid] = 1;
-    ps->base[dim].mul = u->mul;
-    ps->base[dim].div = u->div;
+    unit_factor *b = &ps->base[dim];
+    b->mul = u->mul;
+    b->div = u->div;
+    int pm = exact_pow10(u->mul), pd = exact_pow10(u->div);
+    b->exact10 = pm >= 0 && pd >= 0;
+    b->p10 = b->exact10 ? pm - pd : 0;
     if (dim == DIM_PRESSURE)
         ps->pressure_given = 1;
     return MFT_OK;
@@ -481,6 +528,11 @@ static mft_status set_number(tir_parser *ps, int id, span value, int quoted)
     const mft_param_info *info = mft_param_info_get(id);
     const char *kname = id == MFT_P_MASS1 ? "MASS" : info->name;
     note_duplicate(ps, &ps->seen[id], kname);
+    unit_factor f = {1, 1, 0, 1};
+    int has_unit = strcmp(info->unit, "-") != 0;
+    if (has_unit && !unit_factor_of(ps, info->unit, &f))
+        return fail(ps, MFT_ERR_UNIT, ps->line,
+                    "%s: unit '%s' of params.def is not known to the reader", kname, info->unit);
     enum bad_kind bad = BAD_NONE;
     double v = 0;
     if (quoted)
@@ -491,21 +543,13 @@ static mft_status set_number(tir_parser *ps, int id, span value, int quoted)
         bad = BAD_LONG;
     else if (!is_number(value))
         bad = BAD_NOT_NUMBER;
+    else if (!isfinite(to_double(value, 0)))
+        bad = BAD_RANGE;
     else {
-        v = to_double(value);
-        if (!isfinite(v))
-            bad = BAD_RANGE;
-    }
-    if (bad == BAD_NONE && strcmp(info->unit, "-") != 0) {
-        unit_factor f;
-        if (!unit_factor_of(ps, info->unit, &f))
-            return fail(ps, MFT_ERR_UNIT, ps->line,
-                        "%s: unit '%s' of params.def is not known to the reader", kname,
-                        info->unit);
-        v = v * f.mul / f.div;
+        v = f.exact10 ? to_double(value, f.p10) : to_double(value, 0) * f.mul / f.div;
         if (!isfinite(v))
             bad = BAD_CONVERTED;
-        else if (!ps->first_dim_line) {
+        else if (has_unit && !ps->first_dim_line) {
             ps->first_dim_line = ps->line;
             ps->first_dim_id = id;
         }
@@ -630,7 +674,8 @@ static mft_status parse_assignment(tir_parser *ps, span l, size_t eq)
         return MFT_OK;
     }
     if (ps->section_known || ps->section.n == 0)
-        warnf(ps, ps->line, "unknown key %s%s ignored", kbuf, key_fits ? "" : "...");
+        warnf(ps, ps->line, "unknown key %s%s in [%.*s] ignored", kbuf, key_fits ? "" : "...",
+              quote_len(ps->section), ps->section.s);
     return MFT_OK;
 }
 
@@ -772,7 +817,7 @@ static mft_status finish(tir_parser *ps)
         bad_message(ps, best, msg, sizeof msg);
         if (mft_param_used(p->model, 1, best))
             return fail(ps, MFT_ERR_VALUE, last, "%s (%s uses it)", msg, model_name(p->model));
-        warnf(ps, last, "%s; %s does not use it: MFeval's default %.17g is kept", msg,
+        warnf(ps, last, "%s; %s does not use it: MFeval's default %.15g is kept", msg,
               model_name(p->model), mft_param_info_get(best)->def);
     }
     return MFT_OK;
@@ -846,6 +891,7 @@ mft_status mft_tir_parse(const char *text, size_t len, const char *name,
     for (int d = 0; d < DIM_COUNT; ++d) {
         ps.base[d].mul = 1;
         ps.base[d].div = 1;
+        ps.base[d].exact10 = 1;
     }
     mft_status st = text ? parse_all(&ps, text, len) : finish(&ps);
     if (st != MFT_OK)
