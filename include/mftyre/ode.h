@@ -1,0 +1,154 @@
+/* ode.h: Magic Formula tyre forces on Open Dynamics Engine bodies (ODE double precision, e.g.
+ * Debian's libode-dev). One mft_ode_wheel turns one dBodyID into a tyre:
+ *
+ *     mft_ode_wheel_def def = mft_ode_wheel_def_default();
+ *     def.body = wheel_body;                 // its position (centre of mass) = wheel centre
+ *     def.axis[0] = 0; def.axis[1] = 1; def.axis[2] = 0;   // spin axis in the body frame
+ *     def.params = &tyre;                    // copied: the caller may free it afterwards
+ *     def.ground_space = space;              // ground geoms, queried by a ray
+ *     mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+ *     for (;;) { mft_ode_wheel_step(w, dt, &err); ...; dWorldStep(world, dt); }
+ *     mft_ode_wheel_destroy(w);
+ *
+ * Each mft_ode_wheel_step, before dWorldStep: ground query (ray from the wheel centre in the
+ * wheel plane toward the road, or a user height callback); ISO-W contact frame (x = spin axis x
+ * road normal, z = road normal); inclination angle; loaded radius and deflection; contact-centre
+ * velocities (dBodyGetPointVel without the spin part); slips (steady or transient, mftyre/
+ * transient.h); Fz from the MF vertical model (spring, damping, bottoming; 0 when airborne);
+ * mft_eval; the force at the contact point and the moments added to the body (ODE adds the moment
+ * transfer (C - centre) x F of dBodyAddForceAtPos). The wheel's geoms, if any, must not make
+ * ODE friction contacts with the same ground (no double counting): leave them out of the
+ * ground's collision or give them no contact joints.
+ *
+ * Drive and brake torques are the caller's business: add them to the bodies or to the joints
+ * (e.g. a hinge motor) as usual; the tyre reacts to the resulting spin.
+ *
+ * Axes: ODE world with any orientation of gravity; the callback ground assumes world z up.
+ * The spin axis points to the LEFT of the direction of travel for every wheel (ISO y of the
+ * wheel): positive spin about it rolls the wheel forward. Mounting side (left/right of the
+ * vehicle) is def.side; the evaluator mirrors the tyre when it differs from the file's TYRESIDE.
+ *
+ * Ownership: the wheel copies the mft_params; it does not own the body, space or geoms (they must
+ * outlive it). No global state; ODE itself needs dInitODE2() before use. A wheel is not
+ * thread-safe: step each wheel from one thread at a time.
+ */
+#ifndef MFTYRE_ODE_H
+#define MFTYRE_ODE_H
+
+#include <ode/ode.h>
+
+#include "mftyre/mftyre.h"
+#include "mftyre/transient.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// A tyre bound to an ODE body (opaque; mft_ode_wheel_create / mft_ode_wheel_destroy).
+typedef struct mft_ode_wheel mft_ode_wheel;
+
+/// User ground: fills the road height z (m) at world (x, y), the unit road normal (world,
+/// pointing up, away from the road) and the friction scale (1 = the tyre file's grip; it
+/// multiplies LMUX and LMUY, like def.mu_road). Returns 0 where there is no ground (a hole).
+typedef int (*mft_ground_fn)(void *user, double x, double y, double *z, double normal[3],
+                             double *mu_scale);
+
+/// Everything needed to create a wheel. Start from mft_ode_wheel_def_default().
+typedef struct mft_ode_wheel_def {
+    dBodyID body;               /* the wheel body; required */
+    double axis[3];             /* spin axis in the body frame (normalised here), default +y */
+    const mft_params *params;   /* finalized tyre parameters; required; copied */
+    mft_side side;              /* mounting side, default MFT_SIDE_ASIS (as the file) */
+    mft_mode mode;              /* evaluator use mode, default 111 (limits, low-speed model) */
+    mft_dynamics dynamics;      /* slip dynamics, default MFT_DYN_LINEAR */
+    double damping;             /* s, low-speed carcass damping time constant, default
+                                   MFT_TRANSIENT_DAMPING_DEFAULT */
+    double mu_road;             /* road friction scale of this wheel, default 1 */
+    double pressure;            /* inflation pressure, Pa, 0 = the file's INFLPRES */
+    /* The ground: one of ground_geom, ground_space (the nearest ray hit wins; geoms on the wheel
+     * body are skipped) or ground_fn. */
+    dGeomID ground_geom;        /* a single geom (plane, box, trimesh, heightfield, ...) */
+    dSpaceID ground_space;      /* a space of ground geoms */
+    unsigned long ray_collide_bits; /* collide bits of the query ray against the space (~0) */
+    mft_ground_fn ground_fn;    /* user height callback (world z up) */
+    void *ground_user;          /* passed to ground_fn */
+    int finite_rotation;        /* 1 (default): dBodySetFiniteRotationMode(body, 1) with the
+                                   spin axis, for accurate fast spin */
+} mft_ode_wheel_def;
+
+/// What the wheel computed in its last step (for logging), all in SI and world axes unless said.
+typedef struct mft_ode_wheel_state {
+    int in_contact;        /* 1 when the tyre touches the ground */
+    double centre[3];      /* wheel centre (body position), m */
+    double contact[3];     /* contact point C on the road, m */
+    double ex[3], ey[3], ez[3]; /* ISO-W contact frame: heading, left, road normal */
+    double gamma;          /* inclination angle, rad */
+    double Romega;         /* free radius with centrifugal growth, m */
+    double Rl;             /* loaded radius |C - centre| in the wheel plane, m */
+    double rho;            /* radial deflection Romega - Rl, m */
+    double rho_dot;        /* deflection rate, m/s */
+    double Re;             /* effective rolling radius, m */
+    double Vx;             /* contact-centre longitudinal speed, m/s */
+    double Vsx;            /* longitudinal slip velocity Vx - omega*Re, m/s */
+    double Vsy;            /* lateral slip velocity, m/s */
+    double omega;          /* spin speed about the spin axis (relative to the ground), rad/s */
+    double psidot;         /* yaw rate of the wheel plane about the normal, rad/s */
+    double kappa;          /* longitudinal slip given to the evaluator (lagged, damped) */
+    double alpha;          /* slip angle given to the evaluator, rad */
+    double mu_road;        /* friction scale in use */
+    mft_input input;       /* exactly what was passed to mft_eval */
+    mft_output out;        /* mft_eval's result in the contact frame; Fz = the vertical model's,
+                              My and Mz with the low-speed weights of the transient dynamics */
+    double force[3];       /* force applied at C, world, N */
+    double torque_patch[3]; /* moment applied at C (Mx ex + My ey + Mz ez), world, N.m */
+    double torque_centre[3]; /* equivalent moment about the wheel centre, world, N.m:
+                                torque_patch + (C - centre) x force */
+} mft_ode_wheel_state;
+
+/// Defaults: axis +y, mode 111, side ASIS, linear transients, default damping, mu_road 1,
+/// ray collide bits ~0, finite rotation on; body, params and ground unset.
+MFT_API mft_ode_wheel_def mft_ode_wheel_def_default(void);
+
+/// Creates a wheel; NULL with err filled (MFT_ERR_ARGUMENT: missing body/params/ground, zero
+/// axis; MFT_ERR_MODEL: params not finalized; MFT_ERR_NOMEM). err may be NULL.
+MFT_API mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err);
+
+/// Frees the wheel (not the body or the ground). NULL is allowed.
+MFT_API void mft_ode_wheel_destroy(mft_ode_wheel *w);
+
+/// Computes the tyre wrench for a step of dt seconds (ground query, kinematics, transient,
+/// vertical model, evaluation); applies nothing. Call before dWorldStep.
+MFT_API mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err);
+
+/// Adds the wrench of the last update to the body (ODE clears it after dWorldStep).
+MFT_API void mft_ode_wheel_apply(const mft_ode_wheel *w);
+
+/// mft_ode_wheel_update then mft_ode_wheel_apply. On an error nothing is applied.
+MFT_API mft_status mft_ode_wheel_step(mft_ode_wheel *w, double dt, mft_error *err);
+
+/// Last step's results (valid until the next update or destroy).
+MFT_API const mft_ode_wheel_state *mft_ode_wheel_get_state(const mft_ode_wheel *w);
+
+/// The wheel's copy of the tyre parameters (LMUX, LMUY include mu_road).
+MFT_API const mft_params *mft_ode_wheel_get_params(const mft_ode_wheel *w);
+
+/// The transient slip state (lagged slips, relaxation lengths).
+MFT_API const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w);
+
+/// Sets the road friction scale of this wheel (> 0; multiplies LMUX and LMUY).
+MFT_API void mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road);
+
+/// Switches the slip dynamics (the lagged state is kept).
+MFT_API void mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics);
+
+/// Sets the inflation pressure, Pa (0 = INFLPRES).
+MFT_API void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure);
+
+/// Clears the transient state (e.g. after teleporting the body).
+MFT_API void mft_ode_wheel_reset(mft_ode_wheel *w);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MFTYRE_ODE_H */

@@ -1,0 +1,307 @@
+/* transient.c: transient slip (first-order relaxation of the contact deflections) and the MF
+ * vertical model. Equations: Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012 (book), sect. 7.2
+ * and appendix 3; Besselink, Schmeitz, Pacejka 2010, "An improved Magic Formula/Swift tyre model
+ * that can handle inflation pressure changes" (paper). Design notes: docs/wheel.md. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "mftyre/transient.h"
+#include "core_internal.h"
+
+/* Below this |Vx| (m/s) a slip ratio -Vsx/Vx is not formed in the steady dynamics: MFeval's
+ * low-speed model multiplies it by |Vx|/VXLOW, which is 0 to machine precision here. */
+#define VX_EPS 1e-9
+/* Relative finite-difference step of the tangent slip stiffness (nonlinear dynamics): small
+ * against the curvature of the MF curves (peaks at slips of 0.05..0.2), large against rounding. */
+#define NL_FD_STEP 1e-4
+/* Largest |alpha| the lagged lateral slip may reach when the file's range is wider (rad): keeps
+ * tan(alpha') finite (tan(1.5) = 14.1). */
+#define ALPHA_STATE_MAX 1.5
+/* A spin speed of exactly 0 means "estimate omega" to mft_eval; a locked wheel is given as this
+ * (rad/s) instead, far below any physical spin. */
+#define OMEGA_LOCKED 1e-300
+#define PI 3.14159265358979323846
+
+void mft_transient_init(mft_transient *s, mft_dynamics dynamics)
+{
+    memset(s, 0, sizeof *s);
+    s->dynamics = dynamics;
+    s->damping = MFT_TRANSIENT_DAMPING_DEFAULT;
+    s->ratio_x = 1.0;
+    s->ratio_y = 1.0;
+}
+
+void mft_transient_reset(mft_transient *s)
+{
+    s->kappa = 0.0;
+    s->tan_alpha = 0.0;
+    s->ratio_x = 1.0;
+    s->ratio_y = 1.0;
+}
+
+double mft_low_speed_weight(const mft_params *p, double Vx)
+{
+    double VXLOW = p->VXLOW;
+    if (!(VXLOW > 0.0) || fabs(Vx) > VXLOW)
+        return 1.0;
+    double Wvlow = 0.5 * (1.0 + cos(PI * Vx / VXLOW)); /* book (9.126) */
+    return 1.0 - Wvlow;
+}
+
+void mft_effective_radius(const mft_params *p, double Fz, double omega, double P, double *Romega,
+                          double *Re)
+{
+    double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
+    double pres = P != 0.0 ? P : p->INFLPRES;
+    double dpi = (pres - p->NOMPRES) / p->NOMPRES;                       /* (4.E2b) */
+    double wR0V0 = omega * R0 / V0;
+    double Rw = R0 * (p->Q_RE0 + p->Q_V1 * wR0V0 * wR0V0);                /* paper (1) */
+    double Cz = p->VERTICAL_STIFFNESS * (1.0 + p->PFZ1 * dpi);           /* paper (5) */
+    double fz = (Fz > 0.0 ? Fz : 0.0) / Fz0;
+    if (Romega)
+        *Romega = Rw;
+    if (Re)
+        *Re = Rw - (Fz0 / Cz) * (p->DREFF * atan(p->BREFF * fz) + p->FREFF * fz); /* paper (7) */
+}
+
+double mft_vertical_force(const mft_params *p, double rho, double rho_dot, double omega,
+                          double gamma, double Fx, double Fy, double P, double *dFz_drho)
+{
+    if (dFz_drho)
+        *dFz_drho = 0.0;
+    if (!(rho > 0.0))
+        return 0.0;
+    double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
+    double Cz0 = p->VERTICAL_STIFFNESS;
+    double pres = P != 0.0 ? P : p->INFLPRES;
+    double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
+    double q = Cz0 * R0 / Fz0;
+    double Q_FZ1_sq = q * q - 4.0 * p->Q_FZ2;
+    double Q_FZ1 = Q_FZ1_sq > 0.0 ? sqrt(Q_FZ1_sq) : 0.0; /* paper (4) rearranged */
+    double speed = p->Q_V2 * (R0 / V0) * fabs(omega);
+    double fx = p->Q_FCX * Fx / Fz0;
+    double rho_z = rho, fy;
+    if (p->model == MFT_MODEL_MF62) {
+        /* MF-Tyre/MF-Swift 6.2 equation manual: Fz from the loaded radius, with camber. */
+        double Romega;
+        mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
+        double Rl = Romega - rho;
+        double r = Rl / Romega;
+        double Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * gamma;
+        double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
+        double num = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma;
+        double den = (p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma;
+        double rho_zg = -p->Q_CAM3 * rho * fabs(gamma);
+        if (den != 0.0)
+            rho_zg += num * num * (rtw / 8.0) * fabs(tan(gamma)) / (den * den);
+        rho_z = rho + rho_zg;
+        if (rho_z < 1e-12)
+            rho_z = 1e-12;
+        fy = pow(rho_z / R0, p->Q_FCY2) * p->Q_FCY * (Fy - Sfyg) / Fz0;
+    } else {
+        fy = p->Q_FCY * Fy / Fz0;
+    }
+    double fcorr = (1.0 + speed - fx * fx - fy * fy) * (1.0 + p->PFZ1 * dpi); /* (A3.3) */
+    double x = rho_z / R0;
+    double Fz = fcorr * (Q_FZ1 * x + p->Q_FZ2 * x * x) * Fz0;                 /* (A3.3) */
+    double k = fcorr * (Q_FZ1 + 2.0 * p->Q_FZ2 * x) * Fz0 / R0;
+    /* Bottoming: the rim (plus BOTTOM_OFFST) reaches the road; a linear spring takes over. */
+    if (p->BOTTOM_STIFF > 0.0 && p->RIM_RADIUS > 0.0) {
+        double Romega;
+        mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
+        double pen = p->RIM_RADIUS + p->BOTTOM_OFFST - (Romega - rho);
+        if (pen > 0.0) {
+            Fz += p->BOTTOM_STIFF * pen;
+            k += p->BOTTOM_STIFF;
+        }
+    }
+    Fz += p->VERTICAL_DAMPING * rho_dot;
+    if (!(Fz > 0.0))
+        return 0.0; /* the tyre pushes, never pulls (also catches a NaN from bad parameters) */
+    if (dFz_drho)
+        *dFz_drho = k;
+    return Fz;
+}
+
+static int finite_input(const mft_transient_input *in)
+{
+    return isfinite(in->dt) && isfinite(in->Vx) && isfinite(in->Vsx) && isfinite(in->Vsy) &&
+           isfinite(in->omega) && isfinite(in->Fz) && isfinite(in->gamma) &&
+           isfinite(in->psidot) && isfinite(in->P) && in->dt >= 0.0;
+}
+
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* Speed given to mft_eval in the transient dynamics: |Vx| raised to VXLOW, sign kept (+ at 0). */
+static double eval_speed(const mft_params *p, double Vx)
+{
+    double floor_v = p->VXLOW > 0.0 ? p->VXLOW : 0.0;
+    double sgn = Vx < 0.0 ? -1.0 : 1.0;
+    return fabs(Vx) >= floor_v ? Vx : sgn * floor_v;
+}
+
+/* The common fields of the mft_eval input. */
+static void base_input(const mft_params *p, mft_mode mode, const mft_transient_input *in,
+                       mft_input *out)
+{
+    memset(out, 0, sizeof *out);
+    out->Fz = in->Fz > 0.0 ? in->Fz : 0.0;
+    out->gamma = in->gamma;
+    out->P = in->P;
+    out->omega = in->omega != 0.0 ? in->omega : OMEGA_LOCKED;
+    if (mode.turn_slip) {
+        /* MFeval recovers psidot = -phit*Vc' (parseInputs), Vc' at least VXLOW. */
+        double V = sqrt(in->Vx * in->Vx + in->Vsy * in->Vsy);
+        double Vmin = p->VXLOW > 0.0 ? p->VXLOW : 1.0;
+        out->phit = -in->psidot / (V > Vmin ? V : Vmin);
+    }
+}
+
+/* Fills the mft_eval input of the transient dynamics from the state and the damping. */
+static void transient_output(const mft_transient *s, const mft_params *p,
+                             const mft_transient_input *in, double sx0, double sy0,
+                             mft_input *out)
+{
+    double Wvlow = 1.0 - mft_low_speed_weight(p, in->Vx);
+    double k = s->kappa - Wvlow * s->damping * in->Vsx / sx0; /* carcass damping c = tau*Cx */
+    double ta = s->tan_alpha + Wvlow * s->damping * in->Vsy / sy0;
+    double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
+    double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
+    k = clamp(k, p->KPUMIN, p->KPUMAX);
+    ta = clamp(ta, amin, amax);
+    out->Vx = eval_speed(p, in->Vx);
+    /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
+     * force has the sign of the deflection. */
+    out->kappa = out->Vx < 0.0 ? -k : k;
+    out->alpha = atan(ta);
+}
+
+/* One exponential-integrator step of sigma*dx/dt + |Vx|*x = f with f held over dt. */
+static double relax(double x, double f, double sigma, double Vx, double dt)
+{
+    double z = fabs(Vx) * dt / sigma;
+    double e = exp(-z);
+    double phi = z > 1e-8 ? -expm1(-z) / z : 1.0 - 0.5 * z; /* (1 - e^-z)/z */
+    return x * e + f * (dt / sigma) * phi;
+}
+
+static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
+                            const mft_transient_input *in, double sigmax, double sigmay,
+                            mft_input *out)
+{
+    base_input(p, mode, in, out);
+    if (s->dynamics == MFT_DYN_STEADY) {
+        double aVx = fabs(in->Vx);
+        s->kappa = aVx > VX_EPS ? -in->Vsx / in->Vx : 0.0; /* (2.5) with MFeval's sign for Vx<0 */
+        s->tan_alpha = aVx > VX_EPS ? in->Vsy / aVx : 0.0; /* (2.12), ISO signs */
+        s->sigmax = sigmax;
+        s->sigmay = sigmay;
+        out->Vx = in->Vx;
+        out->kappa = s->kappa;
+        out->alpha = atan(s->tan_alpha);
+        return MFT_OK;
+    }
+    if (!(in->Fz > 0.0)) {
+        /* Not in contact: the unloaded carcass has no deflection. */
+        mft_transient_reset(s);
+        out->Vx = eval_speed(p, in->Vx);
+        return MFT_OK;
+    }
+    double sx0 = sigmax > MFT_TRANSIENT_SIGMA_MIN ? sigmax : MFT_TRANSIENT_SIGMA_MIN;
+    double sy0 = sigmay > MFT_TRANSIENT_SIGMA_MIN ? sigmay : MFT_TRANSIENT_SIGMA_MIN;
+    double sx = sx0, sy = sy0;
+    if (s->dynamics == MFT_DYN_NONLINEAR) {
+        sx = sx0 * s->ratio_x;
+        sy = sy0 * s->ratio_y;
+        if (sx < MFT_TRANSIENT_SIGMA_MIN)
+            sx = MFT_TRANSIENT_SIGMA_MIN;
+        if (sy < MFT_TRANSIENT_SIGMA_MIN)
+            sy = MFT_TRANSIENT_SIGMA_MIN;
+    }
+    s->kappa = relax(s->kappa, -in->Vsx, sx, in->Vx, in->dt);      /* (7.9) */
+    s->tan_alpha = relax(s->tan_alpha, in->Vsy, sy, in->Vx, in->dt); /* (7.6), ISO signs */
+    /* Sliding bounds the deflection: the state stays inside the file's slip ranges. */
+    double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
+    double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
+    s->kappa = clamp(s->kappa, p->KPUMIN, p->KPUMAX);
+    s->tan_alpha = clamp(s->tan_alpha, amin, amax);
+    s->sigmax = sx;
+    s->sigmay = sy;
+    transient_output(s, p, in, sx0, sy0, out);
+    return MFT_OK;
+}
+
+mft_status mft_transient_step_sigma(mft_transient *s, const mft_params *p, mft_mode mode,
+                                    const mft_transient_input *in, double sigmax, double sigmay,
+                                    mft_input *out, mft_error *err)
+{
+    if (!s || !p || !in || !out) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_transient_step: NULL argument");
+        return MFT_ERR_ARGUMENT;
+    }
+    if (!finite_input(in) || !isfinite(sigmax) || !isfinite(sigmay)) {
+        memset(out, 0, sizeof *out);
+        mft_set_error(err, MFT_ERR_INPUT, "", 0,
+                      "mft_transient_step: non-finite input (or dt < 0)");
+        return MFT_ERR_INPUT;
+    }
+    return step_core(s, p, mode, in, sigmax, sigmay, out);
+}
+
+/* Nonlinear dynamics: ratio of tangent to initial slip stiffness at the current lagged slips. */
+static mft_status tangent_ratios(mft_transient *s, const mft_params *p, mft_mode mode,
+                                 const mft_input *at, const mft_output *o0, mft_error *err)
+{
+    mft_input q = *at;
+    mft_output o1;
+    mft_status st;
+    double sgn = at->Vx < 0.0 ? -1.0 : 1.0;
+    q.kappa = at->kappa + NL_FD_STEP;
+    if ((st = mft_eval(p, &q, mode, &o1, err)) != MFT_OK)
+        return st;
+    double dFx = sgn * (o1.Fx - o0->Fx) / NL_FD_STEP;
+    q = *at;
+    q.alpha = at->alpha + NL_FD_STEP;
+    if ((st = mft_eval(p, &q, mode, &o1, err)) != MFT_OK)
+        return st;
+    double dFy = (o1.Fy - o0->Fy) / NL_FD_STEP;
+    double rx = o0->Kxk != 0.0 ? dFx / o0->Kxk : 1.0;
+    double ry = o0->Kya != 0.0 ? dFy / o0->Kya : 1.0;
+    s->ratio_x = clamp(rx, MFT_TRANSIENT_NL_RATIO_MIN, 1.0);
+    s->ratio_y = clamp(ry, MFT_TRANSIENT_NL_RATIO_MIN, 1.0);
+    return MFT_OK;
+}
+
+mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft_mode mode,
+                              const mft_transient_input *in, mft_input *out, mft_error *err)
+{
+    if (!s || !p || !in || !out) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_transient_step: NULL argument");
+        return MFT_ERR_ARGUMENT;
+    }
+    if (!finite_input(in)) {
+        memset(out, 0, sizeof *out);
+        mft_set_error(err, MFT_ERR_INPUT, "", 0,
+                      "mft_transient_step: non-finite input (or dt < 0)");
+        return MFT_ERR_INPUT;
+    }
+    if (s->dynamics == MFT_DYN_STEADY || !(in->Fz > 0.0))
+        return step_core(s, p, mode, in, s->sigmax, s->sigmay, out);
+    /* Relaxation lengths (and stiffnesses) of the model at this load and the current slips. */
+    mft_input at;
+    base_input(p, mode, in, &at);
+    at.Vx = eval_speed(p, in->Vx);
+    at.kappa = at.Vx < 0.0 ? -s->kappa : s->kappa;
+    at.alpha = atan(s->tan_alpha);
+    mft_output o0;
+    mft_status st = mft_eval(p, &at, mode, &o0, err);
+    if (st != MFT_OK)
+        return st;
+    if (s->dynamics == MFT_DYN_NONLINEAR && (st = tangent_ratios(s, p, mode, &at, &o0, err)))
+        return st;
+    return step_core(s, p, mode, in, o0.sigmax, o0.sigmay, out);
+}

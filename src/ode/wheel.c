@@ -1,0 +1,549 @@
+/* wheel.c: the ODE wheel: ground query, ISO-W contact kinematics, vertical model, transient
+ * slip, mft_eval and the wrench on the body. Design notes: docs/wheel.md. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mftyre/ode.h"
+#include "core_internal.h"
+
+/* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
+ * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
+#define RAY_LENGTH_FACTOR 1.25
+/* |s x n| below this means the spin axis is along the road normal (a wheel lying flat): no
+ * rolling contact is defined. */
+#define AXIS_NORMAL_EPS 1e-6
+/* Contacts asked of dCollide per geom: a ray hit is one point; trimeshes may report a few. */
+#define MAX_RAY_CONTACTS 4
+
+struct mft_ode_wheel {
+    dBodyID body;
+    double axis[3]; /* spin axis, body frame, unit */
+    mft_params p;   /* own copy; LMUX/LMUY scaled by mu */
+    double LMUX0, LMUY0;
+    mft_mode mode;
+    double pressure;
+    double mu_road;   /* def / setter */
+    double mu_in_use; /* mu_road times the ground's scale, as written into p */
+    dGeomID ground_geom;
+    dSpaceID ground_space;
+    mft_ground_fn ground_fn;
+    void *ground_user;
+    dGeomID ray;
+    double ray_length;
+    int finite_rotation;
+    double n_prev[3]; /* last road normal: first guess of the next query */
+    int have_sigma;   /* sigmax/sigmay of the last evaluation are valid for this contact */
+    mft_transient tr;
+    mft_ode_wheel_state st;
+};
+
+/* ---- small vector helpers ---------------------------------------------------------------- */
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1];
+    double y = a[2] * b[0] - a[0] * b[2];
+    double z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static double norm3(const double a[3])
+{
+    return sqrt(dot3(a, a));
+}
+
+static void scale3(double a[3], double k)
+{
+    a[0] *= k;
+    a[1] *= k;
+    a[2] *= k;
+}
+
+/* ---- ground query -------------------------------------------------------------------------- */
+
+typedef struct hit {
+    int found;
+    double depth;     /* distance from the ray origin, m */
+    double pos[3];
+    double normal[3]; /* unit, toward the ray origin */
+    dBodyID ground_body;
+} hit;
+
+typedef struct ray_query {
+    dBodyID wheel_body;
+    hit best;
+} ray_query;
+
+static void take_contacts(ray_query *q, dGeomID ray, dGeomID g)
+{
+    dContactGeom c[MAX_RAY_CONTACTS];
+    int n = dCollide(ray, g, MAX_RAY_CONTACTS, c, (int)sizeof c[0]);
+    for (int i = 0; i < n; ++i) {
+        if (!isfinite(c[i].depth) || (q->best.found && c[i].depth >= q->best.depth))
+            continue;
+        q->best.found = 1;
+        q->best.depth = c[i].depth;
+        for (int k = 0; k < 3; ++k) {
+            q->best.pos[k] = c[i].pos[k];
+            q->best.normal[k] = c[i].normal[k];
+        }
+        q->best.ground_body = dGeomGetBody(g);
+    }
+}
+
+static void near_callback(void *data, dGeomID o1, dGeomID o2)
+{
+    ray_query *q = data;
+    /* o1 is the ray (dSpaceCollide2's first argument), o2 a geom or a sub-space. */
+    if (dGeomIsSpace(o2)) {
+        dSpaceCollide2(o1, o2, data, near_callback);
+        return;
+    }
+    if (q->wheel_body && dGeomGetBody(o2) == q->wheel_body)
+        return;
+    take_contacts(q, o1, o2);
+}
+
+/* Casts the wheel's ray from c along d. */
+static hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
+{
+    ray_query q;
+    memset(&q, 0, sizeof q);
+    q.wheel_body = w->body;
+    dGeomRaySet(w->ray, c[0], c[1], c[2], d[0], d[1], d[2]);
+    if (w->ground_geom)
+        take_contacts(&q, w->ray, w->ground_geom);
+    if (w->ground_space)
+        dSpaceCollide2(w->ray, (dGeomID)w->ground_space, &q, near_callback);
+    if (q.best.found) {
+        double nn = norm3(q.best.normal);
+        if (nn > 0.0)
+            scale3(q.best.normal, 1.0 / nn);
+        if (dot3(q.best.normal, d) > 0.0) /* face the wheel */
+            scale3(q.best.normal, -1.0);
+    }
+    return q.best;
+}
+
+/* Intersects the ray c + t d with the callback's tangent plane near the contact (two queries:
+ * below the centre, then at the first estimate of the contact point). */
+static hit query_fn(mft_ode_wheel *w, const double c[3], const double d[3], double *mu_scale)
+{
+    hit h;
+    memset(&h, 0, sizeof h);
+    double x = c[0] + d[0] * w->p.UNLOADED_RADIUS, y = c[1] + d[1] * w->p.UNLOADED_RADIUS;
+    for (int iter = 0; iter < 2; ++iter) {
+        double z = 0.0, n[3] = {0.0, 0.0, 1.0}, mu = 1.0;
+        if (!w->ground_fn(w->ground_user, x, y, &z, n, &mu) || !isfinite(z))
+            return h;
+        double nn = norm3(n);
+        if (!(nn > 0.0) || !isfinite(nn))
+            return h;
+        scale3(n, 1.0 / nn);
+        double p0[3] = {x, y, z};
+        double diff[3] = {p0[0] - c[0], p0[1] - c[1], p0[2] - c[2]};
+        double nd = dot3(n, d);
+        if (!(nd < 0.0))
+            return h; /* the ray runs parallel to or away from the road */
+        double t = dot3(n, diff) / nd;
+        h.found = t >= 0.0;
+        h.depth = t;
+        for (int k = 0; k < 3; ++k) {
+            h.pos[k] = c[k] + t * d[k];
+            h.normal[k] = n[k];
+        }
+        *mu_scale = isfinite(mu) && mu > 0.0 ? mu : 0.0;
+        x = h.pos[0];
+        y = h.pos[1];
+    }
+    return h;
+}
+
+/* Down direction in the wheel plane for road normal n: -(n - (n.s) s), unit. 0 if degenerate. */
+static int plane_down(const double s[3], const double n[3], double d[3])
+{
+    double ns = dot3(n, s);
+    for (int k = 0; k < 3; ++k)
+        d[k] = -(n[k] - ns * s[k]);
+    double len = norm3(d);
+    if (len < AXIS_NORMAL_EPS)
+        return 0;
+    scale3(d, 1.0 / len);
+    return 1;
+}
+
+static hit query_ground(mft_ode_wheel *w, const double c[3], const double s[3], double *mu)
+{
+    hit h;
+    memset(&h, 0, sizeof h);
+    double n[3] = {w->n_prev[0], w->n_prev[1], w->n_prev[2]};
+    *mu = 1.0;
+    /* Two passes: the second casts with the normal the first one found (a change of slope). */
+    for (int pass = 0; pass < 2; ++pass) {
+        double d[3];
+        if (!plane_down(s, n, d)) {
+            h.found = 0;
+            return h;
+        }
+        h = w->ground_fn ? query_fn(w, c, d, mu) : query_geom(w, c, d);
+        if (!h.found)
+            return h;
+        double change = 1.0 - dot3(n, h.normal);
+        for (int k = 0; k < 3; ++k)
+            n[k] = h.normal[k];
+        if (change < 1e-12)
+            break;
+    }
+    return h;
+}
+
+/* ---- public API ----------------------------------------------------------------------------- */
+
+mft_ode_wheel_def mft_ode_wheel_def_default(void)
+{
+    mft_ode_wheel_def d;
+    memset(&d, 0, sizeof d);
+    d.axis[1] = 1.0;
+    d.mode = mft_mode_default();
+    d.side = MFT_SIDE_ASIS;
+    d.dynamics = MFT_DYN_LINEAR;
+    d.damping = MFT_TRANSIENT_DAMPING_DEFAULT;
+    d.mu_road = 1.0;
+    d.ray_collide_bits = ~0ul;
+    d.finite_rotation = 1;
+    return d;
+}
+
+static void set_mu(mft_ode_wheel *w, double mu)
+{
+    if (mu == w->mu_in_use)
+        return;
+    w->mu_in_use = mu;
+    w->p.LMUX = w->LMUX0 * mu;
+    w->p.LMUY = w->LMUY0 * mu;
+}
+
+mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err)
+{
+    if (!def || !def->body || !def->params) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
+                      "mft_ode_wheel_create: def, def->body and def->params are required");
+        return NULL;
+    }
+    if (!def->ground_geom && !def->ground_space && !def->ground_fn) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
+                      "mft_ode_wheel_create: no ground (ground_geom, ground_space or ground_fn)");
+        return NULL;
+    }
+    double alen = norm3(def->axis);
+    if (!(alen > 0.0) || !isfinite(alen)) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_ode_wheel_create: zero spin axis");
+        return NULL;
+    }
+    if (def->params->model == MFT_MODEL_NONE) {
+        mft_set_error(err, MFT_ERR_MODEL, "", 0,
+                      "mft_ode_wheel_create: parameters have no model (load a .tir or call "
+                      "mft_params_finalize)");
+        return NULL;
+    }
+    if (!(def->mu_road >= 0.0) || !isfinite(def->damping) || def->damping < 0.0 ||
+        !isfinite(def->pressure) || def->pressure < 0.0) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
+                      "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
+        return NULL;
+    }
+    mft_ode_wheel *w = calloc(1, sizeof *w);
+    if (!w) {
+        mft_set_error(err, MFT_ERR_NOMEM, "", 0, "mft_ode_wheel_create: out of memory");
+        return NULL;
+    }
+    w->body = def->body;
+    for (int k = 0; k < 3; ++k)
+        w->axis[k] = def->axis[k] / alen;
+    w->p = *def->params;
+    w->LMUX0 = w->p.LMUX;
+    w->LMUY0 = w->p.LMUY;
+    w->mode = def->mode;
+    w->mode.side = def->side;
+    w->pressure = def->pressure;
+    w->mu_road = def->mu_road;
+    w->mu_in_use = 1.0;
+    set_mu(w, def->mu_road);
+    w->ground_geom = def->ground_geom;
+    w->ground_space = def->ground_space;
+    w->ground_fn = def->ground_fn;
+    w->ground_user = def->ground_user;
+    w->finite_rotation = def->finite_rotation;
+    mft_transient_init(&w->tr, def->dynamics);
+    w->tr.damping = def->damping;
+    /* First guess of the road normal: against gravity, else world +z. */
+    dWorldID world = dBodyGetWorld(def->body);
+    dVector3 g = {0.0, 0.0, 0.0, 0.0};
+    if (world)
+        dWorldGetGravity(world, g);
+    double glen = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (glen > 0.0) {
+        for (int k = 0; k < 3; ++k)
+            w->n_prev[k] = -g[k] / glen;
+    } else {
+        w->n_prev[2] = 1.0;
+    }
+    if (!w->ground_fn) {
+        w->ray_length = RAY_LENGTH_FACTOR * w->p.UNLOADED_RADIUS;
+        w->ray = dCreateRay(0, w->ray_length);
+        if (!w->ray) {
+            free(w);
+            mft_set_error(err, MFT_ERR_NOMEM, "", 0, "mft_ode_wheel_create: dCreateRay failed");
+            return NULL;
+        }
+        dGeomRaySetFirstContact(w->ray, 0); /* all contacts, the nearest is kept */
+        dGeomRaySetBackfaceCull(w->ray, 1); /* trimesh: only faces seen from above */
+        dGeomRaySetClosestHit(w->ray, 1);  /* trimesh: the nearest face */
+        dGeomSetCategoryBits(w->ray, 0);   /* nothing collides with the ray on its own */
+        dGeomSetCollideBits(w->ray, def->ray_collide_bits);
+    }
+    if (w->finite_rotation)
+        dBodySetFiniteRotationMode(w->body, 1);
+    return w;
+}
+
+void mft_ode_wheel_destroy(mft_ode_wheel *w)
+{
+    if (!w)
+        return;
+    if (w->ray)
+        dGeomDestroy(w->ray);
+    free(w);
+}
+
+static void airborne(mft_ode_wheel *w)
+{
+    mft_ode_wheel_state *st = &w->st;
+    st->in_contact = 0;
+    st->Rl = st->rho = st->rho_dot = 0.0;
+    st->kappa = st->alpha = 0.0;
+    memset(&st->input, 0, sizeof st->input);
+    memset(&st->out, 0, sizeof st->out);
+    memset(st->force, 0, sizeof st->force);
+    memset(st->torque_patch, 0, sizeof st->torque_patch);
+    memset(st->torque_centre, 0, sizeof st->torque_centre);
+    mft_transient_reset(&w->tr);
+    w->have_sigma = 0;
+}
+
+mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
+{
+    if (!w || !isfinite(dt) || dt < 0.0) {
+        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_ode_wheel_update: bad wheel or dt");
+        return MFT_ERR_ARGUMENT;
+    }
+    mft_ode_wheel_state *st = &w->st;
+    const mft_params *p = &w->p;
+    const dReal *pos = dBodyGetPosition(w->body);
+    double c[3] = {pos[0], pos[1], pos[2]};
+    dVector3 sw;
+    dBodyVectorToWorld(w->body, w->axis[0], w->axis[1], w->axis[2], sw);
+    double s[3] = {sw[0], sw[1], sw[2]};
+    for (int k = 0; k < 3; ++k)
+        st->centre[k] = c[k];
+    if (!isfinite(c[0] + c[1] + c[2] + s[0] + s[1] + s[2])) {
+        airborne(w);
+        mft_set_error(err, MFT_ERR_INPUT, "", 0, "mft_ode_wheel_update: body state is not finite");
+        return MFT_ERR_INPUT;
+    }
+    if (w->finite_rotation)
+        dBodySetFiniteRotationAxis(w->body, s[0], s[1], s[2]);
+
+    double mu_scale = 1.0;
+    hit h = query_ground(w, c, s, &mu_scale);
+    const dReal *wv = dBodyGetAngularVel(w->body);
+    double wb[3] = {wv[0], wv[1], wv[2]};
+    double omega_abs = dot3(wb, s);
+    double Romega;
+    mft_effective_radius(p, 0.0, omega_abs, w->pressure, &Romega, NULL);
+    st->Romega = Romega;
+    if (!h.found || h.depth >= Romega) {
+        airborne(w);
+        st->omega = omega_abs;
+        return MFT_OK;
+    }
+    for (int k = 0; k < 3; ++k)
+        w->n_prev[k] = h.normal[k];
+
+    /* ISO-W contact frame: x = s x n (heading), z = n, y = z x x. */
+    double ex[3], ey[3];
+    const double *ez = h.normal;
+    cross3(s, ez, ex);
+    double exl = norm3(ex);
+    if (exl < AXIS_NORMAL_EPS) {
+        airborne(w);
+        return MFT_OK;
+    }
+    scale3(ex, 1.0 / exl);
+    cross3(ez, ex, ey);
+    double sn = dot3(s, ez);
+    double gamma = asin(sn > 1.0 ? 1.0 : (sn < -1.0 ? -1.0 : sn)); /* tilt of the spin axis */
+
+    /* Contact-centre velocity: the point C moving with the wheel carrier (the body's velocity at
+     * C minus the spin part), relative to the ground's body when it has one. */
+    double r[3] = {h.pos[0] - c[0], h.pos[1] - c[1], h.pos[2] - c[2]};
+    dVector3 pv;
+    dBodyGetPointVel(w->body, h.pos[0], h.pos[1], h.pos[2], pv);
+    double spin_v[3], ws[3] = {omega_abs * s[0], omega_abs * s[1], omega_abs * s[2]};
+    cross3(ws, r, spin_v);
+    double vC[3] = {pv[0] - spin_v[0], pv[1] - spin_v[1], pv[2] - spin_v[2]};
+    double omega = omega_abs;
+    if (h.ground_body) {
+        dVector3 gv;
+        dBodyGetPointVel(h.ground_body, h.pos[0], h.pos[1], h.pos[2], gv);
+        for (int k = 0; k < 3; ++k)
+            vC[k] -= gv[k];
+        const dReal *gw = dBodyGetAngularVel(h.ground_body);
+        double gwv[3] = {gw[0], gw[1], gw[2]};
+        omega -= dot3(gwv, s);
+        wb[0] -= gw[0];
+        wb[1] -= gw[1];
+        wb[2] -= gw[2];
+    }
+    double Vx = dot3(vC, ex);
+    double Vy = dot3(vC, ey);
+    double rho = Romega - h.depth;
+    double rho_dot = -dot3(vC, ez);
+    double psidot = dot3(wb, ez) - omega * sn; /* yaw rate of the wheel plane */
+
+    /* Vertical model; Fx, Fy of the previous step enter its small corrections (Q_FCX, Q_FCY). */
+    double Fz = mft_vertical_force(p, rho, rho_dot, omega, gamma, st->out.Fx, st->out.Fy,
+                                   w->pressure, NULL);
+    double Re;
+    mft_effective_radius(p, Fz, omega, w->pressure, NULL, &Re);
+    double Vsx = Vx - omega * Re; /* (2.3) */
+
+    set_mu(w, w->mu_road * mu_scale);
+    mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure};
+    mft_input in;
+    mft_status status;
+    if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
+        status = mft_transient_step_sigma(&w->tr, p, w->mode, &ti, st->out.sigmax,
+                                          st->out.sigmay, &in, err);
+    else
+        status = mft_transient_step(&w->tr, p, w->mode, &ti, &in, err);
+    mft_output o;
+    if (status == MFT_OK)
+        status = mft_eval(p, &in, w->mode, &o, err);
+    if (status != MFT_OK) {
+        airborne(w);
+        return status;
+    }
+    w->have_sigma = Fz > 0.0;
+    if (w->tr.dynamics != MFT_DYN_STEADY) {
+        /* MFeval's low-speed model fades My and the residual torque to 0 at standstill; the
+         * transient dynamics evaluate at |Vx| >= VXLOW, so the fade is applied here. */
+        double wl = mft_low_speed_weight(p, Vx);
+        o.My *= wl;
+        o.Mz -= (1.0 - wl) * o.Mzr;
+        o.Mzr *= wl;
+    }
+    o.Fz = Fz;
+    if (!(Fz > 0.0)) {
+        /* Touching with no load (rebound faster than the tyre recovers): no force. */
+        memset(&o, 0, sizeof o);
+        o.Re = Re;
+    }
+
+    st->in_contact = 1;
+    for (int k = 0; k < 3; ++k) {
+        st->contact[k] = h.pos[k];
+        st->ex[k] = ex[k];
+        st->ey[k] = ey[k];
+        st->ez[k] = ez[k];
+    }
+    st->gamma = gamma;
+    st->Rl = h.depth;
+    st->rho = rho;
+    st->rho_dot = rho_dot;
+    st->Re = Re;
+    st->Vx = Vx;
+    st->Vsx = Vsx;
+    st->Vsy = Vy;
+    st->omega = omega;
+    st->psidot = psidot;
+    st->kappa = in.kappa;
+    st->alpha = in.alpha;
+    st->mu_road = w->mu_in_use;
+    st->input = in;
+    st->out = o;
+    for (int k = 0; k < 3; ++k) {
+        st->force[k] = o.Fx * ex[k] + o.Fy * ey[k] + o.Fz * ez[k];
+        st->torque_patch[k] = o.Mx * ex[k] + o.My * ey[k] + o.Mz * ez[k];
+    }
+    double rxf[3];
+    cross3(r, st->force, rxf);
+    for (int k = 0; k < 3; ++k)
+        st->torque_centre[k] = st->torque_patch[k] + rxf[k];
+    return MFT_OK;
+}
+
+void mft_ode_wheel_apply(const mft_ode_wheel *w)
+{
+    const mft_ode_wheel_state *st = &w->st;
+    if (!st->in_contact)
+        return;
+    /* Equivalent to force at C plus torque_patch: ODE adds (C - centre) x F itself. */
+    dBodyAddForceAtPos(w->body, st->force[0], st->force[1], st->force[2], st->contact[0],
+                       st->contact[1], st->contact[2]);
+    dBodyAddTorque(w->body, st->torque_patch[0], st->torque_patch[1], st->torque_patch[2]);
+}
+
+mft_status mft_ode_wheel_step(mft_ode_wheel *w, double dt, mft_error *err)
+{
+    mft_status st = mft_ode_wheel_update(w, dt, err);
+    if (st == MFT_OK)
+        mft_ode_wheel_apply(w);
+    return st;
+}
+
+const mft_ode_wheel_state *mft_ode_wheel_get_state(const mft_ode_wheel *w)
+{
+    return &w->st;
+}
+
+const mft_params *mft_ode_wheel_get_params(const mft_ode_wheel *w)
+{
+    return &w->p;
+}
+
+const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w)
+{
+    return &w->tr;
+}
+
+void mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road)
+{
+    if (isfinite(mu_road) && mu_road >= 0.0)
+        w->mu_road = mu_road;
+}
+
+void mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
+{
+    w->tr.dynamics = dynamics;
+}
+
+void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure)
+{
+    if (isfinite(pressure) && pressure >= 0.0)
+        w->pressure = pressure;
+}
+
+void mft_ode_wheel_reset(mft_ode_wheel *w)
+{
+    mft_transient_reset(&w->tr);
+    w->have_sigma = 0;
+}
