@@ -1,0 +1,333 @@
+/* test_mf.c: the evaluator beyond parity: modes, bad inputs, mirroring, the places where
+ * MFeval is not finite, limit flags, iKya, batch = single. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "mftyre/mftyre.h"
+
+/* Same-rounding identities (mirroring flips signs only): exact. */
+#define EXACT 0.0
+/* iKya is a central difference with a 1e-6 rad step: agrees with Kya to ~1e-8 relative. */
+#define IKYA_REL 1e-6
+
+static const char *tyre(const char *name)
+{
+    static char path[512];
+    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
+    return path;
+}
+
+static int load(const char *name, mft_params *p)
+{
+    mft_error err;
+    mft_status s = mft_tir_load(tyre(name), NULL, p, &err);
+    if (s != MFT_OK) {
+        char buf[600];
+        fprintf(stderr, "cannot load %s: %s\n", name, mft_error_format(&err, buf, sizeof buf));
+    }
+    return s == MFT_OK;
+}
+
+static double urand(unsigned *state, double lo, double hi)
+{
+    *state = *state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * ((*state >> 8) / 16777216.0);
+}
+
+static void test_modes(void)
+{
+    mft_mode m;
+    const int good[] = {111, 121, 211, 221, 112, 122, 212, 222};
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
+        CHECK_INT(mft_mode_decode(good[i], &m, NULL), MFT_OK);
+        CHECK_INT(mft_mode_code(m), good[i]);
+    }
+    CHECK_INT(mft_mode_decode(121, &m, NULL), MFT_OK);
+    CHECK(m.limits && m.alpha_star && !m.turn_slip && m.side == MFT_SIDE_ASIS);
+    mft_error err;
+    CHECK_INT(mft_mode_decode(311, &m, &err), MFT_ERR_MODE);
+    CHECK_STR_CONTAINS(err.message, "hundreds digit 3");
+    CHECK_INT(mft_mode_decode(131, &m, &err), MFT_ERR_MODE);
+    CHECK_STR_CONTAINS(err.message, "tens digit 3");
+    CHECK_INT(mft_mode_decode(110, &m, &err), MFT_ERR_MODE);
+    CHECK_STR_CONTAINS(err.message, "units digit 0");
+    CHECK_INT(mft_mode_decode(11, &m, &err), MFT_ERR_MODE);
+    CHECK_STR_CONTAINS(err.message, "three digits");
+    CHECK_INT(mft_mode_decode(1111, &m, &err), MFT_ERR_MODE);
+    CHECK_INT(mft_mode_decode(-111, &m, &err), MFT_ERR_MODE);
+}
+
+static void test_bad_inputs(const mft_params *p)
+{
+    mft_mode mode = mft_mode_default();
+    mft_output o;
+    mft_error err;
+    const double bad[] = {NAN, INFINITY, -INFINITY};
+    for (int field = 0; field < 8; ++field) {
+        for (int b = 0; b < 3; ++b) {
+            mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
+            double *f[] = {&in.Fz, &in.kappa, &in.alpha, &in.gamma, &in.phit, &in.Vx, &in.P, &in.omega};
+            *f[field] = bad[b];
+            memset(&o, 0x7f, sizeof o);
+            CHECK_INT(mft_eval(p, &in, mode, &o, &err), MFT_ERR_INPUT);
+            int all_zero = 1;
+            for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
+                all_zero &= mft_output_get(&o, i) == 0;
+            CHECK(all_zero);
+            CHECK_STR_CONTAINS(err.message, "not finite");
+        }
+    }
+    /* An unfinalized parameter set is refused, not evaluated with FITTYP 0. */
+    mft_params raw;
+    mft_params_default(&raw);
+    mft_input in = {4000, 0, 0, 0, 0, 16, 0, 0};
+    CHECK_INT(mft_eval(&raw, &in, mode, &o, &err), MFT_ERR_MODEL);
+    CHECK_INT(mft_eval(NULL, &in, mode, &o, &err), MFT_ERR_ARGUMENT);
+}
+
+static int same_output(const mft_output *a, const mft_output *b, const int *negate)
+{
+    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i) {
+        double x = mft_output_get(a, i), y = mft_output_get(b, i);
+        if (negate[i])
+            y = -y;
+        if (!(x == y)) {
+            fprintf(stderr, "  output %s: %.17g vs %.17g\n", mft_output_name(i), x, y);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* A left tyre built from a right-side file is the mirror image of the right one. */
+static void test_mirror(const mft_params *p)
+{
+    int negate[MFT_OUTPUT_COUNT] = {0};
+    negate[1] = negate[3] = negate[5] = 1; /* Fy Mx Mz */
+    negate[7] = negate[8] = negate[9] = 1; /* alpha gamma phit (echoed inputs) */
+    negate[21] = 1;                        /* Mzr */
+    const int codes[] = {111, 121, 211, 112};
+    unsigned seed = 12345;
+    int mismatches = 0, sign_checks = 0;
+    for (size_t m = 0; m < sizeof codes / sizeof codes[0]; ++m) {
+        mft_mode left, right;
+        mft_mode_decode(codes[m], &left, NULL);
+        mft_mode_decode(codes[m], &right, NULL);
+        left.side = MFT_SIDE_LEFT;
+        right.side = MFT_SIDE_RIGHT;
+        for (int k = 0; k < 500; ++k) {
+            mft_input a = {urand(&seed, 0, 9000),  urand(&seed, -0.5, 0.5),
+                           urand(&seed, -0.6, 0.6), urand(&seed, -0.15, 0.15),
+                           urand(&seed, -0.2, 0.2), urand(&seed, -5, 40),
+                           k % 2 ? urand(&seed, 1.5e5, 3e5) : 0, k % 3 ? 0 : urand(&seed, 5, 120)};
+            mft_input b = a;
+            b.alpha = -a.alpha;
+            b.gamma = -a.gamma;
+            b.phit = -a.phit;
+            mft_output oa, ob;
+            CHECK_INT(mft_eval(p, &a, left, &oa, NULL), MFT_OK);
+            CHECK_INT(mft_eval(p, &b, right, &ob, NULL), MFT_OK);
+            if (!same_output(&oa, &ob, negate))
+                ++mismatches;
+        }
+        /* A pure positive slip angle gives a negative Fy on the file's side (ISO-W) and a
+         * positive one... mirrored, the sign of Fy follows the mirrored alpha. */
+        mft_input in = {4000, 0, 0.05, 0, 0, 16, 0, 0};
+        mft_output ol, orr;
+        mft_eval(p, &in, left, &ol, NULL);
+        mft_eval(p, &in, right, &orr, NULL);
+        CHECK(orr.Fy < 0);
+        CHECK(ol.Fy < 0);
+        ++sign_checks;
+    }
+    CHECK_INT(mismatches, 0);
+    CHECK(sign_checks == 4);
+    /* ASIS is the file's own side: no mirroring. */
+    mft_mode asis = mft_mode_default(), own = mft_mode_default();
+    own.side = p->tyreside;
+    mft_input in = {5000, 0.1, -0.1, 0.05, 0, 20, 0, 0};
+    mft_output o1, o2;
+    mft_eval(p, &in, asis, &o1, NULL);
+    mft_eval(p, &in, own, &o2, NULL);
+    int none[MFT_OUTPUT_COUNT] = {0};
+    CHECK(same_output(&o1, &o2, none));
+}
+
+static int all_finite(const mft_output *o)
+{
+    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
+        if (!isfinite(mft_output_get(o, i)))
+            return 0;
+    return 1;
+}
+
+/* Where MFeval gives NaN/Inf we give finite values, and sensible ones. */
+static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
+{
+    mft_mode ts;
+    mft_mode_decode(112, &ts, NULL);
+    mft_output o, o_small;
+    /* Turn slip mode, phit = 0: MFeval's Mz is NaN (0/0 in zeta7). Ours is finite and the
+     * limit of small phit. */
+    mft_input in = {4000, 0.02, 0.05, 0.01, 0, 16, 0, 0};
+    CHECK_INT(mft_eval(p61, &in, ts, &o, NULL), MFT_OK);
+    CHECK(all_finite(&o));
+    in.phit = 1e-7;
+    mft_eval(p61, &in, ts, &o_small, NULL);
+    CHECK_NEAR(o.Mz, o_small.Mz, 1e-3, 1e-4);
+    CHECK_NEAR(o.Fy, o_small.Fy, 1e-3, 1e-6);
+    /* Turn slip mode at standstill: MFeval's Fy, Mx, Mz are NaN. */
+    mft_input still = {4000, 0, 0.05, 0.01, 0.01, 0, 0, 0};
+    CHECK_INT(mft_eval(p61, &still, ts, &o, NULL), MFT_OK);
+    CHECK(all_finite(&o));
+    CHECK_NEAR(o.Fx, 0, 1e-9, 0);
+    /* Zero load in turn slip: all finite, forces zero. */
+    mft_input unloaded = {0, 0.1, 0.1, 0.02, 0.05, 16, 0, 0};
+    CHECK_INT(mft_eval(p61, &unloaded, ts, &o, NULL), MFT_OK);
+    CHECK(all_finite(&o));
+    CHECK_NEAR(o.Fx, 0, 1e-12, 0);
+    CHECK_NEAR(o.Fy, 0, 1e-12, 0);
+    /* Q_FZ2 = 0 (PacejkaBook): MFeval gives rho = 0 and Cz = Inf. The deflection equation
+     * (A3.3) is then linear: Fz = Q_FZ1 (rho/R0) Fz0 (free rolling, no force terms). */
+    CHECK(book->Q_FZ2 == 0);
+    mft_mode plain = mft_mode_default();
+    mft_input straight = {4000, 0, 0, 0, 0, 16, 0, 0};
+    CHECK_INT(mft_eval(book, &straight, plain, &o, NULL), MFT_OK);
+    CHECK(all_finite(&o));
+    const double Q_FZ1 = book->VERTICAL_STIFFNESS * book->UNLOADED_RADIUS / book->FNOMIN;
+    const double ext = 1 + book->Q_V2 * (book->UNLOADED_RADIUS / book->LONGVL) * fabs(o.omega) -
+                       pow(book->Q_FCX * o.Fx / book->FNOMIN, 2) -
+                       pow(book->Q_FCY * o.Fy / book->FNOMIN, 2);
+    CHECK_NEAR(Q_FZ1 * (o.rho / book->UNLOADED_RADIUS) * book->FNOMIN * ext, 4000, 1e-9, 1e-12);
+    CHECK_NEAR(o.Cz, 4000 / o.rho, 0, 1e-12);
+    CHECK(o.rho > 0.005 && o.rho < 0.05);
+}
+
+static void test_limits(const mft_params *p)
+{
+    mft_mode mode = mft_mode_default();
+    mft_output o, o_edge;
+    mft_input in = {p->FZMAX * 1.5, 0, 0.05, 0, 0, 16, 0, 0};
+    mft_eval(p, &in, mode, &o, NULL);
+    CHECK(o.limits & MFT_LIM_FZ_HIGH);
+    CHECK_NEAR(o.Fz, p->FZMAX * 1.5, 0, 0); /* the reported Fz is the input */
+    in.Fz = p->FZMAX;
+    mft_eval(p, &in, mode, &o_edge, NULL);
+    CHECK_NEAR(o.Fy, o_edge.Fy, 0, 1e-15); /* saturated */
+    in = (mft_input){4000, 0, p->ALPMAX + 0.3, 0, 0, 16, 0, 0};
+    mft_eval(p, &in, mode, &o, NULL);
+    CHECK(o.limits & MFT_LIM_ALPHA);
+    in.alpha = p->ALPMAX;
+    mft_eval(p, &in, mode, &o_edge, NULL);
+    CHECK_NEAR(o.Fx, o_edge.Fx, 0, 1e-15);
+    in = (mft_input){4000, 0.05, 0, 0, 0, 0.5 * p->VXLOW, 0, 0};
+    mft_eval(p, &in, mode, &o, NULL);
+    CHECK(o.limits & MFT_LIM_LOW_SPEED);
+    CHECK_NEAR(o.kappa, 0.05 * 0.5, 1e-15, 0); /* linear reduction of the reported slip */
+    in.Vx = 2 * p->VXLOW;
+    mft_eval(p, &in, mode, &o, NULL);
+    CHECK(!(o.limits & MFT_LIM_LOW_SPEED));
+    /* No limit checks: nothing saturates, no flags. */
+    mft_mode free_mode;
+    mft_mode_decode(211, &free_mode, NULL);
+    in = (mft_input){p->FZMAX * 1.5, 0, p->ALPMAX + 0.3, 0, 0, 16, 0, 0};
+    mft_eval(p, &in, free_mode, &o, NULL);
+    CHECK(!(o.limits & (MFT_LIM_FZ_HIGH | MFT_LIM_ALPHA)));
+}
+
+/* iKya = dFy/dalpha. For a tyre with no shifts at alpha = kappa = gamma = 0 it is Kya. */
+static void test_ikya(void)
+{
+    mft_params p;
+    mft_params_default(&p);
+    p.FITTYP = 61;
+    p.given[MFT_P_FITTYP] = 1;
+    CHECK_INT(mft_params_finalize(&p, NULL), MFT_OK);
+    mft_mode mode = mft_mode_default();
+    mode.want_iKya = 1;
+    mft_input in = {4000, 0, 0, 0, 0, 16, 0, 0};
+    mft_output o;
+    CHECK_INT(mft_eval(&p, &in, mode, &o, NULL), MFT_OK);
+    CHECK(o.Kya < 0);
+    CHECK_NEAR(o.iKya, o.Kya, 0, IKYA_REL);
+    /* Off zero it is the local slope: compare with our own wider difference. */
+    mft_params q;
+    CHECK(load("MagicFormula61_Paramerters.tir", &q));
+    in = (mft_input){5000, 0.05, 0.08, 0.02, 0, 20, 0, 0};
+    CHECK_INT(mft_eval(&q, &in, mode, &o, NULL), MFT_OK);
+    mft_output a, b;
+    mft_mode plain = mft_mode_default();
+    mft_input ip = in, im = in;
+    ip.alpha += 1e-4;
+    im.alpha -= 1e-4;
+    mft_eval(&q, &ip, plain, &a, NULL);
+    mft_eval(&q, &im, plain, &b, NULL);
+    CHECK_NEAR(o.iKya, (a.Fy - b.Fy) / 2e-4, 0, 1e-5);
+    CHECK_NEAR(a.iKya, 0, 0, 0); /* not asked for: 0 */
+}
+
+static void test_batch(const mft_params *p)
+{
+    enum { N = 64 };
+    mft_input in[N];
+    mft_output ob[N], os;
+    mft_status st[N];
+    unsigned seed = 7;
+    for (int i = 0; i < N; ++i)
+        in[i] = (mft_input){urand(&seed, 500, 8000), urand(&seed, -0.3, 0.3),
+                            urand(&seed, -0.3, 0.3), urand(&seed, -0.1, 0.1), 0,
+                            urand(&seed, 1, 30), 0, 0};
+    in[10].Vx = NAN;
+    mft_mode mode = mft_mode_default();
+    CHECK_INT(mft_eval_batch(p, in, N, mode, ob, st), MFT_ERR_INPUT);
+    int none[MFT_OUTPUT_COUNT] = {0};
+    for (int i = 0; i < N; ++i) {
+        mft_status s = mft_eval(p, &in[i], mode, &os, NULL);
+        CHECK_INT(st[i], s);
+        CHECK(same_output(&os, &ob[i], none));
+    }
+    CHECK_INT(mft_eval_batch(p, in, 0, mode, NULL, NULL), MFT_OK);
+}
+
+/* MF 6.2's loaded radius converges everywhere in the valid range (MFeval's does not). */
+static void test_mf62_radius(void)
+{
+    mft_params p;
+    CHECK(load("MagicFormula62_Paramerters.tir", &p));
+    unsigned seed = 99;
+    int unconverged = 0, above_free = 0;
+    mft_mode mode = mft_mode_default();
+    for (int k = 0; k < 2000; ++k) {
+        mft_input in = {urand(&seed, p.FZMIN, p.FZMAX), urand(&seed, -0.3, 0.3),
+                        urand(&seed, -0.3, 0.3),      urand(&seed, p.CAMMIN, p.CAMMAX), 0,
+                        urand(&seed, 1, 40),          0, 0};
+        mft_output o;
+        mft_eval(&p, &in, mode, &o, NULL);
+        if (o.limits & MFT_LIM_RL_UNCONVERGED)
+            ++unconverged;
+        if (o.Rl > p.UNLOADED_RADIUS * 1.01)
+            ++above_free;
+    }
+    CHECK_INT(unconverged, 0);
+    CHECK_INT(above_free, 0);
+}
+
+int main(void)
+{
+    mft_params p61, book;
+    if (!load("MagicFormula61_Paramerters.tir", &p61) || !load("PacejkaBook_Defaults.tir", &book))
+        return 1;
+    CHECK(p61.tyreside == MFT_SIDE_RIGHT);
+    test_modes();
+    test_bad_inputs(&p61);
+    test_mirror(&p61);
+    test_mfeval_nonfinite(&p61, &book);
+    test_limits(&p61);
+    test_ikya();
+    test_batch(&p61);
+    test_mf62_radius();
+    return check_report("test_mf");
+}
