@@ -531,8 +531,9 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     check_positive(r, p, MFT_P_VERTICAL_STIFFNESS,
                    "the vertical stiffness Cz0 must be > 0 (deflection, loaded and effective "
                    "radius)");
-    if (p->FNOMIN > 0) {
-        /* Q_FZ1 = sqrt((Cz0 R0 / Fz0)^2 - 4 Q_FZ2), Besselink et al. (2010) eq. (4). */
+    if (p->FNOMIN > 0 && p->VERTICAL_STIFFNESS > 0 && p->UNLOADED_RADIUS > 0) {
+        /* Q_FZ1 = sqrt((Cz0 R0 / Fz0)^2 - 4 Q_FZ2), Besselink et al. (2010) eq. (4). (With
+         * Cz0 or R0 not positive it is already reported above.) */
         const double disc = sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) -
                             4 * p->Q_FZ2;
         if (disc < 0)

@@ -1,0 +1,484 @@
+/* test_checks.c: mft_check_params. Every check is made to fail on its own by one coefficient
+ * (so a check that never fires, fires on the wrong sign or reports the wrong place fails
+ * here), the worst values are compared with the equations worked by hand, and the API's
+ * counting, truncation, order and bad input are exercised. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "mftyre/mftyre.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* The reasons print values with %.6g: a relative rounding error of at most 5e-6. */
+#define PRINTED_REL_TOL 5e-6
+/* Room for every issue any set here can have. */
+#define MAX_ISSUES 64
+
+/* MFeval's defaults (params.def) as MF 6.1: these pass every check. */
+static void base(mft_params *p)
+{
+    mft_params_default(p);
+    p->FITTYP = 61;
+    p->given[MFT_P_FITTYP] = 1;
+    mft_error err;
+    CHECK_INT(mft_params_finalize(p, &err), MFT_OK);
+}
+
+static void set(mft_params *p, const char *key, double v)
+{
+    int id = mft_param_find(key);
+    CHECK_MSG(id >= 0, "no key %s", key);
+    if (id >= 0)
+        *mft_param_ptr(p, id) = v;
+}
+
+static mft_check_issue found[MAX_ISSUES];
+
+static int run(const mft_params *p)
+{
+    memset(found, 0, sizeof found);
+    return mft_check_params(p, found, MAX_ISSUES);
+}
+
+static const mft_check_issue *issue_of(int n, const char *key)
+{
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i)
+        if (strcmp(found[i].key, key) == 0)
+            return &found[i];
+    return NULL;
+}
+
+/* The number printed after `label` in a reason ("Ex = " -> 1.2). */
+static double value_after(const char *reason, const char *label)
+{
+    const char *s = reason ? strstr(reason, label) : NULL;
+    return s ? strtod(s + strlen(label), NULL) : NAN;
+}
+
+static void print_issues(const char *name, int n)
+{
+    printf("%s: %d issue(s)\n", name, n);
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i)
+        printf("  %-18s %s\n", found[i].key, found[i].reason);
+}
+
+/* Exactly one issue, on `key`, blamed on table key `param_key` (NULL = a combination, -1). */
+static const mft_check_issue *expect_one(const mft_params *p, const char *key,
+                                         const char *param_key, const char *case_name)
+{
+    int n = run(p);
+    CHECK_MSG(n == 1, "%s: %d issues", case_name, n);
+    if (n != 1)
+        print_issues(case_name, n);
+    const mft_check_issue *is = issue_of(n, key);
+    CHECK_MSG(is != NULL, "%s: no issue on %s", case_name, key);
+    if (is)
+        CHECK_INT(is->param, param_key ? mft_param_find(param_key) : -1);
+    return is;
+}
+
+static void test_defaults_pass(void)
+{
+    mft_params p;
+    base(&p);
+    CHECK_INT(run(&p), 0);
+    CHECK_INT(mft_check_params(&p, NULL, 0), 0);
+    /* MF 5.2 and 6.2 read the same factors. */
+    p.FITTYP = 6;
+    mft_error err;
+    CHECK_INT(mft_params_finalize(&p, &err), MFT_OK);
+    CHECK_INT(run(&p), 0);
+    p.FITTYP = 62;
+    CHECK_INT(mft_params_finalize(&p, &err), MFT_OK);
+    CHECK_INT(run(&p), 0);
+}
+
+static void test_longitudinal(void)
+{
+    mft_params p;
+    const mft_check_issue *is;
+
+    base(&p);
+    set(&p, "PCX1", -0.5);
+    is = expect_one(&p, "PCX1", "PCX1", "PCX1 < 0");
+    if (is) {
+        CHECK_STR_CONTAINS(is->reason, "Cx = PCX1*LCX = -0.5");
+        CHECK_STR_CONTAINS(is->reason, "(4.E11)");
+    }
+    base(&p);
+    set(&p, "LCX", 0);
+    expect_one(&p, "LCX", "LCX", "LCX = 0");
+
+    /* mux = (PDX1 + PDX2 dfz) LMUX: 1.3 - 1.0 * 1.5 = -0.2 at FZMAX = 10000 N (dfz = 1.5),
+     * positive at FNOMIN: a combination, reported where it is worst. */
+    base(&p);
+    set(&p, "PDX2", -1.0);
+    is = expect_one(&p, "Dx", NULL, "PDX2 large");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), -0.2, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
+        CHECK_STR_CONTAINS(is->reason, "(4.E12, 4.E13)");
+    }
+    base(&p);
+    set(&p, "PDX1", -1);
+    expect_one(&p, "PDX1", "PDX1", "PDX1 < 0");
+    base(&p);
+    set(&p, "LMUX", 0);
+    expect_one(&p, "LMUX", "LMUX", "LMUX = 0");
+
+    /* Pressure: mux (1 + PPX3 dpi) with PRESMAX = 1e6, NOMPRES = 2.2e5: dpi = 3.5454...;
+     * PPX3 = -0.5 gives 1.3 * (1 - 1.7727) < 0 at PRESMAX (and at every load). */
+    base(&p);
+    set(&p, "PPX3", -0.5);
+    is = expect_one(&p, "Dx", NULL, "PPX3");
+    if (is) {
+        const double dpi = (1e6 - 2.2e5) / 2.2e5;
+        /* worst load: the largest |PDX1 + PDX2 dfz|, at FZMIN = 100 N (dfz = -0.975) */
+        const double mux = (1.3 - 0.15 * (100.0 / 4000 - 1)) * (1 - 0.5 * dpi);
+        CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), mux, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "P = 1e+06 Pa");
+        CHECK_STR_CONTAINS(is->reason, "Fz = 100 N");
+    }
+
+    /* Ex = PEX1 (1 - PEX4 sign(kappa_x)) LEX: PEX1 = 0.6, PEX4 = 1 gives 1.2 for braking
+     * (kappa < 0) and 0 for driving, so the worst point must be at a negative slip. */
+    base(&p);
+    set(&p, "PEX1", 0.6);
+    set(&p, "PEX4", 1);
+    is = expect_one(&p, "Ex", NULL, "Ex braking");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Ex = "), 1.2, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "kappa = -1.5");
+        CHECK_STR_CONTAINS(is->reason, "(4.E14)");
+    }
+    set(&p, "PEX4", -1);
+    is = expect_one(&p, "Ex", NULL, "Ex driving");
+    if (is)
+        CHECK(strstr(is->reason, "kappa = -") == NULL);
+    /* Exactly 1 is allowed (the evaluator's clip is Ex > 1). */
+    set(&p, "PEX1", 0.5);
+    CHECK_INT(run(&p), 0);
+}
+
+/* A defect between the points of MFeval's 11-point grid: Ex peaks at 1.05 at Fz = 4500 N
+ * (dfz = 0.125) and is 0.894 at MFeval's 4000 and 5000 N. The 21-point grid holds 4500 N. */
+static void test_between_mfeval_grid_points(void)
+{
+    mft_params p;
+    base(&p);
+    p.FZMIN = 0;
+    const double peak = 1.05, curv = 10, at = 0.125; /* Ex = peak - curv (dfz - at)^2 */
+    set(&p, "PEX1", peak - curv * at * at);
+    set(&p, "PEX2", 2 * curv * at);
+    set(&p, "PEX3", -curv);
+    const mft_check_issue *is = expect_one(&p, "Ex", NULL, "Ex between grid points");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Ex = "), peak, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "Fz = 4500 N");
+    }
+}
+
+static void test_lateral(void)
+{
+    mft_params p;
+    const mft_check_issue *is;
+
+    base(&p);
+    set(&p, "PCY1", 0);
+    is = expect_one(&p, "PCY1", "PCY1", "PCY1 = 0");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "(4.E21)");
+
+    base(&p);
+    set(&p, "PDY1", -1.1);
+    is = expect_one(&p, "PDY1", "PDY1", "PDY1 < 0");
+    if (is) {
+        /* worst: the largest |PDY1 + PDY2 dfz| = |-1.1 - 0.15 * 1.5| at FZMAX */
+        CHECK_NEAR(value_after(is->reason, "muy = Dy/Fz = "), -1.325, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "(4.E22, 4.E23)");
+    }
+
+    /* A negative LMUY makes muy and Bt = ... LKY / LMUY negative: both blamed on LMUY. */
+    base(&p);
+    set(&p, "LMUY", -1);
+    int n = run(&p);
+    CHECK_INT(n, 2);
+    CHECK_STR_CONTAINS(found[0].reason, "muy");
+    CHECK_STR_CONTAINS(found[1].reason, "Bt");
+    CHECK_INT(found[0].param, MFT_P_LMUY);
+    CHECK_INT(found[1].param, MFT_P_LMUY);
+
+    /* Camber: Ey = PEY1 (1 + PEY5 gamma^2) = 0.5 (1 + 100 * 0.175^2) = 2.03125 at |gamma| =
+     * CAMMAX; the first of the two equal worst points is gamma = CAMMIN. */
+    base(&p);
+    set(&p, "PEY1", 0.5);
+    set(&p, "PEY5", 100);
+    is = expect_one(&p, "Ey", NULL, "Ey camber");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Ey = "), 0.5 * (1 + 100 * 0.175 * 0.175), 0,
+                   PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "gamma = -0.175 rad");
+        CHECK_STR_CONTAINS(is->reason, "(4.E24)");
+    }
+    /* Sign of alpha_y: Ey = PEY1 (1 - PEY3 sign(alpha_y)) = 0.8 * 1.5 for alpha_y < 0. */
+    base(&p);
+    set(&p, "PEY1", 0.8);
+    set(&p, "PEY3", 0.5);
+    is = expect_one(&p, "Ey", NULL, "Ey sign");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Ey = "), 1.2, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "alpha_y < 0");
+    }
+}
+
+static void test_aligning(void)
+{
+    mft_params p;
+    const mft_check_issue *is;
+
+    base(&p);
+    set(&p, "QBZ1", -1);
+    expect_one(&p, "QBZ1", "QBZ1", "QBZ1 < 0");
+
+    /* Bt with the evaluator's (A58): QBZ1 (1 + QBZ4 gamma) = 10 (1 - 10 * 0.175) = -7.5 at
+     * CAMMAX. (MFeval's coefficientCheck writes (2 + QBZ4 + ...): it would say -80.) */
+    base(&p);
+    set(&p, "QBZ4", -10);
+    is = expect_one(&p, "Bt", NULL, "Bt camber");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Bt = "), -7.5, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "gamma = 0.175 rad");
+        CHECK_STR_CONTAINS(is->reason, "(4.E40, A58)");
+    }
+
+    base(&p);
+    set(&p, "QCZ1", 0);
+    is = expect_one(&p, "QCZ1", "QCZ1", "QCZ1 = 0");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "(4.E41)");
+
+    /* Et = QEZ1 (1 + QEZ4 (2/pi) atan(Bt Ct alpha_t)), largest at ALPMAX = 1.5 rad, with
+     * Bt = QBZ1 = 10, Ct = QCZ1 = 1.1, alpha_t = alpha (no shifts in the defaults). */
+    base(&p);
+    set(&p, "QEZ1", 0.8);
+    set(&p, "QEZ4", 0.5);
+    is = expect_one(&p, "Et", NULL, "Et");
+    if (is) {
+        const double Et = 0.8 * (1 + 0.5 * (2 / M_PI) * atan(10 * 1.1 * 1.5));
+        CHECK_NEAR(value_after(is->reason, "Et = "), Et, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "alpha = 1.5 rad");
+        CHECK_STR_CONTAINS(is->reason, "(4.E44)");
+    }
+}
+
+static void test_combined(void)
+{
+    mft_params p;
+    const mft_check_issue *is;
+
+    base(&p);
+    set(&p, "REX1", 1.5);
+    is = expect_one(&p, "Exa", NULL, "Exa");
+    if (is)
+        CHECK_NEAR(value_after(is->reason, "Exa = "), 1.5, 0, PRINTED_REL_TOL);
+
+    base(&p);
+    set(&p, "RBX1", -5);
+    expect_one(&p, "RBX1", "RBX1", "RBX1 < 0");
+
+    /* Gxa = cos(3 atan(Bxa alpha)) < 0 once |Bxa alpha| > tan(pi/6). */
+    base(&p);
+    set(&p, "RCX1", 3);
+    is = expect_one(&p, "Gxa", NULL, "Gxa");
+    if (is)
+        CHECK(value_after(is->reason, "Gxa = ") < 0);
+    /* Without combined-slip coefficients the group is skipped (as MFeval does). */
+    set(&p, "RBX1", 0);
+    CHECK_INT(run(&p), 0);
+
+    base(&p);
+    set(&p, "REY1", 1.5);
+    set(&p, "REY2", 0.1); /* worst at FZMAX: 1.5 + 0.1 * 1.5 */
+    is = expect_one(&p, "Eyk", NULL, "Eyk");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Eyk = "), 1.65, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
+    }
+
+    base(&p);
+    set(&p, "LYKA", 0);
+    expect_one(&p, "LYKA", "LYKA", "LYKA = 0");
+
+    base(&p);
+    set(&p, "RCY1", 3);
+    is = expect_one(&p, "Gyk", NULL, "Gyk");
+    if (is)
+        CHECK(value_after(is->reason, "Gyk = ") < 0);
+    set(&p, "RBY1", 0);
+    CHECK_INT(run(&p), 0);
+}
+
+static void test_structure(void)
+{
+    static const char *const positive[] = {"FNOMIN", "LFZO",   "UNLOADED_RADIUS",
+                                           "WIDTH",  "VERTICAL_STIFFNESS", "NOMPRES",
+                                           "INFLPRES", "LONGVL", "VXLOW"};
+    mft_params p;
+    for (size_t i = 0; i < sizeof positive / sizeof positive[0]; ++i) {
+        base(&p);
+        set(&p, positive[i], 0);
+        /* FNOMIN, LFZO and NOMPRES = 0 also stop the load/pressure checks: still one issue. */
+        const mft_check_issue *is = expect_one(&p, positive[i], positive[i], positive[i]);
+        if (is)
+            CHECK_STR_CONTAINS(is->reason, "<= 0");
+    }
+    base(&p);
+    set(&p, "UNLOADED_RADIUS", -0.3);
+    expect_one(&p, "UNLOADED_RADIUS", "UNLOADED_RADIUS", "R0 < 0");
+
+    /* Q_FZ1^2 = (Cz0 R0 / Fz0)^2 - 4 Q_FZ2 = (200000 * 0.3135 / 4000)^2 - 4 Q_FZ2
+     * = 245.705625 - 4 Q_FZ2: real for Q_FZ2 = 61, imaginary for 62. */
+    base(&p);
+    set(&p, "Q_FZ2", 61);
+    CHECK_INT(run(&p), 0);
+    set(&p, "Q_FZ2", 62);
+    const mft_check_issue *is = expect_one(&p, "Q_FZ2", "Q_FZ2", "Q_FZ1 imaginary");
+    if (is)
+        CHECK_NEAR(value_after(is->reason, "4*Q_FZ2 = "), 245.705625 - 248, 0, PRINTED_REL_TOL);
+
+    /* Ranges the wrong way round: each reported on its MIN key, once. */
+    static const char *const ranges[][2] = {{"FZMIN", "FZMAX"},
+                                            {"KPUMIN", "KPUMAX"},
+                                            {"ALPMIN", "ALPMAX"},
+                                            {"CAMMIN", "CAMMAX"},
+                                            {"PRESMIN", "PRESMAX"}};
+    for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; ++i) {
+        base(&p);
+        double *lo = mft_param_ptr(&p, mft_param_find(ranges[i][0]));
+        double *hi = mft_param_ptr(&p, mft_param_find(ranges[i][1]));
+        double t = *lo;
+        *lo = *hi;
+        *hi = t;
+        is = expect_one(&p, ranges[i][0], ranges[i][0], ranges[i][0]);
+        if (is)
+            CHECK_STR_CONTAINS(is->reason, ranges[i][1]);
+    }
+    base(&p);
+    p.FZMAX = -5;
+    CHECK_INT(run(&p), 2); /* FZMIN > FZMAX and FZMAX <= 0 */
+    CHECK_STR_CONTAINS(found[0].key, "FZMIN");
+    CHECK_STR_CONTAINS(found[1].key, "FZMAX");
+}
+
+static void test_bad_input(void)
+{
+    mft_params p;
+    CHECK_INT(mft_check_params(NULL, found, MAX_ISSUES), 0);
+
+    /* Non-finite values of keys the model reads, in table order; nothing else is judged. */
+    base(&p);
+    p.PCX1 = NAN;
+    p.QBZ1 = INFINITY;
+    p.WIDTH = 0;
+    int n = run(&p);
+    CHECK_INT(n, 2);
+    CHECK_STR_CONTAINS(found[0].key, "PCX1");
+    CHECK_STR_CONTAINS(found[0].reason, "not a finite number");
+    CHECK_STR_CONTAINS(found[1].key, "QBZ1");
+    /* ... but a key no model reads may be anything. */
+    base(&p);
+    p.MASS1 = NAN;
+    CHECK_INT(run(&p), 0);
+
+    /* No model: named, then checked with the MF 6.1 equations. */
+    base(&p);
+    p.FITTYP = 5;
+    mft_error err;
+    CHECK_INT(mft_params_finalize(&p, &err), MFT_ERR_MODEL);
+    p.PCX1 = 0;
+    n = run(&p);
+    CHECK_INT(n, 2);
+    CHECK_STR_CONTAINS(found[0].key, "FITTYP");
+    CHECK_STR_CONTAINS(found[1].key, "PCX1");
+    /* Not finalized: the model comes from FITTYP. */
+    base(&p);
+    p.FITTYP = 62;
+    p.model = MFT_MODEL_NONE;
+    CHECK_INT(run(&p), 0);
+}
+
+static void test_counting_and_order(void)
+{
+    mft_params p;
+    base(&p);
+    p.PCX1 = 0;
+    p.PCY1 = 0;
+    p.QCZ1 = 0;
+    p.WIDTH = 0;
+    int n = run(&p);
+    CHECK_INT(n, 4);
+    /* Structure first, then the factors in the order of the book. */
+    CHECK_STR_CONTAINS(found[0].key, "WIDTH");
+    CHECK_STR_CONTAINS(found[1].key, "PCX1");
+    CHECK_STR_CONTAINS(found[2].key, "PCY1");
+    CHECK_STR_CONTAINS(found[3].key, "QCZ1");
+    mft_check_issue all[4];
+    memcpy(all, found, sizeof all);
+
+    /* The count is the total; only max are written. */
+    mft_check_issue few[3];
+    memset(few, 0x5a, sizeof few);
+    CHECK_INT(mft_check_params(&p, few, 2), 4);
+    for (int i = 0; i < 2; ++i) {
+        CHECK_INT(few[i].param, all[i].param);
+        CHECK(strcmp(few[i].key, all[i].key) == 0);
+        CHECK(strcmp(few[i].reason, all[i].reason) == 0);
+    }
+    unsigned char untouched[sizeof few[0]];
+    memset(untouched, 0x5a, sizeof untouched);
+    CHECK(memcmp(&few[2], untouched, sizeof untouched) == 0);
+    CHECK_INT(mft_check_params(&p, NULL, 10), 4);
+    CHECK_INT(mft_check_params(&p, few, -1), 4);
+    CHECK(memcmp(&few[2], untouched, sizeof untouched) == 0);
+
+    /* Deterministic. */
+    CHECK_INT(run(&p), 4);
+    CHECK(memcmp(found, all, sizeof all) == 0);
+}
+
+/* A range the file did not give is said to be MFeval's default where the worst point is. */
+static void test_default_range_note(void)
+{
+    mft_params p;
+    base(&p);
+    set(&p, "PEY1", 0.8);
+    set(&p, "PEY2", 0.2); /* Ey = 0.8 + 0.2 * 1.5 = 1.1 at FZMAX, any camber */
+    p.given[MFT_P_CAMMIN] = p.given[MFT_P_CAMMAX] = 1;
+    const mft_check_issue *is = expect_one(&p, "Ey", NULL, "Ey default FZMAX");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "[FZMAX not in the file: default]");
+    p.given[MFT_P_FZMAX] = 1;
+    is = expect_one(&p, "Ey", NULL, "Ey given FZMAX");
+    if (is)
+        CHECK(strstr(is->reason, "default") == NULL);
+}
+
+int main(void)
+{
+    test_defaults_pass();
+    test_longitudinal();
+    test_between_mfeval_grid_points();
+    test_lateral();
+    test_aligning();
+    test_combined();
+    test_structure();
+    test_bad_input();
+    test_counting_and_order();
+    test_default_range_note();
+    return check_report("test_checks");
+}
