@@ -468,6 +468,204 @@ static void test_default_range_note(void)
         CHECK(strstr(is->reason, "default") == NULL);
 }
 
+/* --- real files ------------------------------------------------------------------------------ */
+
+static int load(const char *path, mft_params *p)
+{
+    mft_error err;
+    mft_status st = mft_tir_load(path, NULL, p, &err);
+    if (st != MFT_OK) {
+        char msg[600];
+        printf("  %s\n", mft_error_format(&err, msg, sizeof msg));
+    }
+    return st == MFT_OK;
+}
+
+static int load_shipped(const char *name, mft_params *p)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
+    int ok = load(path, p);
+    CHECK_MSG(ok, "cannot load %s", path);
+    return ok;
+}
+
+/* The issues of n, as "KEY KEY ..." in order. */
+static const char *keys_of(int n, char *buf, size_t size)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && i < MAX_ISSUES && len < size; ++i)
+        len += (size_t)snprintf(buf + len, size - len, "%s%s", i ? " " : "", found[i].key);
+    return buf;
+}
+
+static void expect_keys(const char *name, int n, const char *keys)
+{
+    char buf[512];
+    keys_of(n, buf, sizeof buf);
+    CHECK_MSG(strcmp(buf, keys) == 0, "%s: issues \"%s\", expected \"%s\"", name, buf, keys);
+}
+
+/* MFeval's deliberately broken example: its zero coefficients and dimensions. */
+static void test_model_unstable(void)
+{
+    mft_params p;
+    if (!load_shipped("Model_Unstable.tir", &p))
+        return;
+    int n = run(&p);
+    print_issues("Model_Unstable.tir", n);
+    expect_keys("Model_Unstable.tir", n, "WIDTH VERTICAL_STIFFNESS PCX1 PDX1 PDY1 Ey QBZ1 Et");
+    const mft_check_issue *is;
+    if ((is = issue_of(n, "PDX1")) != NULL) {
+        CHECK_INT(is->param, MFT_P_PDX1);
+        CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), 0, 0, 0); /* PDX1 = PDX2 = 0 */
+    }
+    if ((is = issue_of(n, "PDY1")) != NULL) {
+        /* most negative muy: Fz = 0 (dfz = -1), gamma = CAMMAX^2, P = PRESMAX */
+        const double dpi = (p.PRESMAX - p.NOMPRES) / p.NOMPRES;
+        const double muy = (p.PDY1 - p.PDY2) * (1 + p.PPY3 * dpi + p.PPY4 * dpi * dpi) *
+                           (1 - p.PDY3 * p.CAMMAX * p.CAMMAX) * p.LMUY;
+        CHECK_NEAR(value_after(is->reason, "muy = Dy/Fz = "), muy, 0, PRINTED_REL_TOL);
+    }
+    if ((is = issue_of(n, "QBZ1")) != NULL) {
+        /* Bt at Fz = 0 (dfz = -1), gamma = CAMMAX: (QBZ1 - QBZ2 + QBZ3)(1 + (QBZ4 + QBZ5) g) */
+        const double Bt = (p.QBZ1 - p.QBZ2 + p.QBZ3) * (1 + (p.QBZ4 + p.QBZ5) * p.CAMMAX);
+        CHECK_NEAR(value_after(is->reason, "Bt = "), Bt, 0, PRINTED_REL_TOL);
+    }
+    if ((is = issue_of(n, "WIDTH")) != NULL)
+        CHECK_INT(is->param, MFT_P_WIDTH);
+}
+
+static void test_shipped_files_pass(void)
+{
+    static const char *const good[] = {"MagicFormula61_Paramerters.tir",
+                                       "MagicFormula62_Paramerters.tir",
+                                       "PacejkaBook_Defaults.tir", "FSAE_Defaults.tir"};
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
+        mft_params p;
+        if (!load_shipped(good[i], &p))
+            continue;
+        int n = run(&p);
+        CHECK_MSG(n == 0, "%s: %d issues", good[i], n);
+        if (n)
+            print_issues(good[i], n);
+    }
+}
+
+/* Two shipped files break the rules by the evaluator's own equations; these are their genuine
+ * findings, kept here so that a change shows (docs/checks.md, "Shipped files").
+ * MF 5.2: MFeval's coefficientCheck refuses MF 5.2, but its Solver clips Ex, Ey, Et and Exa
+ * (with a warning) at these very points of the file's own ranges. */
+static void test_mf52_findings(void)
+{
+    mft_params p;
+    if (!load_shipped("MagicFormula52_Paramerters.tir", &p))
+        return;
+    int n = run(&p);
+    print_issues("MagicFormula52_Paramerters.tir", n);
+    expect_keys("MagicFormula52_Paramerters.tir", n, "Ex Ey Et Exa Gxa Gyk");
+    const mft_check_issue *is = issue_of(n, "Ex");
+    if (is) {
+        /* braking at FZMAX: (PEX1 + PEX2 dfz + PEX3 dfz^2)(1 + PEX4) LEX */
+        const double dfz = (p.FZMAX - p.LFZO * p.FNOMIN) / (p.LFZO * p.FNOMIN);
+        const double Ex = (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1 + p.PEX4) * p.LEX;
+        CHECK_NEAR(value_after(is->reason, "Ex = "), Ex, 0, PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "kappa = -1.5");
+    }
+    if ((is = issue_of(n, "Exa")) != NULL) {
+        const double dfz = (p.FZMIN - p.LFZO * p.FNOMIN) / (p.LFZO * p.FNOMIN);
+        CHECK_NEAR(value_after(is->reason, "Exa = "), p.REX1 + p.REX2 * dfz, 0, PRINTED_REL_TOL);
+    }
+}
+
+/* HoosierR20 gives no ranges at all: over MFeval's default ranges (10 kN on a 1.5 kN tyre,
+ * 1 MPa on a 100 kPa one) its friction and curvature leave the valid region. */
+static void test_hoosier_findings(void)
+{
+    mft_params p;
+    if (!load_shipped("HoosierR20.tir", &p))
+        return;
+    int n = run(&p);
+    print_issues("HoosierR20.tir", n);
+    expect_keys("HoosierR20.tir", n, "Dy Ey");
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i)
+        CHECK_STR_CONTAINS(found[i].reason, "not in the file: default]");
+    /* Around its own pressure and load, friction is positive; Ey still exceeds 1 at light
+     * loads: (PEY1 - PEY2)(1 - PEY3) = 1.145 at Fz = 0 even without camber (Ey <= 1 needs
+     * Fz > 577 N at zero camber). */
+    p.PRESMIN = 0.8 * p.NOMPRES;
+    p.PRESMAX = 1.2 * p.NOMPRES;
+    p.FZMIN = 0;
+    p.FZMAX = 2 * p.FNOMIN;
+    p.CAMMIN = p.CAMMAX = 0;
+    n = run(&p);
+    expect_keys("HoosierR20.tir, own ranges", n, "Ey");
+    const mft_check_issue *is = issue_of(n, "Ey");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Ey = "), (p.PEY1 - p.PEY2) * (1 - p.PEY3) * p.LEY, 0,
+                   PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "Fz = 0 N");
+    }
+    p.FZMIN = 600;
+    CHECK_INT(run(&p), 0);
+}
+
+/* The other public files (../shared, tests only): printed, not asserted. */
+static void print_extra_files(void)
+{
+    static const char *const names[] = {
+        "OpenTire_Sandbox__TNO_car205_60R15.tir",
+        "mathworks_Simscape-Vehicle-Templates__Bus_270_70R22.tir",
+        "mathworks_Simscape-Vehicle-Templates__Truck_214_10R39.tir",
+        "mathworks_Simscape-Vehicle-Templates__Truck_430_50R38.tir",
+        "mathworks_Simscape-Vehicle-Templates__car145_70R13.tir",
+        "mathworks_Simscape-Vehicle-Templates__car205_60R19.tir",
+        "mathworks_Simscape-Vehicle-Templates__car213_40R21.tir",
+        "mathworks_Simscape-Vehicle-Templates__car235_50R24.tir",
+        "mathworks_Simscape-Vehicle-Templates__car235_80R17.tir",
+        "mathworks_Simscape-Vehicle-Templates__fsae190_50R10.tir",
+        "mfeval_examples__FSAE_Defaults.tir",
+        "mfeval_examples__MagicFormula52_Paramerters.tir",
+        "mfeval_examples__MagicFormula61_Paramerters.tir",
+        "mfeval_examples__MagicFormula62_Paramerters.tir",
+        "mfeval_examples__Model_Unstable.tir",
+        "mfeval_examples__PacejkaBook_Defaults.tir",
+        "nusfsae_NUS_LTS__LTS_25.0__One_wheel__Hoosier_6_18_10_LC0_C2000.tir",
+        "nusfsae_NUS_LTS__LTS_25.0__One_wheel__magicformula.tir",
+        "nusfsae_NUS_LTS__LTS_25.0__Tyre_Model__HoosierR20.tir",
+        "nusfsae_NUS_LTS__LTS_25.0__Tyre_Model__magicformula.tir",
+        "nusfsae_NUS_LTS__MFeval__+mfeval__R25B_aligning_torque.tir",
+        "nusfsae_NUS_LTS__doc__examples__FSAE_Defaults.tir",
+        "nusfsae_NUS_LTS__doc__examples__MagicFormula52_Parameters.tir",
+        "nusfsae_NUS_LTS__doc__examples__MagicFormula62_Parameters.tir",
+        "nusfsae_NUS_LTS__doc__examples__Model_Unstable.tir",
+        "nusfsae_NUS_LTS__doc__examples__PacejkaBook_Defaults.tir",
+        "projectchrono_chrono__335_65R22_5_G275MSA_40psi.tir",
+        "projectchrono_chrono__CityBus_Pac02Tire.tir",
+        "projectchrono_chrono__Generic_Pac02Tire.tir",
+        "projectchrono_chrono__HMMWV_Pac02Tire.tir",
+        "projectchrono_chrono__MAN_5t_pacejka.tir",
+        "projectchrono_chrono__mf_185_80R14.tir",
+    };
+    char path[512];
+    snprintf(path, sizeof path, "%s/tyres-extra/README.md", MFT_SHARED_DIR);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        printf("skip: %s/tyres-extra not present\n", MFT_SHARED_DIR);
+        return;
+    }
+    fclose(f);
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+        mft_params p;
+        snprintf(path, sizeof path, "%s/tyres-extra/%s", MFT_SHARED_DIR, names[i]);
+        printf("%s:\n", names[i]);
+        if (!load(path, &p))
+            continue;
+        print_issues("  checks", run(&p));
+    }
+}
+
 int main(void)
 {
     test_defaults_pass();
@@ -480,5 +678,10 @@ int main(void)
     test_bad_input();
     test_counting_and_order();
     test_default_range_note();
+    test_model_unstable();
+    test_shipped_files_pass();
+    test_mf52_findings();
+    test_hoosier_findings();
+    print_extra_files();
     return check_report("test_checks");
 }
