@@ -28,18 +28,19 @@ void mft_bench_wheel(void (*report)(const char *name, double ns));
 #define CALIBRATE_NS 10000000.0 /* passes are calibrated on a 10 ms run */
 
 /* libm calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, want_iKya 0, on this
- * benchmark's points (the same with omega given or estimated). Counted on mf.c as of commit
- * 87ce649 by compiling it with -fno-builtin (so sqrt is a call too) and linking with
- * -Wl,--wrap=sin,--wrap=cos,... with a counter in each wrapper: every point makes exactly these
- * calls. (MF 6.2 makes 14.2 tan, 12.2 pow, 18.2 sqrt on average: its loaded-radius solve; MF 5.2
- * 10 sin, 28 atan, 2 exp, no pow/cbrt. want_iKya triples every count.) */
+ * benchmark's points (the same with omega given or estimated), counted on mf.c of commit
+ * 9ccecb8 with docs/tools/libm-count.sh (the library compiled -fno-builtin so sqrt is a call
+ * too, linked with -Wl,--wrap=sin,... and a counter in each wrapper): every point makes exactly
+ * these calls. Re-run the script after mf.c changes. (MF 6.2: 5 tan, 10.9 pow, 12 sqrt on
+ * average, its loaded-radius solve; MF 5.2: 10 sin, 27 atan, 2 exp, no pow or cbrt; want_iKya
+ * triples every count.) */
 #define FLOOR_SIN 7
-#define FLOOR_COS 9
+#define FLOOR_COS 8
 #define FLOOR_TAN 4
-#define FLOOR_ATAN 27
+#define FLOOR_ATAN 26
 #define FLOOR_EXP 1
 #define FLOOR_POW 2
-#define FLOOR_SQRT 10
+#define FLOOR_SQRT 11
 #define FLOOR_ACOS 0 /* acos is only called in turn-slip modes */
 #define FLOOR_CBRT 1
 
