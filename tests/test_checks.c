@@ -325,9 +325,9 @@ static void test_combined(void)
 
 static void test_structure(void)
 {
-    static const char *const positive[] = {"FNOMIN", "LFZO",   "UNLOADED_RADIUS",
-                                           "WIDTH",  "VERTICAL_STIFFNESS", "NOMPRES",
-                                           "INFLPRES", "LONGVL", "VXLOW"};
+    static const char *const positive[] = {
+        "FNOMIN",  "LFZO",     "UNLOADED_RADIUS", "WIDTH", "VERTICAL_STIFFNESS",
+        "NOMPRES", "INFLPRES", "LONGVL",          "VXLOW"};
     mft_params p;
     for (size_t i = 0; i < sizeof positive / sizeof positive[0]; ++i) {
         base(&p);
@@ -540,8 +540,8 @@ static void test_model_unstable(void)
 static void test_shipped_files_pass(void)
 {
     static const char *const good[] = {"MagicFormula61_Paramerters.tir",
-                                       "MagicFormula62_Paramerters.tir",
-                                       "PacejkaBook_Defaults.tir", "FSAE_Defaults.tir"};
+                                       "MagicFormula62_Paramerters.tir", "PacejkaBook_Defaults.tir",
+                                       "FSAE_Defaults.tir"};
     for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
         mft_params p;
         if (!load_shipped(good[i], &p))

@@ -63,8 +63,7 @@ typedef struct report {
     int count;
 } report;
 
-static void add_issue(report *r, int param, const char *key, const char *fmt, ...)
-    MFT_PRINTF(4, 5);
+static void add_issue(report *r, int param, const char *key, const char *fmt, ...) MFT_PRINTF(4, 5);
 
 static void add_issue(report *r, int param, const char *key, const char *fmt, ...)
 {
@@ -138,9 +137,9 @@ static double Bt_of(const mft_params *p, double dfz, double gamma)
 static double Et_of(const mft_params *p, double dfz, double gamma, double alpha)
 {
     const double Bt = Bt_of(p, dfz, gamma);
-    const double Ct = p->QCZ1;                                                  /* (4.E41) */
+    const double Ct = p->QCZ1;                                                      /* (4.E41) */
     const double SHt = p->QHZ1 + p->QHZ2 * dfz + (p->QHZ3 + p->QHZ4 * dfz) * gamma; /* (4.E35) */
-    const double alphat = alpha + SHt;                                          /* (4.E34) */
+    const double alphat = alpha + SHt;                                              /* (4.E34) */
     return (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
            (1 + (p->QEZ4 + p->QEZ5 * gamma) * (2 / M_PI) * atan(Bt * Ct * alphat)); /* (4.E44) */
 }
@@ -250,8 +249,8 @@ static void describe_place(const grid *g, const worst *w, char *place, size_t ps
 
 /* Reports w when it fails: "<what> = <value> > 1 at <place> <eq>: <why> [<note>]". param/key
  * name the coefficient blamed (-1 and the quantity for a combination). */
-static void judge(report *r, const grid *g, const worst *w, int lower, int param,
-                  const char *key, const char *what, const char *eq, const char *why)
+static void judge(report *r, const grid *g, const worst *w, int lower, int param, const char *key,
+                  const char *what, const char *eq, const char *why)
 {
     if (!w->seen || !fails(w, lower))
         return;
@@ -300,8 +299,8 @@ static void check_longitudinal(report *r, const grid *g)
     for (int i = 0; i < GRID_N; ++i)
         for (int k = 0; k < GRID_N; ++k)
             for (int m = 0; m < GRID_N; ++m)
-                consider(&w, 1, mux_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1,
-                         -1, k, m, 0);
+                consider(&w, 1, mux_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1, -1, k,
+                         m, 0);
     judge_blamed(r, g, &w, blame_positive(p->PDX1, MFT_P_PDX1, p->LMUX, MFT_P_LMUX), "Dx",
                  "mux = Dx/Fz", "(4.E12, 4.E13)", "friction must be > 0");
 
@@ -330,8 +329,8 @@ static void check_lateral(report *r, const grid *g)
     for (int i = 0; i < GRID_N; ++i)
         for (int k = 0; k < GRID_N; ++k)
             for (int m = 0; m < GRID_N; ++m)
-                consider(&w, 1, muy_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1,
-                         -1, k, m, 0);
+                consider(&w, 1, muy_of(p, g->dfz[i], g->dpi[m], g->ax[AX_GAMMA].v[k]), i, -1, -1, k,
+                         m, 0);
     judge_blamed(r, g, &w, blame_positive(p->PDY1, MFT_P_PDY1, p->LMUY, MFT_P_LMUY), "Dy",
                  "muy = Dy/Fz", "(4.E22, 4.E23)", "friction must be > 0");
 
@@ -341,8 +340,8 @@ static void check_lateral(report *r, const grid *g)
     for (int i = 0; i < GRID_N; ++i)
         for (int k = 0; k < GRID_N; ++k)
             for (int s = 0; s < 2; ++s)
-                consider(&w, 0, Ey_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], signs[s]), i, -1, -1,
-                         k, -1, signs[s]);
+                consider(&w, 0, Ey_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], signs[s]), i, -1, -1, k,
+                         -1, signs[s]);
     judge(r, g, &w, 0, -1, "Ey", "Ey", "(4.E24)", "clipped to 1");
 }
 
@@ -371,9 +370,8 @@ static void check_aligning(report *r, const grid *g)
     for (int i = 0; i < GRID_N; ++i)
         for (int k = 0; k < GRID_N; ++k)
             for (int a = 0; a < GRID_N; ++a)
-                consider(&w, 0,
-                         Et_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], g->ax[AX_ALPHA].v[a]), i, -1,
-                         a, k, -1, 0);
+                consider(&w, 0, Et_of(p, g->dfz[i], g->ax[AX_GAMMA].v[k], g->ax[AX_ALPHA].v[a]), i,
+                         -1, a, k, -1, 0);
     judge(r, g, &w, 0, -1, "Et", "Et", "(4.E44)", "clipped to 1");
 }
 
@@ -386,10 +384,10 @@ static void check_combined_x(report *r, const grid *g)
     worst_init(&w);
     for (int j = 0; j < GRID_N; ++j)
         for (int k = 0; k < GRID_N; ++k)
-            consider(&w, 1, Bxa_of(p, g->ax[AX_KAPPA].v[j], g->ax[AX_GAMMA].v[k]), -1, j, -1, k,
-                     -1, 0);
-    judge_blamed(r, g, &w, blame_positive(p->RBX1, MFT_P_RBX1, p->LXAL, MFT_P_LXAL), "Bxa",
-                 "Bxa", "(4.E54)", NULL);
+            consider(&w, 1, Bxa_of(p, g->ax[AX_KAPPA].v[j], g->ax[AX_GAMMA].v[k]), -1, j, -1, k, -1,
+                     0);
+    judge_blamed(r, g, &w, blame_positive(p->RBX1, MFT_P_RBX1, p->LXAL, MFT_P_LXAL), "Bxa", "Bxa",
+                 "(4.E54)", NULL);
 
     /* Exa <= 1 (4.E56) over load. */
     worst_init(&w);
@@ -425,10 +423,10 @@ static void check_combined_y(report *r, const grid *g)
     worst_init(&w);
     for (int a = 0; a < GRID_N; ++a)
         for (int k = 0; k < GRID_N; ++k)
-            consider(&w, 1, Byk_of(p, g->ax[AX_ALPHA].v[a], g->ax[AX_GAMMA].v[k]), -1, -1, a, k,
-                     -1, 0);
-    judge_blamed(r, g, &w, blame_positive(p->RBY1, MFT_P_RBY1, p->LYKA, MFT_P_LYKA), "Byk",
-                 "Byk", "(4.E62)", NULL);
+            consider(&w, 1, Byk_of(p, g->ax[AX_ALPHA].v[a], g->ax[AX_GAMMA].v[k]), -1, -1, a, k, -1,
+                     0);
+    judge_blamed(r, g, &w, blame_positive(p->RBY1, MFT_P_RBY1, p->LYKA, MFT_P_LYKA), "Byk", "Byk",
+                 "(4.E62)", NULL);
 
     /* Eyk <= 1 (4.E64) over load. */
     worst_init(&w);
@@ -468,13 +466,14 @@ static void check_range(report *r, const mft_params *p, int lo_id, int hi_id)
 {
     double lo = *mft_param_cptr(p, lo_id), hi = *mft_param_cptr(p, hi_id);
     if (lo > hi)
-        ADD_KEY(r, lo_id, "%s = %.6g > %s = %.6g: the valid range is empty (the checks use the "
+        ADD_KEY(r, lo_id,
+                "%s = %.6g > %s = %.6g: the valid range is empty (the checks use the "
                 "interval between them)",
                 key_name(lo_id), lo, key_name(hi_id), hi);
 }
 
-static void fill_axis(axis *ax, const char *name, const char *unit, int lo_id, int hi_id,
-                      double lo, double hi)
+static void fill_axis(axis *ax, const char *name, const char *unit, int lo_id, int hi_id, double lo,
+                      double hi)
 {
     ax->name = name;
     ax->unit = unit;
@@ -496,10 +495,10 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     mft_model model = p->model;
     if (model == MFT_MODEL_NONE) {
         const double f = p->FITTYP;
-        model = f == 61 ? MFT_MODEL_MF61
-                : f == 62 ? MFT_MODEL_MF62
+        model = f == 61               ? MFT_MODEL_MF61
+                : f == 62             ? MFT_MODEL_MF62
                 : (f == 6 || f == 21) ? MFT_MODEL_MF52
-                          : MFT_MODEL_NONE;
+                                      : MFT_MODEL_NONE;
         if (model == MFT_MODEL_NONE) {
             ADD_KEY(r, MFT_P_FITTYP,
                     "FITTYP = %.6g is not a model mftyre evaluates (61, 62, 6 or 21); checked "
@@ -534,8 +533,8 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     if (p->FNOMIN > 0 && p->VERTICAL_STIFFNESS > 0 && p->UNLOADED_RADIUS > 0) {
         /* Q_FZ1 = sqrt((Cz0 R0 / Fz0)^2 - 4 Q_FZ2), Besselink et al. (2010) eq. (4). (With
          * Cz0 or R0 not positive it is already reported above.) */
-        const double disc = sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) -
-                            4 * p->Q_FZ2;
+        const double disc =
+            sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2;
         if (disc < 0)
             ADD_KEY(r, MFT_P_Q_FZ2,
                     "(Cz0*R0/Fz0)^2 - 4*Q_FZ2 = %.6g < 0: Q_FZ1 = sqrt of it is imaginary "
@@ -570,7 +569,7 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     fill_axis(&g.ax[AX_GAMMA], "gamma", " rad", MFT_P_CAMMIN, MFT_P_CAMMAX, p->CAMMIN, p->CAMMAX);
     fill_axis(&g.ax[AX_P], "P", " Pa", MFT_P_PRESMIN, MFT_P_PRESMAX, p->PRESMIN, p->PRESMAX);
     for (int i = 0; i < GRID_N; ++i) {
-        g.dfz[i] = (g.ax[AX_FZ].v[i] - Fz0_prime) / Fz0_prime;    /* (4.E2a) */
+        g.dfz[i] = (g.ax[AX_FZ].v[i] - Fz0_prime) / Fz0_prime;  /* (4.E2a) */
         g.dpi[i] = (g.ax[AX_P].v[i] - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
     }
 
