@@ -72,7 +72,7 @@ static double c_atan(double c, double x)
 /* The Magic Formula's inner argument atan(Bx - E (Bx - atan(Bx))) (4.E9 and its kin). */
 static double mf_atan(double Bx, double E)
 {
-    return atan(Bx - E * (Bx - atan(Bx)));
+    return E == 0 ? atan(Bx) : atan(Bx - E * (Bx - atan(Bx)));
 }
 
 /* The operating point after MFeval's input processing (parseInputs) and the basic
