@@ -188,6 +188,15 @@ static int from_rl_solve(int col)
     return col == OUT_RL || col == OUT_RHO || col == OUT_CZ || col == OUT_2A || col == OUT_2B;
 }
 
+/* 1 when MFeval's MF 6.2 loaded radius (out: a row's 30 outputs) is above the free-spinning
+ * radius R_omega = R0 (Q_RE0 + Q_V1 (omega R0 / V0)^2) (Besselink (1)) at that row's omega. */
+static int above_free_radius(const mft_params *p, const double *out)
+{
+    double R0 = p->UNLOADED_RADIUS, w = out[OUT_OMEGA] * R0 / p->LONGVL;
+    double Romega = R0 * (p->Q_RE0 + p->Q_V1 * w * w);
+    return out[OUT_RL] > Romega;
+}
+
 static tyre_summary *summary_for(run_state *st, const char *tir)
 {
     for (int i = 0; i < st->ntyres; ++i)
@@ -279,6 +288,7 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     for (int c = 0; c < MFT_OUTPUT_COUNT; ++c)
         worst[c].tol = is_iterated(c, e->ninputs) ? TOL_ITERATED : TOL_CLOSED;
     long eval_failures = 0, nonfinite = 0, first_nonfinite_row = 0, degenerate = 0;
+    long second_root = 0;
     int first_nonfinite_col = 0;
 
     for (long r = 0; ref && rlok && r < nrows; ++r) {
@@ -317,6 +327,12 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
             }
             if (mf62 && from_rl_solve(c) && !rlok[r])
                 continue;
+            if (mf62 && from_rl_solve(c) && above_free_radius(&p, row + e->ninputs)) {
+                /* MFeval's secant converged on the second root of Fz(Rl) = Fz above the free
+                 * radius (docs/mfeval-choices.md, MF 6.2 loaded radius): not the tyre. */
+                second_root += c == OUT_RL;
+                continue;
+            }
             double cz_ref = row[e->ninputs + OUT_CZ];
             if ((c == OUT_RHO || c == OUT_RL) && !isfinite(cz_ref)) {
                 /* MFeval's Cz = Inf rows (Q_FZ2 = 0, turn slip at Vx = 0) come with rho = 0
@@ -354,9 +370,14 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
         t->files++;
         t->rows += nrows;
     }
-    if (!st->quiet)
-        printf("%s (%s, mode %d, %ld rows): worst scaled error per column (row)\n", e->file, e->tir,
-               e->mode, nrows);
+    if (!st->quiet) {
+        printf("%s (%s, mode %d, %ld rows", e->file, e->tir, e->mode, nrows);
+        if (degenerate)
+            printf("; rho, Rl skipped in %ld rows where MFeval's Cz = Inf", degenerate / 2);
+        if (second_root)
+            printf("; radii skipped in %ld rows where MFeval's Rl > R_omega", second_root);
+        printf("): worst scaled error per column (row)\n");
+    }
     int shown = 0;
     for (int c = 0; c < MFT_OUTPUT_COUNT; ++c) {
         if (c == OUT_IKYA)
