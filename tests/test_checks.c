@@ -461,7 +461,7 @@ static void test_default_range_note(void)
     p.given[MFT_P_CAMMIN] = p.given[MFT_P_CAMMAX] = 1;
     const mft_check_issue *is = expect_one(&p, "Ey", NULL, "Ey default FZMAX");
     if (is)
-        CHECK_STR_CONTAINS(is->reason, "[FZMAX not in the file: default]");
+        CHECK_STR_CONTAINS(is->reason, "[defaults: FZMAX]");
     p.given[MFT_P_FZMAX] = 1;
     is = expect_one(&p, "Ey", NULL, "Ey given FZMAX");
     if (is)
@@ -590,7 +590,7 @@ static void test_hoosier_findings(void)
     print_issues("HoosierR20.tir", n);
     expect_keys("HoosierR20.tir", n, "Dy Ey");
     for (int i = 0; i < n && i < MAX_ISSUES; ++i)
-        CHECK_STR_CONTAINS(found[i].reason, "not in the file: default]");
+        CHECK_STR_CONTAINS(found[i].reason, "[defaults: ");
     /* Around its own pressure and load, friction is positive; Ey still exceeds 1 at light
      * loads: (PEY1 - PEY2)(1 - PEY3) = 1.145 at Fz = 0 even without camber (Ey <= 1 needs
      * Fz > 577 N at zero camber). */

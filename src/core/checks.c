@@ -213,8 +213,8 @@ static int fails(const worst *w, int lower)
 }
 
 /* Writes " at Fz = 8000 N, kappa = 0.4" for the axes w depends on into place and, when the
- * worst point lies on a range bound the file did not give, " [FZMAX not in the file: default]"
- * into note. */
+ * worst point lies on range bounds the file did not give (MFeval's defaults were used),
+ * " [defaults: FZMAX, CAMMAX]" into note. */
 static void describe_place(const grid *g, const worst *w, char *place, size_t psize, char *note,
                            size_t nsize)
 {
@@ -231,7 +231,7 @@ static void describe_place(const grid *g, const worst *w, char *place, size_t ps
     if (w->sign && n < psize)
         snprintf(place + n, psize - n, "%salpha_y %s 0", sep, w->sign > 0 ? ">" : "<");
     n = 0;
-    const char *dsep = " [";
+    const char *dsep = " [defaults: ";
     for (int a = 0; a < AX_COUNT && n < nsize; ++a) {
         const axis *ax = &g->ax[a];
         const int i = w->at[a];
@@ -244,7 +244,7 @@ static void describe_place(const grid *g, const worst *w, char *place, size_t ps
         dsep = ", ";
     }
     if (n > 0 && n < nsize)
-        snprintf(note + n, nsize - n, " not in the file: default]");
+        snprintf(note + n, nsize - n, "]");
 }
 
 /* Reports w when it fails: "<what> = <value> > 1 at <place> <eq>: <why> [<note>]". param/key
@@ -411,7 +411,7 @@ static void check_combined_x(report *r, const grid *g)
                 }
             }
     }
-    judge(r, g, &w, 1, -1, "Gxa", "Gxa", "(4.E51)", "combined slip reverses Fx");
+    judge(r, g, &w, 1, -1, "Gxa", "Gxa", "(4.E51)", "Fx reverses sign");
 }
 
 static void check_combined_y(report *r, const grid *g)
@@ -450,7 +450,7 @@ static void check_combined_y(report *r, const grid *g)
                 }
             }
     }
-    judge(r, g, &w, 1, -1, "Gyk", "Gyk", "(4.E59)", "combined slip reverses Fy");
+    judge(r, g, &w, 1, -1, "Gyk", "Gyk", "(4.E59)", "Fy reverses sign");
 }
 
 /* --- structure ------------------------------------------------------------------------------ */
