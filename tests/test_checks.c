@@ -295,8 +295,13 @@ static void test_combined(void)
     base(&p);
     set(&p, "RCX1", 3);
     is = expect_one(&p, "Gxa", NULL, "Gxa");
-    if (is)
+    if (is) {
         CHECK(value_after(is->reason, "Gxa = ") < 0);
+        /* The longest kind of reason (four axes, defaulted bounds) is not cut short. */
+        size_t len = strlen(is->reason);
+        CHECK(len + 1 < sizeof is->reason);
+        CHECK(len > 0 && is->reason[len - 1] == ']');
+    }
     /* Without combined-slip coefficients the group is skipped (as MFeval does). */
     set(&p, "RBX1", 0);
     CHECK_INT(run(&p), 0);
