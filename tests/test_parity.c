@@ -107,8 +107,12 @@ static char **read_lines(const char *path, long *count)
         return NULL;
     long cap = 1024, n = 0;
     char **lines = malloc((size_t)cap * sizeof *lines);
+    if (!lines) {
+        fclose(f);
+        return NULL;
+    }
     char buf[8192];
-    while (lines && fgets(buf, sizeof buf, f)) {
+    while (fgets(buf, sizeof buf, f)) {
         size_t len = strlen(buf);
         if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
             fprintf(stderr, "%s: line %ld longer than %zu bytes\n", path, n + 1, sizeof buf);
