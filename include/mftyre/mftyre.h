@@ -321,8 +321,16 @@ MFT_API const char *mft_output_name(int i);
  * Coefficient checks (src/core/checks.c)
  * ------------------------------------------------------------------------------------------- */
 
+/// How bad a finding is. ERROR: the model is physically wrong somewhere in the file's own
+/// ranges (no or negative friction, zero stiffness, Cx/Cy/Bt/Ct <= 0, nonsense dimensions).
+/// WARNING: a curvature factor E > 1 (the evaluator clips it to 1 in limit-check modes, as
+/// MFeval does), a combined-slip weighting that turns negative at a corner of the ranges, or
+/// anything found only because a range limit was left at MFeval's default.
+typedef enum mft_check_severity { MFT_CHECK_ERROR = 0, MFT_CHECK_WARNING = 1 } mft_check_severity;
+
 /// One implausible or unstable coefficient found by mft_check_params.
 typedef struct mft_check_issue {
+    mft_check_severity severity;
     int param;         /* mft_param_id of the key at fault, or -1 when it is a combination */
     char key[32];      /* the key (or a short name of the quantity, e.g. "Dx") */
     char reason[192];  /* why, with the offending value and where (load, slip) it happens */
@@ -331,7 +339,8 @@ typedef struct mft_check_issue {
 /// Checks p for physically implausible or unstable coefficients over the file's load and slip
 /// ranges (negative friction, Cx/Dx/Ey/Bt/Et out of their valid ranges, ...), as MFeval's
 /// coefficientCheck does. Writes at most max issues to issues (may be NULL when max is 0) and
-/// returns how many were found in all (may exceed max). 0 = nothing to report.
+/// returns how many were found in all (may exceed max). 0 = nothing to report. A file "passes"
+/// when no issue has severity MFT_CHECK_ERROR.
 MFT_API int mft_check_params(const mft_params *p, mft_check_issue *issues, int max);
 
 #ifdef __cplusplus
