@@ -283,6 +283,23 @@ static void test_details(void)
     CHECK_INT(strlen(p.FUNCTION_NAME), MFT_STR_MAX - 1);
     CHECK_INT(w.count, 1);
     CHECK(find_warning(&w, 2, "FUNCTION_NAME: text of 200 bytes cut to 63") >= 0);
+    /* a cut that ends in blanks is trimmed like any stored text (found by fuzz_tir) */
+    snprintf(text, sizeof text, "FITTYP = 61\nFUNCTION_NAME = '%.60s      yyy'\n", longval);
+    CHECK_INT(parse_str(text, &w, &p, &err), MFT_OK);
+    CHECK_INT(strlen(p.FUNCTION_NAME), 60);
+    check_round_trip(&p, "cut text");
+    /* a cut never splits a UTF-8 character: 63 bytes would end in half of the 32nd */
+    char utf8[256];
+    size_t u = 0;
+    for (int i = 0; i < 40; ++i) {
+        utf8[u++] = (char)0xC3;
+        utf8[u++] = (char)0xA9; /* e acute */
+    }
+    utf8[u] = '\0';
+    snprintf(text, sizeof text, "FITTYP = 61\nFUNCTION_NAME = '%s'\n", utf8);
+    CHECK_INT(parse_str(text, &w, &p, &err), MFT_OK);
+    CHECK_INT(strlen(p.FUNCTION_NAME), 62);
+    CHECK_INT((unsigned char)p.FUNCTION_NAME[61], 0xA9);
     /* a 200 kB comment line and a 100 kB unknown key: no line limit */
     size_t big = 200000;
     char *huge = malloc(big + 64);

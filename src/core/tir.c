@@ -480,6 +480,8 @@ static void store_text(tir_parser *ps, char *field, const char *key, span v)
         n = MFT_STR_MAX - 1;
         while (n > 0 && ((unsigned char)v.s[n] & 0xC0) == 0x80)
             --n;
+        while (n > 0 && is_blank(v.s[n - 1])) /* stored texts are trimmed, cut ones too */
+            --n;
         warnf(ps, ps->line, "%s: text of %zu bytes cut to %zu (longest kept: %d)", key, v.n, n,
               MFT_STR_MAX - 1);
     }
