@@ -184,6 +184,17 @@ MFT_API int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_w
  * .tir reader and writer (src/core/tir.c)
  * ------------------------------------------------------------------------------------------- */
 
+/* What the reader accepts and does (details at the top of src/core/tir.c):
+ * - [SECTION], KEY = value, `$`/`!` comments (not inside quotes), '...' or "..." texts, LF/CRLF/
+ *   CR, tables ({...} headers and rows of numbers) skipped; keys are case-insensitive and found
+ *   in any section; MASS is the unit in [UNITS] and the tyre mass (MASS1) elsewhere.
+ * - [UNITS] converts every key with a physical unit to SI; MF coefficients are dimensionless and
+ *   are not converted. The unit keys (LENGTH ...) keep the file's names; the numbers are SI.
+ * - Warnings (never fatal): unknown keys and sections, duplicates (last wins), texts cut to
+ *   MFT_STR_MAX - 1, bad numbers of keys the file's model does not use (MFeval's default kept).
+ * - Errors: MFT_ERR_IO, MFT_ERR_NOT_TEXT, MFT_ERR_SYNTAX, MFT_ERR_VALUE (a bad number the model
+ *   uses), MFT_ERR_UNIT (unknown unit, or [UNITS] after values), MFT_ERR_MODEL (FITTYP). */
+
 /// Options of the reader. Zero-initialised is valid (no warnings delivered).
 typedef struct mft_tir_options {
     mft_warn_fn warn; /* may be NULL */

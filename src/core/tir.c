@@ -890,6 +890,7 @@ mft_status mft_tir_parse(const char *text, size_t len, const char *name,
     ps.opts = opts;
     ps.p = p;
     ps.err = err;
+    ps.section = (span){"", 0}; /* keys before the first header: no section */
     for (int d = 0; d < DIM_COUNT; ++d) {
         ps.base[d].mul = 1;
         ps.base[d].div = 1;
