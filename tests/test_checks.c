@@ -64,7 +64,8 @@ static void print_issues(const char *name, int n)
 {
     printf("%s: %d issue(s)\n", name, n);
     for (int i = 0; i < n && i < MAX_ISSUES; ++i)
-        printf("  %-18s %s\n", found[i].key, found[i].reason);
+        printf("  %-7s %-18s %s\n", found[i].severity == MFT_CHECK_ERROR ? "ERROR" : "warning",
+               found[i].key, found[i].reason);
 }
 
 /* Exactly one issue, on `key`, blamed on table key `param_key` (NULL = a combination, -1). */
