@@ -19,14 +19,33 @@
 /* Room for every issue any set here can have. */
 #define MAX_ISSUES 64
 
-/* MFeval's defaults (params.def) as MF 6.1: these pass every check. */
+static const int range_keys[] = {MFT_P_FZMIN,  MFT_P_FZMAX,  MFT_P_KPUMIN, MFT_P_KPUMAX,
+                                  MFT_P_ALPMIN, MFT_P_ALPMAX, MFT_P_CAMMIN, MFT_P_CAMMAX,
+                                  MFT_P_PRESMIN, MFT_P_PRESMAX};
+#define RANGE_KEY_COUNT ((int)(sizeof range_keys / sizeof range_keys[0]))
+
+/* Marks every range bound as given by the file (1) or left at MFeval's default (0). */
+static void ranges_given(mft_params *p, int given)
+{
+    for (int i = 0; i < RANGE_KEY_COUNT; ++i)
+        p->given[range_keys[i]] = (unsigned char)given;
+}
+
+/* MFeval's defaults (params.def) as MF 6.1, with the ranges marked as given by the file (so a
+ * finding is judged over them, not demoted as a defaults-only one): these pass every check. */
 static void base(mft_params *p)
 {
     mft_params_default(p);
     p->FITTYP = 61;
     p->given[MFT_P_FITTYP] = 1;
+    ranges_given(p, 1);
     mft_error err;
     CHECK_INT(mft_params_finalize(p, &err), MFT_OK);
+}
+
+static const char *sev_name(mft_check_severity s)
+{
+    return s == MFT_CHECK_ERROR ? "ERROR" : s == MFT_CHECK_WARNING ? "warning" : "?";
 }
 
 static void set(mft_params *p, const char *key, double v)
@@ -64,13 +83,30 @@ static void print_issues(const char *name, int n)
 {
     printf("%s: %d issue(s)\n", name, n);
     for (int i = 0; i < n && i < MAX_ISSUES; ++i)
-        printf("  %-7s %-18s %s\n", found[i].severity == MFT_CHECK_ERROR ? "ERROR" : "warning",
-               found[i].key, found[i].reason);
+        printf("  %-7s %-18s %s\n", sev_name(found[i].severity), found[i].key, found[i].reason);
 }
 
-/* Exactly one issue, on `key`, blamed on table key `param_key` (NULL = a combination, -1). */
+/* How many of the first n issues are errors. */
+static int errors_of(int n)
+{
+    int e = 0;
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i)
+        e += found[i].severity == MFT_CHECK_ERROR;
+    return e;
+}
+
+static void expect_severity(const mft_check_issue *is, mft_check_severity sev, const char *what)
+{
+    if (is)
+        CHECK_MSG(is->severity == sev, "%s: %s is %s, expected %s", what, is->key,
+                  sev_name(is->severity), sev_name(sev));
+}
+
+/* Exactly one issue, on `key`, blamed on table key `param_key` (NULL = a combination, -1),
+ * with severity sev. */
 static const mft_check_issue *expect_one(const mft_params *p, const char *key,
-                                         const char *param_key, const char *case_name)
+                                         const char *param_key, mft_check_severity sev,
+                                         const char *case_name)
 {
     int n = run(p);
     CHECK_MSG(n == 1, "%s: %d issues", case_name, n);
@@ -80,6 +116,7 @@ static const mft_check_issue *expect_one(const mft_params *p, const char *key,
     CHECK_MSG(is != NULL, "%s: no issue on %s", case_name, key);
     if (is)
         CHECK_INT(is->param, param_key ? mft_param_find(param_key) : -1);
+    expect_severity(is, sev, case_name);
     return is;
 }
 
@@ -106,20 +143,20 @@ static void test_longitudinal(void)
 
     base(&p);
     set(&p, "PCX1", -0.5);
-    is = expect_one(&p, "PCX1", "PCX1", "PCX1 < 0");
+    is = expect_one(&p, "PCX1", "PCX1", MFT_CHECK_ERROR, "PCX1 < 0");
     if (is) {
         CHECK_STR_CONTAINS(is->reason, "Cx = PCX1*LCX = -0.5");
         CHECK_STR_CONTAINS(is->reason, "(4.E11)");
     }
     base(&p);
     set(&p, "LCX", 0);
-    expect_one(&p, "LCX", "LCX", "LCX = 0");
+    expect_one(&p, "LCX", "LCX", MFT_CHECK_ERROR, "LCX = 0");
 
     /* mux = (PDX1 + PDX2 dfz) LMUX: 1.3 - 1.0 * 1.5 = -0.2 at FZMAX = 10000 N (dfz = 1.5),
      * positive at FNOMIN: a combination, reported where it is worst. */
     base(&p);
     set(&p, "PDX2", -1.0);
-    is = expect_one(&p, "Dx", NULL, "PDX2 large");
+    is = expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PDX2 large");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), -0.2, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
@@ -127,16 +164,16 @@ static void test_longitudinal(void)
     }
     base(&p);
     set(&p, "PDX1", -1);
-    expect_one(&p, "PDX1", "PDX1", "PDX1 < 0");
+    expect_one(&p, "PDX1", "PDX1", MFT_CHECK_ERROR, "PDX1 < 0");
     base(&p);
     set(&p, "LMUX", 0);
-    expect_one(&p, "LMUX", "LMUX", "LMUX = 0");
+    expect_one(&p, "LMUX", "LMUX", MFT_CHECK_ERROR, "LMUX = 0");
 
     /* Pressure: mux (1 + PPX3 dpi) with PRESMAX = 1e6, NOMPRES = 2.2e5: dpi = 3.5454...;
      * PPX3 = -0.5 gives 1.3 * (1 - 1.7727) < 0 at PRESMAX (and at every load). */
     base(&p);
     set(&p, "PPX3", -0.5);
-    is = expect_one(&p, "Dx", NULL, "PPX3");
+    is = expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PPX3");
     if (is) {
         const double dpi = (1e6 - 2.2e5) / 2.2e5;
         /* worst load: the largest |PDX1 + PDX2 dfz|, at FZMIN = 100 N (dfz = -0.975) */
@@ -151,14 +188,14 @@ static void test_longitudinal(void)
     base(&p);
     set(&p, "PEX1", 0.6);
     set(&p, "PEX4", 1);
-    is = expect_one(&p, "Ex", NULL, "Ex braking");
+    is = expect_one(&p, "Ex", NULL, MFT_CHECK_WARNING, "Ex braking");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Ex = "), 1.2, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "kappa = -1.5");
         CHECK_STR_CONTAINS(is->reason, "(4.E14)");
     }
     set(&p, "PEX4", -1);
-    is = expect_one(&p, "Ex", NULL, "Ex driving");
+    is = expect_one(&p, "Ex", NULL, MFT_CHECK_WARNING, "Ex driving");
     if (is)
         CHECK(strstr(is->reason, "kappa = -") == NULL);
     /* Exactly 1 is allowed (the evaluator's clip is Ex > 1). */
@@ -177,7 +214,7 @@ static void test_between_mfeval_grid_points(void)
     set(&p, "PEX1", peak - curv * at * at);
     set(&p, "PEX2", 2 * curv * at);
     set(&p, "PEX3", -curv);
-    const mft_check_issue *is = expect_one(&p, "Ex", NULL, "Ex between grid points");
+    const mft_check_issue *is = expect_one(&p, "Ex", NULL, MFT_CHECK_WARNING, "Ex between grid points");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Ex = "), peak, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "Fz = 4500 N");
@@ -191,13 +228,13 @@ static void test_lateral(void)
 
     base(&p);
     set(&p, "PCY1", 0);
-    is = expect_one(&p, "PCY1", "PCY1", "PCY1 = 0");
+    is = expect_one(&p, "PCY1", "PCY1", MFT_CHECK_ERROR, "PCY1 = 0");
     if (is)
         CHECK_STR_CONTAINS(is->reason, "(4.E21)");
 
     base(&p);
     set(&p, "PDY1", -1.1);
-    is = expect_one(&p, "PDY1", "PDY1", "PDY1 < 0");
+    is = expect_one(&p, "PDY1", "PDY1", MFT_CHECK_ERROR, "PDY1 < 0");
     if (is) {
         /* worst: the largest |PDY1 + PDY2 dfz| = |-1.1 - 0.15 * 1.5| at FZMAX */
         CHECK_NEAR(value_after(is->reason, "muy = Dy/Fz = "), -1.325, 0, PRINTED_REL_TOL);
@@ -219,7 +256,7 @@ static void test_lateral(void)
     base(&p);
     set(&p, "PEY1", 0.5);
     set(&p, "PEY5", 100);
-    is = expect_one(&p, "Ey", NULL, "Ey camber");
+    is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey camber");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Ey = "), 0.5 * (1 + 100 * 0.175 * 0.175), 0,
                    PRINTED_REL_TOL);
@@ -230,7 +267,7 @@ static void test_lateral(void)
     base(&p);
     set(&p, "PEY1", 0.8);
     set(&p, "PEY3", 0.5);
-    is = expect_one(&p, "Ey", NULL, "Ey sign");
+    is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey sign");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Ey = "), 1.2, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "alpha_y < 0");
@@ -244,13 +281,13 @@ static void test_aligning(void)
 
     base(&p);
     set(&p, "QBZ1", -1);
-    expect_one(&p, "QBZ1", "QBZ1", "QBZ1 < 0");
+    expect_one(&p, "QBZ1", "QBZ1", MFT_CHECK_ERROR, "QBZ1 < 0");
 
     /* Bt with the evaluator's (A58): QBZ1 (1 + QBZ4 gamma) = 10 (1 - 10 * 0.175) = -7.5 at
      * CAMMAX. (MFeval's coefficientCheck writes (2 + QBZ4 + ...): it would say -80.) */
     base(&p);
     set(&p, "QBZ4", -10);
-    is = expect_one(&p, "Bt", NULL, "Bt camber");
+    is = expect_one(&p, "Bt", NULL, MFT_CHECK_ERROR, "Bt camber");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Bt = "), -7.5, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "gamma = 0.175 rad");
@@ -259,7 +296,7 @@ static void test_aligning(void)
 
     base(&p);
     set(&p, "QCZ1", 0);
-    is = expect_one(&p, "QCZ1", "QCZ1", "QCZ1 = 0");
+    is = expect_one(&p, "QCZ1", "QCZ1", MFT_CHECK_ERROR, "QCZ1 = 0");
     if (is)
         CHECK_STR_CONTAINS(is->reason, "(4.E41)");
 
@@ -268,7 +305,7 @@ static void test_aligning(void)
     base(&p);
     set(&p, "QEZ1", 0.8);
     set(&p, "QEZ4", 0.5);
-    is = expect_one(&p, "Et", NULL, "Et");
+    is = expect_one(&p, "Et", NULL, MFT_CHECK_WARNING, "Et");
     if (is) {
         const double Et = 0.8 * (1 + 0.5 * (2 / M_PI) * atan(10 * 1.1 * 1.5));
         CHECK_NEAR(value_after(is->reason, "Et = "), Et, 0, PRINTED_REL_TOL);
@@ -284,33 +321,63 @@ static void test_combined(void)
 
     base(&p);
     set(&p, "REX1", 1.5);
-    is = expect_one(&p, "Exa", NULL, "Exa");
+    is = expect_one(&p, "Exa", NULL, MFT_CHECK_WARNING, "Exa");
     if (is)
         CHECK_NEAR(value_after(is->reason, "Exa = "), 1.5, 0, PRINTED_REL_TOL);
 
     base(&p);
     set(&p, "RBX1", -5);
-    expect_one(&p, "RBX1", "RBX1", "RBX1 < 0");
+    expect_one(&p, "RBX1", "RBX1", MFT_CHECK_ERROR, "RBX1 < 0");
 
-    /* Gxa = cos(3 atan(Bxa alpha)) < 0 once |Bxa alpha| > tan(pi/6). */
+    /* Bxa = (RBX1 + RBX3 gamma^2) cos(atan(RBX2 kappa)) LXAL = 20 - 951.2 gamma^2 < 0 only for
+     * |gamma| > 0.145: at 0.1575 and 0.175 of CAMMAX = 0.175, the outer tenth: a warning. */
+    base(&p);
+    set(&p, "RBX3", -951.2);
+    is = expect_one(&p, "Bxa", NULL, MFT_CHECK_WARNING, "Bxa camber edge");
+    if (is) {
+        CHECK_NEAR(value_after(is->reason, "Bxa = "), 20 - 951.2 * 0.175 * 0.175, 0,
+                   PRINTED_REL_TOL);
+        CHECK_STR_CONTAINS(is->reason, "gamma = -0.175 rad");
+    }
+    /* ... and 20 - 1500 gamma^2 < 0 from |gamma| > 0.115: inside the range, an error. */
+    set(&p, "RBX3", -1500);
+    expect_one(&p, "Bxa", NULL, MFT_CHECK_ERROR, "Bxa camber inside");
+
+    /* Gxa = cos(3 atan(Bxa alpha)) < 0 once |Bxa alpha| > tan(pi/6) = 0.577, i.e. from
+     * |alpha| = 0.03 with Bxa = RBX1 = 20 at kappa = 0: an error. */
     base(&p);
     set(&p, "RCX1", 3);
-    is = expect_one(&p, "Gxa", NULL, "Gxa");
+    is = expect_one(&p, "Gxa", NULL, MFT_CHECK_ERROR, "Gxa");
     if (is) {
         CHECK(value_after(is->reason, "Gxa = ") < 0);
-        /* The longest kind of reason (four axes, defaulted bounds) is not cut short. */
+        CHECK(strstr(is->reason, "default") == NULL);
+    }
+    /* Over MFeval's default ranges only: at the nominal point (no slip) Gxa = 1, so it is a
+     * warning. The longest kind of reason (four axes, defaulted bounds) is not cut short. */
+    ranges_given(&p, 0);
+    is = expect_one(&p, "Gxa", NULL, MFT_CHECK_WARNING, "Gxa defaults");
+    if (is) {
         size_t len = strlen(is->reason);
         CHECK(len + 1 < sizeof is->reason);
         CHECK(len > 0 && is->reason[len - 1] == ']');
+        CHECK_STR_CONTAINS(is->reason, "[defaults: ");
     }
     /* Without combined-slip coefficients the group is skipped (as MFeval does). */
     set(&p, "RBX1", 0);
     CHECK_INT(run(&p), 0);
 
+    /* Gxa = cos(1.025 atan(20 alpha)) < 0 once atan(20 alpha) > pi / 2.05, alpha > 1.30 rad:
+     * only at 1.35 and 1.5 of ALPMAX = 1.5, the outer tenth: a warning. */
+    base(&p);
+    set(&p, "RCX1", 1.025);
+    is = expect_one(&p, "Gxa", NULL, MFT_CHECK_WARNING, "Gxa slip edge");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "alpha = -1.5 rad"); /* even in alpha: the first found */
+
     base(&p);
     set(&p, "REY1", 1.5);
     set(&p, "REY2", 0.1); /* worst at FZMAX: 1.5 + 0.1 * 1.5 */
-    is = expect_one(&p, "Eyk", NULL, "Eyk");
+    is = expect_one(&p, "Eyk", NULL, MFT_CHECK_WARNING, "Eyk");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Eyk = "), 1.65, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
@@ -318,15 +385,68 @@ static void test_combined(void)
 
     base(&p);
     set(&p, "LYKA", 0);
-    expect_one(&p, "LYKA", "LYKA", "LYKA = 0");
+    expect_one(&p, "LYKA", "LYKA", MFT_CHECK_ERROR, "LYKA = 0");
 
     base(&p);
     set(&p, "RCY1", 3);
-    is = expect_one(&p, "Gyk", NULL, "Gyk");
+    is = expect_one(&p, "Gyk", NULL, MFT_CHECK_ERROR, "Gyk");
     if (is)
         CHECK(value_after(is->reason, "Gyk = ") < 0);
     set(&p, "RBY1", 0);
     CHECK_INT(run(&p), 0);
+
+    /* Gyk = cos(1.05 atan(10 kappa)) at alpha = 0 (Byk = RBY1 = 10) < 0 once
+     * atan(10 kappa) > pi / 2.1, |kappa| > 1.34: only at 1.35 and 1.5, a warning. */
+    base(&p);
+    set(&p, "RCY1", 1.05);
+    is = expect_one(&p, "Gyk", NULL, MFT_CHECK_WARNING, "Gyk slip edge");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "alpha = 0 rad");
+    /* A degenerate range has no edge: with KPUMIN = KPUMAX = 1.5 every point fails, an error. */
+    p.KPUMIN = 1.5;
+    expect_one(&p, "Gyk", NULL, MFT_CHECK_ERROR, "Gyk one slip");
+}
+
+/* A finding that only MFeval's default bounds produce is a warning, even of a kind that is
+ * otherwise an error; a defect at the nominal point stays an error. */
+static void test_defaults_only(void)
+{
+    mft_params p;
+    const mft_check_issue *is;
+
+    /* mux = 1.3 (1 - 0.5 dpi) < 0 for dpi > 2, i.e. P > 660 kPa: PRESMAX = 1 MPa. */
+    base(&p);
+    set(&p, "PPX3", -0.5);
+    is = expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PPX3, PRESMAX given");
+    if (is)
+        CHECK(strstr(is->reason, "default") == NULL);
+    p.given[MFT_P_PRESMAX] = 0; /* trusted pressures: PRESMIN..NOMPRES */
+    is = expect_one(&p, "Dx", NULL, MFT_CHECK_WARNING, "PPX3, PRESMAX default");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "[defaults: PRESMAX]");
+    /* A defaulted bound that is not involved changes nothing. */
+    p.given[MFT_P_PRESMAX] = 1;
+    p.given[MFT_P_KPUMIN] = p.given[MFT_P_KPUMAX] = 0;
+    expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PPX3, KPU default");
+
+    /* Negative friction at the nominal point fails over any range: an error, no note. */
+    base(&p);
+    ranges_given(&p, 0);
+    set(&p, "PDY1", -1);
+    is = expect_one(&p, "PDY1", "PDY1", MFT_CHECK_ERROR, "PDY1 < 0, no ranges");
+    if (is)
+        CHECK(strstr(is->reason, "default") == NULL);
+
+    /* mux = 1.3 - 1.0 dfz < 0 above dfz = 1.3 (9200 N); with FZMAX defaulted the trusted
+     * loads end at Fz0 = 4000 N. */
+    base(&p);
+    set(&p, "PDX2", -1.0);
+    p.given[MFT_P_FZMAX] = 0;
+    is = expect_one(&p, "Dx", NULL, MFT_CHECK_WARNING, "PDX2, FZMAX default");
+    if (is) {
+        CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
+        CHECK_STR_CONTAINS(is->reason, "[defaults: FZMAX]");
+    }
 }
 
 static void test_structure(void)
@@ -339,13 +459,13 @@ static void test_structure(void)
         base(&p);
         set(&p, positive[i], 0);
         /* FNOMIN, LFZO and NOMPRES = 0 also stop the load/pressure checks: still one issue. */
-        const mft_check_issue *is = expect_one(&p, positive[i], positive[i], positive[i]);
+        const mft_check_issue *is = expect_one(&p, positive[i], positive[i], MFT_CHECK_ERROR, positive[i]);
         if (is)
             CHECK_STR_CONTAINS(is->reason, "<= 0");
     }
     base(&p);
     set(&p, "UNLOADED_RADIUS", -0.3);
-    expect_one(&p, "UNLOADED_RADIUS", "UNLOADED_RADIUS", "R0 < 0");
+    expect_one(&p, "UNLOADED_RADIUS", "UNLOADED_RADIUS", MFT_CHECK_ERROR, "R0 < 0");
 
     /* Q_FZ1^2 = (Cz0 R0 / Fz0)^2 - 4 Q_FZ2 = (200000 * 0.3135 / 4000)^2 - 4 Q_FZ2
      * = 245.705625 - 4 Q_FZ2: real for Q_FZ2 = 61, imaginary for 62. */
@@ -353,7 +473,7 @@ static void test_structure(void)
     set(&p, "Q_FZ2", 61);
     CHECK_INT(run(&p), 0);
     set(&p, "Q_FZ2", 62);
-    const mft_check_issue *is = expect_one(&p, "Q_FZ2", "Q_FZ2", "Q_FZ1 imaginary");
+    const mft_check_issue *is = expect_one(&p, "Q_FZ2", "Q_FZ2", MFT_CHECK_ERROR, "Q_FZ1 imaginary");
     if (is)
         CHECK_NEAR(value_after(is->reason, "4*Q_FZ2 = "), 245.705625 - 248, 0, PRINTED_REL_TOL);
 
@@ -370,7 +490,7 @@ static void test_structure(void)
         double t = *lo;
         *lo = *hi;
         *hi = t;
-        is = expect_one(&p, ranges[i][0], ranges[i][0], ranges[i][0]);
+        is = expect_one(&p, ranges[i][0], ranges[i][0], MFT_CHECK_ERROR, ranges[i][0]);
         if (is)
             CHECK_STR_CONTAINS(is->reason, ranges[i][1]);
     }
@@ -464,12 +584,12 @@ static void test_default_range_note(void)
     base(&p);
     set(&p, "PEY1", 0.8);
     set(&p, "PEY2", 0.2); /* Ey = 0.8 + 0.2 * 1.5 = 1.1 at FZMAX, any camber */
-    p.given[MFT_P_CAMMIN] = p.given[MFT_P_CAMMAX] = 1;
-    const mft_check_issue *is = expect_one(&p, "Ey", NULL, "Ey default FZMAX");
+    p.given[MFT_P_FZMAX] = 0;
+    const mft_check_issue *is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey default FZMAX");
     if (is)
         CHECK_STR_CONTAINS(is->reason, "[defaults: FZMAX]");
     p.given[MFT_P_FZMAX] = 1;
-    is = expect_one(&p, "Ey", NULL, "Ey given FZMAX");
+    is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey given FZMAX");
     if (is)
         CHECK(strstr(is->reason, "default") == NULL);
 }
@@ -522,6 +642,17 @@ static void test_model_unstable(void)
     int n = run(&p);
     print_issues("Model_Unstable.tir", n);
     expect_keys("Model_Unstable.tir", n, "WIDTH VERTICAL_STIFFNESS PCX1 PDX1 PDY1 Ey QBZ1 Et");
+    /* Its known defects are errors; the curvature factors (clipped by the evaluator) warnings. */
+    static const char *const errors[] = {"WIDTH", "VERTICAL_STIFFNESS", "PCX1",
+                                         "PDX1",  "PDY1",               "QBZ1"};
+    for (size_t i = 0; i < sizeof errors / sizeof errors[0]; ++i) {
+        const mft_check_issue *e = issue_of(n, errors[i]);
+        CHECK_MSG(e != NULL, "Model_Unstable.tir: no issue on %s", errors[i]);
+        expect_severity(e, MFT_CHECK_ERROR, "Model_Unstable.tir");
+    }
+    CHECK_INT(errors_of(n), 6);
+    expect_severity(issue_of(n, "Ey"), MFT_CHECK_WARNING, "Model_Unstable.tir");
+    expect_severity(issue_of(n, "Et"), MFT_CHECK_WARNING, "Model_Unstable.tir");
     const mft_check_issue *is;
     if ((is = issue_of(n, "PDX1")) != NULL) {
         CHECK_INT(is->param, MFT_P_PDX1);
@@ -543,19 +674,34 @@ static void test_model_unstable(void)
         CHECK_INT(is->param, MFT_P_WIDTH);
 }
 
+/* Every shipped file but Model_Unstable passes (no error); four have no finding at all. The
+ * two shipped files the reader refuses (FITTYP 5, PAC2002) must stay refused. */
 static void test_shipped_files_pass(void)
 {
-    static const char *const good[] = {"MagicFormula61_Paramerters.tir",
-                                       "MagicFormula62_Paramerters.tir", "PacejkaBook_Defaults.tir",
-                                       "FSAE_Defaults.tir"};
+    static const struct {
+        const char *name;
+        int clean; /* no warning either */
+    } good[] = {{"MagicFormula61_Paramerters.tir", 1}, {"MagicFormula62_Paramerters.tir", 1},
+                {"PacejkaBook_Defaults.tir", 1},       {"FSAE_Defaults.tir", 1},
+                {"MagicFormula52_Paramerters.tir", 0}, {"HoosierR20.tir", 0}};
     for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
         mft_params p;
-        if (!load_shipped(good[i], &p))
+        if (!load_shipped(good[i].name, &p))
             continue;
         int n = run(&p);
-        CHECK_MSG(n == 0, "%s: %d issues", good[i], n);
-        if (n)
-            print_issues(good[i], n);
+        CHECK_MSG(errors_of(n) == 0, "%s: %d errors", good[i].name, errors_of(n));
+        if (good[i].clean)
+            CHECK_MSG(n == 0, "%s: %d issues", good[i].name, n);
+        if (errors_of(n) || (good[i].clean && n))
+            print_issues(good[i].name, n);
+    }
+    static const char *const refused[] = {"335_65R22_5_G275MSA_40psi.tir", "HMMWV_Pac02Tire.tir"};
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; ++i) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, refused[i]);
+        mft_params p;
+        mft_error err;
+        CHECK_MSG(mft_tir_load(path, NULL, &p, &err) != MFT_OK, "%s loads", refused[i]);
     }
 }
 
@@ -570,8 +716,22 @@ static void test_mf52_findings(void)
         return;
     int n = run(&p);
     print_issues("MagicFormula52_Paramerters.tir", n);
+    const mft_check_issue *is;
     expect_keys("MagicFormula52_Paramerters.tir", n, "Ex Ey Et Exa Gxa Gyk");
-    const mft_check_issue *is = issue_of(n, "Ex");
+    /* All warnings: four clipped curvatures, and Gxa/Gyk negative only in the outer tenth of
+     * the slip ranges (Gyk from |kappa| = 1.35 of 1.5, at alpha = 0). */
+    CHECK_INT(errors_of(n), 0);
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i) {
+        expect_severity(&found[i], MFT_CHECK_WARNING, "MagicFormula52_Paramerters.tir");
+        CHECK(strstr(found[i].reason, "default") == NULL); /* the file gives its ranges */
+    }
+    if ((is = issue_of(n, "Gyk")) != NULL) {
+        CHECK_STR_CONTAINS(is->reason, "kappa = -1.5");
+        CHECK_STR_CONTAINS(is->reason, "alpha = 0 rad");
+    }
+    if ((is = issue_of(n, "Gxa")) != NULL)
+        CHECK_STR_CONTAINS(is->reason, "alpha = 1.5 rad");
+    is = issue_of(n, "Ex");
     if (is) {
         /* braking at FZMAX: (PEX1 + PEX2 dfz + PEX3 dfz^2)(1 + PEX4) LEX */
         const double dfz = (p.FZMAX - p.LFZO * p.FNOMIN) / (p.LFZO * p.FNOMIN);
@@ -595,8 +755,16 @@ static void test_hoosier_findings(void)
     int n = run(&p);
     print_issues("HoosierR20.tir", n);
     expect_keys("HoosierR20.tir", n, "Dy Ey");
-    for (int i = 0; i < n && i < MAX_ISSUES; ++i)
+    /* Both found only over the defaults (at Fz0 = FNOMIN, NOMPRES and no camber they pass):
+     * warnings, Dy although negative friction is otherwise an error. */
+    CHECK_INT(errors_of(n), 0);
+    for (int i = 0; i < n && i < MAX_ISSUES; ++i) {
         CHECK_STR_CONTAINS(found[i].reason, "[defaults: ");
+        expect_severity(&found[i], MFT_CHECK_WARNING, "HoosierR20.tir");
+    }
+    const mft_check_issue *dy = issue_of(n, "Dy");
+    if (dy)
+        CHECK_STR_CONTAINS(dy->reason, "PRESMAX");
     /* Around its own pressure and load, friction is positive; Ey still exceeds 1 at light
      * loads: (PEY1 - PEY2)(1 - PEY3) = 1.145 at Fz = 0 even without camber (Ey <= 1 needs
      * Fz > 577 N at zero camber). */
@@ -605,10 +773,13 @@ static void test_hoosier_findings(void)
     p.FZMIN = 0;
     p.FZMAX = 2 * p.FNOMIN;
     p.CAMMIN = p.CAMMAX = 0;
+    ranges_given(&p, 1);
     n = run(&p);
     expect_keys("HoosierR20.tir, own ranges", n, "Ey");
     const mft_check_issue *is = issue_of(n, "Ey");
+    expect_severity(is, MFT_CHECK_WARNING, "HoosierR20.tir, own ranges");
     if (is) {
+        CHECK(strstr(is->reason, "default") == NULL);
         CHECK_NEAR(value_after(is->reason, "Ey = "), (p.PEY1 - p.PEY2) * (1 - p.PEY3) * p.LEY, 0,
                    PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "Fz = 0 N");
@@ -684,6 +855,7 @@ int main(void)
     test_bad_input();
     test_counting_and_order();
     test_default_range_note();
+    test_defaults_only();
     test_model_unstable();
     test_shipped_files_pass();
     test_mf52_findings();
