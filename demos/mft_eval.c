@@ -52,32 +52,35 @@ static void usage(FILE *f)
 static void help(void)
 {
     usage(stdout);
-    puts("\n"
-         "Evaluates the Magic Formula tyre model of the tyre property file TIR (MF 6.1, 6.2 or\n"
-         "5.2; FITTYP 61, 62, 6 or 21) at every row of INPUT.csv (stdin when absent or \"-\"),\n"
-         "exactly as MFeval 4.3.1 does, and writes one CSV row of outputs per input row.\n"
-         "\n"
-         "Options:\n"
-         "  --mode NNN          MFeval use mode (default 111). Digits:\n"
-         "                        hundreds 1 = limit checks (inputs saturated to the file's\n"
-         "                                     ranges, low-speed model), 2 = no limit checks\n"
-         "                        tens     1 = plain alpha and gamma, 2 = alpha* = tan(alpha)\n"
-         "                                     sign(Vx), gamma* = sin(gamma)\n"
-         "                        units    1 = combined slip, 2 = combined slip + turn slip\n"
-         "                      Valid: 111 121 211 221 112 122 212 222.\n"
-         "  --side left|right   side of the vehicle the tyre is mounted on; when it differs\n"
-         "                      from the file's TYRESIDE the model is mirrored. Default: use the\n"
-         "                      file as it is.\n"
-         "  --check             print the coefficient check report (one line per issue,\n"
-         "                      \"KEY: reason\", or \"no issues\") and exit; no evaluation.\n"
-         "  --help              this text.\n"
-         "\n"
-         "Conventions: SI units throughout; ISO-W (TYDEX W) contact-patch axes: x forward along\n"
-         "the wheel heading in the road plane, y to the left, z up. Positive alpha gives negative\n"
-         "Fy for a normal tyre.\n"
-         "\n"
-         "Input: a CSV whose first line (header) names the columns, in any order. Blank lines,\n"
-         "lines starting with '#' and CR-LF line ends are accepted. Columns:");
+    puts(
+        "\n"
+        "Evaluates the Magic Formula tyre model of the tyre property file TIR (MF 6.1, 6.2 or\n"
+        "5.2; FITTYP 61, 62, 6 or 21) at every row of INPUT.csv (stdin when absent or \"-\"),\n"
+        "exactly as MFeval 4.3.1 does, and writes one CSV row of outputs per input row.\n"
+        "\n"
+        "Options:\n"
+        "  --mode NNN          MFeval use mode (default 111). Digits:\n"
+        "                        hundreds 1 = limit checks (inputs saturated to the file's\n"
+        "                                     ranges, low-speed model), 2 = no limit checks\n"
+        "                        tens     1 = plain alpha and gamma, 2 = alpha* = tan(alpha)\n"
+        "                                     sign(Vx), gamma* = sin(gamma)\n"
+        "                        units    1 = combined slip, 2 = combined slip + turn slip\n"
+        "                      Valid: 111 121 211 221 112 122 212 222.\n"
+        "  --side left|right   side of the vehicle the tyre is mounted on; when it differs\n"
+        "                      from the file's TYRESIDE the model is mirrored. Default: use the\n"
+        "                      file as it is.\n"
+        "  --check             print the coefficient check report and exit; no evaluation.\n"
+        "                      One line per issue, \"KEY: error: reason\" (the model is\n"
+        "                      wrong somewhere in the file's ranges) or \"KEY: warning:\n"
+        "                      reason\" (e.g. a curvature factor clipped to 1), or \"no issues\".\n"
+        "  --help              this text.\n"
+        "\n"
+        "Conventions: SI units throughout; ISO-W (TYDEX W) contact-patch axes: x forward along\n"
+        "the wheel heading in the road plane, y to the left, z up. Positive alpha gives negative\n"
+        "Fy for a normal tyre.\n"
+        "\n"
+        "Input: a CSV whose first line (header) names the columns, in any order. Blank lines,\n"
+        "lines starting with '#' and CR-LF line ends are accepted. Columns:");
     for (int i = 0; i < COL_COUNT; ++i)
         printf("  %-6s %-6s %s%s\n", input_cols[i].name, input_cols[i].unit, input_cols[i].doc,
                i < COL_REQUIRED ? " (required)" : "");
@@ -92,7 +95,7 @@ static void help(void)
          "\n"
          "Exit status: 0 success; 1 unreadable tyre file, bad input line (its line number and\n"
          "what is wrong are printed) or evaluation error; 2 bad command line; 3 --check found\n"
-         "issues.");
+         "issues (errors or warnings).");
 }
 
 static void print_warning(void *user, const char *file, int line, const char *message)
@@ -289,7 +292,8 @@ static int run_check(const mft_params *p)
     }
     int shown = n < MAX_CHECK_ISSUES ? n : MAX_CHECK_ISSUES;
     for (int i = 0; i < shown; ++i)
-        printf("%s: %s\n", issues[i].key, issues[i].reason);
+        printf("%s: %s: %s\n", issues[i].key,
+               issues[i].severity == MFT_CHECK_ERROR ? "error" : "warning", issues[i].reason);
     if (n > shown)
         printf("(%d more issues not shown)\n", n - shown);
     return EXIT_ISSUES;

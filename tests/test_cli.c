@@ -299,7 +299,14 @@ static void test_check_and_help(void)
     for (const char *s = result.out; (s = strchr(s, '\n')); ++s)
         ++lines;
     CHECK(lines >= (issues < 64 ? issues : 64));
-    CHECK(strchr(result.out, ':') != NULL);
+    /* Each line names the key and the severity; this file has errors. */
+    CHECK_STR_CONTAINS(result.out, ": error: ");
+    mft_check_issue first;
+    CHECK(mft_check_params(&p, &first, 1) > 0);
+    char line1[300];
+    snprintf(line1, sizeof line1, "%s: %s: %s\n", first.key,
+             first.severity == MFT_CHECK_ERROR ? "error" : "warning", first.reason);
+    CHECK(strncmp(result.out, line1, strlen(line1)) == 0);
 
     /* The demo tyre: exit 0 with "no issues", or 3 with the issues, consistently. */
     CHECK(mft_tir_load(TYRE61, NULL, &p, &err) == MFT_OK);
