@@ -7,6 +7,9 @@ cd "$(dirname "$0")/../.."
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cflags=(-O2 -std=c11 -fno-builtin -ffp-contract=off -Iinclude -Isrc/core -DMFT_BUILDING)
+# The core's own fm_atan/fm_sin/fm_cos (src/core/fastmath.h) are inline: count them as the libm
+# functions they stand for by skipping that header and mapping the names onto libm.
+cflags+=(-DMFTYRE_CORE_FASTMATH_H -Dfm_atan=atan -Dfm_sin=sin -Dfm_cos=cos)
 for f in src/core/*.c; do cc "${cflags[@]}" -c "$f" -o "$tmp/$(basename "$f" .c).o"; done
 wraps=$(printf -- '-Wl,--wrap=%s ' sin cos tan atan exp sqrt acos cbrt pow)
 # shellcheck disable=SC2086
