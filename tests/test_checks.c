@@ -19,9 +19,9 @@
 /* Room for every issue any set here can have. */
 #define MAX_ISSUES 64
 
-static const int range_keys[] = {MFT_P_FZMIN,  MFT_P_FZMAX,  MFT_P_KPUMIN, MFT_P_KPUMAX,
-                                  MFT_P_ALPMIN, MFT_P_ALPMAX, MFT_P_CAMMIN, MFT_P_CAMMAX,
-                                  MFT_P_PRESMIN, MFT_P_PRESMAX};
+static const int range_keys[] = {MFT_P_FZMIN,   MFT_P_FZMAX,  MFT_P_KPUMIN, MFT_P_KPUMAX,
+                                 MFT_P_ALPMIN,  MFT_P_ALPMAX, MFT_P_CAMMIN, MFT_P_CAMMAX,
+                                 MFT_P_PRESMIN, MFT_P_PRESMAX};
 #define RANGE_KEY_COUNT ((int)(sizeof range_keys / sizeof range_keys[0]))
 
 /* Marks every range bound as given by the file (1) or left at MFeval's default (0). */
@@ -214,7 +214,8 @@ static void test_between_mfeval_grid_points(void)
     set(&p, "PEX1", peak - curv * at * at);
     set(&p, "PEX2", 2 * curv * at);
     set(&p, "PEX3", -curv);
-    const mft_check_issue *is = expect_one(&p, "Ex", NULL, MFT_CHECK_WARNING, "Ex between grid points");
+    const mft_check_issue *is =
+        expect_one(&p, "Ex", NULL, MFT_CHECK_WARNING, "Ex between grid points");
     if (is) {
         CHECK_NEAR(value_after(is->reason, "Ex = "), peak, 0, PRINTED_REL_TOL);
         CHECK_STR_CONTAINS(is->reason, "Fz = 4500 N");
@@ -459,7 +460,8 @@ static void test_structure(void)
         base(&p);
         set(&p, positive[i], 0);
         /* FNOMIN, LFZO and NOMPRES = 0 also stop the load/pressure checks: still one issue. */
-        const mft_check_issue *is = expect_one(&p, positive[i], positive[i], MFT_CHECK_ERROR, positive[i]);
+        const mft_check_issue *is =
+            expect_one(&p, positive[i], positive[i], MFT_CHECK_ERROR, positive[i]);
         if (is)
             CHECK_STR_CONTAINS(is->reason, "<= 0");
     }
@@ -473,7 +475,8 @@ static void test_structure(void)
     set(&p, "Q_FZ2", 61);
     CHECK_INT(run(&p), 0);
     set(&p, "Q_FZ2", 62);
-    const mft_check_issue *is = expect_one(&p, "Q_FZ2", "Q_FZ2", MFT_CHECK_ERROR, "Q_FZ1 imaginary");
+    const mft_check_issue *is =
+        expect_one(&p, "Q_FZ2", "Q_FZ2", MFT_CHECK_ERROR, "Q_FZ1 imaginary");
     if (is)
         CHECK_NEAR(value_after(is->reason, "4*Q_FZ2 = "), 245.705625 - 248, 0, PRINTED_REL_TOL);
 
@@ -643,8 +646,8 @@ static void test_model_unstable(void)
     print_issues("Model_Unstable.tir", n);
     expect_keys("Model_Unstable.tir", n, "WIDTH VERTICAL_STIFFNESS PCX1 PDX1 PDY1 Ey QBZ1 Et");
     /* Its known defects are errors; the curvature factors (clipped by the evaluator) warnings. */
-    static const char *const errors[] = {"WIDTH", "VERTICAL_STIFFNESS", "PCX1",
-                                         "PDX1",  "PDY1",               "QBZ1"};
+    static const char *const errors[] = {"WIDTH", "VERTICAL_STIFFNESS", "PCX1", "PDX1", "PDY1",
+                                         "QBZ1"};
     for (size_t i = 0; i < sizeof errors / sizeof errors[0]; ++i) {
         const mft_check_issue *e = issue_of(n, errors[i]);
         CHECK_MSG(e != NULL, "Model_Unstable.tir: no issue on %s", errors[i]);

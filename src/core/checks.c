@@ -19,9 +19,9 @@
  * (Cx, Dx, Cy, Dy, Bt, Ct) are errors; the curvature factors (Ex, Ey, Et, Exa, Eyk) are
  * warnings, since the evaluator clips them to 1; the combined-slip Bxa, Gxa, Byk, Gyk are
  * warnings when every failing grid point lies in the outer tenth of one of its ranges (an edge
- * or corner), else errors. Any grid finding that disappears when the bounds the file did not give are replaced
- * by the nominal point (Fz0', NOMPRES, no slip, no camber) is a warning whatever its kind, and
- * its reason ends with "[defaults: KEY, ...]" naming those bounds.
+ * or corner), else errors. Any grid finding that disappears when the bounds the file did not give
+ * are replaced by the nominal point (Fz0', NOMPRES, no slip, no camber) is a warning whatever its
+ * kind, and its reason ends with "[defaults: KEY, ...]" naming those bounds.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -50,12 +50,23 @@
 typedef enum rule {
     RULE_ERROR,     /* a factor that must be positive: the model is wrong there */
     RULE_CURVATURE, /* E > 1: the evaluator clips it to 1 in limit-check modes (as MFeval) */
-    RULE_WEIGHTING  /* combined slip: a warning when it fails only on range bounds */
+    RULE_WEIGHTING  /* combined slip: a warning when it fails only in the edge band */
 } rule;
 
 /* The factor checks that walk a grid, in report order, with their rule. */
 typedef enum check_id {
-    CK_DX, CK_EX, CK_DY, CK_EY, CK_BT, CK_ET, CK_BXA, CK_EXA, CK_GXA, CK_BYK, CK_EYK, CK_GYK,
+    CK_DX,
+    CK_EX,
+    CK_DY,
+    CK_EY,
+    CK_BT,
+    CK_ET,
+    CK_BXA,
+    CK_EXA,
+    CK_GXA,
+    CK_BYK,
+    CK_EYK,
+    CK_GYK,
     CK_COUNT
 } check_id;
 
@@ -67,8 +78,9 @@ static const rule check_rule[CK_COUNT] = {
 };
 
 /* The severity of a failed grid check. edge_only: every failing point lies in the edge band
- * (EDGE_STEPS) of one of the ranges it depends on; defaults_only: it passes once the bounds the file left at MFeval's defaults are
- * replaced by the nominal point. (Everything that is not a grid check is an error.) */
+ * (EDGE_STEPS) of one of the ranges it depends on; defaults_only: it passes once the bounds the
+ * file left at MFeval's defaults are replaced by the nominal point. (Everything that is not a grid
+ * check is an error.) */
 static mft_check_severity severity_of(rule k, int edge_only, int defaults_only)
 {
     if (defaults_only || k == RULE_CURVATURE || (k == RULE_WEIGHTING && edge_only))
@@ -80,10 +92,10 @@ static mft_check_severity severity_of(rule k, int edge_only, int defaults_only)
 enum { AX_FZ, AX_KAPPA, AX_ALPHA, AX_GAMMA, AX_P, AX_COUNT };
 
 typedef struct axis {
-    const char *name; /* quantity, as printed */
-    const char *unit; /* with its leading blank, "" when dimensionless */
-    int lo_id, hi_id; /* the range keys */
-    double v[GRID_N]; /* grid values */
+    const char *name;              /* quantity, as printed */
+    const char *unit;              /* with its leading blank, "" when dimensionless */
+    int lo_id, hi_id;              /* the range keys */
+    double v[GRID_N];              /* grid values */
     double trusted_lo, trusted_hi; /* the range with defaulted bounds replaced by nominal */
 } axis;
 
@@ -100,7 +112,7 @@ typedef struct worst {
     const grid *g;
     double v;
     int at[AX_COUNT];
-    int sign;      /* sign of alpha_y for Ey (+1/-1), 0 = none */
+    int sign; /* sign of alpha_y for Ey (+1/-1), 0 = none */
     int seen;
     int edge_only; /* every failing point so far lies in the edge band of a range */
 } worst;
@@ -109,10 +121,10 @@ typedef struct report {
     mft_check_issue *issues;
     int max;
     int count;
-    int probe;              /* 1: only record which grid checks fail, add nothing */
-    int failed[CK_COUNT];   /* the grid check failed (in this pass) */
-    int index[CK_COUNT];    /* its issue number in the full pass, -1 = none */
-    worst where[CK_COUNT];  /* its worst point in the full pass */
+    int probe;             /* 1: only record which grid checks fail, add nothing */
+    int failed[CK_COUNT];  /* the grid check failed (in this pass) */
+    int index[CK_COUNT];   /* its issue number in the full pass, -1 = none */
+    worst where[CK_COUNT]; /* its worst point in the full pass */
 } report;
 
 static void add_issue(report *r, mft_check_severity sev, int param, const char *key,
@@ -483,8 +495,8 @@ static void check_combined_x(report *r, const grid *g)
         for (int k = 0; k < GRID_N; ++k)
             consider(&w, 1, Bxa_of(p, g->ax[AX_KAPPA].v[j], g->ax[AX_GAMMA].v[k]), -1, j, -1, k, -1,
                      0);
-    judge_blamed(r, g, CK_BXA, &w, blame_positive(p->RBX1, MFT_P_RBX1, p->LXAL, MFT_P_LXAL), "Bxa", "Bxa",
-                 "(4.E54)", NULL);
+    judge_blamed(r, g, CK_BXA, &w, blame_positive(p->RBX1, MFT_P_RBX1, p->LXAL, MFT_P_LXAL), "Bxa",
+                 "Bxa", "(4.E54)", NULL);
 
     /* Exa <= 1 (4.E56) over load. */
     worst_init(&w, g);
@@ -522,8 +534,8 @@ static void check_combined_y(report *r, const grid *g)
         for (int k = 0; k < GRID_N; ++k)
             consider(&w, 1, Byk_of(p, g->ax[AX_ALPHA].v[a], g->ax[AX_GAMMA].v[k]), -1, -1, a, k, -1,
                      0);
-    judge_blamed(r, g, CK_BYK, &w, blame_positive(p->RBY1, MFT_P_RBY1, p->LYKA, MFT_P_LYKA), "Byk", "Byk",
-                 "(4.E62)", NULL);
+    judge_blamed(r, g, CK_BYK, &w, blame_positive(p->RBY1, MFT_P_RBY1, p->LYKA, MFT_P_LYKA), "Byk",
+                 "Byk", "(4.E62)", NULL);
 
     /* Eyk <= 1 (4.E64) over load. */
     worst_init(&w, g);
@@ -571,8 +583,8 @@ static void check_range(report *r, const mft_params *p, int lo_id, int hi_id)
 
 /* One axis over lo..hi. nominal: the operating point that stands in for a bound the file did
  * not give (clamped into lo..hi); trusted: sample the trusted range instead of the full one. */
-static void fill_axis(axis *ax, const mft_params *p, const char *name, const char *unit,
-                      int lo_id, int hi_id, double lo, double hi, double nominal, int trusted)
+static void fill_axis(axis *ax, const mft_params *p, const char *name, const char *unit, int lo_id,
+                      int hi_id, double lo, double hi, double nominal, int trusted)
 {
     ax->name = name;
     ax->unit = unit;
