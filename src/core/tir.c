@@ -615,8 +615,8 @@ static mft_status parse_assignment(tir_parser *ps, span l, size_t eq)
     for (size_t i = 0; key_ok && i < key.n; ++i)
         key_ok = is_key_char(key.s[i]);
     if (!key_ok)
-        return fail(ps, MFT_ERR_SYNTAX, ps->line, "'%.*s%s' is not a key name (letters, digits, "
-                    "'_')", quote_len(key), key.s, quote_more(key));
+        return fail(ps, MFT_ERR_SYNTAX, ps->line, "'%.*s%s' is not a key name (a letter or '_', then "
+                    "letters, digits, '_', '-', '.')", quote_len(key), key.s, quote_more(key));
 
     /* The value: a quoted string, or everything up to a comment. */
     span rest = trim((span){l.s + eq + 1, l.n - eq - 1});
@@ -661,8 +661,7 @@ static mft_status parse_assignment(tir_parser *ps, span l, size_t eq)
     if (span_ieq(key, "MASS")) /* MASS outside [UNITS] is the tyre mass (MASS1) */
         return set_number(ps, MFT_P_MASS1, value, quoted);
     if (dim >= 0) {
-        warnf(ps, ps->line, "%s outside [UNITS] (in [%.*s]) is ignored", kbuf,
-              quote_len(ps->section), ps->section.s);
+        warnf(ps, ps->line, "%s outside [UNITS] is ignored", kbuf);
         return MFT_OK;
     }
     int id = key_fits ? mft_param_find(kbuf) : -1;
@@ -675,7 +674,10 @@ static mft_status parse_assignment(tir_parser *ps, span l, size_t eq)
         ps->p->given_str[sid] = 1;
         return MFT_OK;
     }
-    if (ps->section_known || ps->section.n == 0)
+    if (ps->section.n == 0)
+        warnf(ps, ps->line, "unknown key %s%s (before any section) ignored", kbuf,
+              key_fits ? "" : "...");
+    else if (ps->section_known)
         warnf(ps, ps->line, "unknown key %s%s in [%.*s] ignored", kbuf, key_fits ? "" : "...",
               quote_len(ps->section), ps->section.s);
     return MFT_OK;
