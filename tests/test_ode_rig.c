@@ -175,6 +175,7 @@ static void run_rig(const rig_case *rc, rig_result *res)
     def.ground_space = space;
     def.side = rc->side;
     def.dynamics = rc->dynamics;
+    def.implicit = getenv("RIG_EXPLICIT") ? 0 : 1;
     mft_error err;
     mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
     CHECK_MSG(w != NULL, "create: %s", err.message);

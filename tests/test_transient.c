@@ -71,7 +71,7 @@ static double tau_error(const mft_params *p, mft_dynamics dyn, int lateral, doub
     *tau_ref = tau;
     mft_transient s;
     mft_transient_init(&s, dyn);
-    mft_transient_input ti = {dt, Vx, 0.0, 0.0, omega, Fz, 0.0, 0.0, 0.0};
+    mft_transient_input ti = {dt, Vx, 0.0, 0.0, omega, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
     if (lateral)
         ti.Vsy = tan(slip) * fabs(Vx);
     else
@@ -138,7 +138,7 @@ static void test_nonlinear_faster(void)
         mft_transient s;
         mft_transient_init(&s, nl ? MFT_DYN_NONLINEAR : MFT_DYN_LINEAR);
         double alpha = 12.0 * M_PI / 180.0; /* well past the Fy peak of this tyre */
-        mft_transient_input ti = {dt, Vx, 0.0, tan(alpha) * Vx, Vx / Re, Fz, 0.0, 0.0, 0.0};
+        mft_transient_input ti = {dt, Vx, 0.0, tan(alpha) * Vx, Vx / Re, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
         for (int k = 1; k < 5000; ++k) {
             mft_input in;
             CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
@@ -173,7 +173,7 @@ static void test_steady_limit(void)
                 mft_transient s;
                 mft_transient_init(&s, dyns[d]);
                 mft_transient_input ti = {1e-3, Vx, Vx - omega * Re, tan(alphas[j]) * Vx, omega,
-                                          Fz, gamma, 0.0, 0.0};
+                                          Fz, gamma, 0.0, 0.0, 0.0, 0.0};
                 mft_input in;
                 for (int k = 0; k < 3000; ++k)
                     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL),
@@ -198,7 +198,7 @@ static void test_standstill(void)
         mft_transient s;
         mft_transient_init(&s, nl ? MFT_DYN_NONLINEAR : MFT_DYN_LINEAR);
         s.damping = 0.0; /* the damping term acts only while sliding; test the state alone */
-        mft_transient_input ti = {1e-3, 0.0, -0.01, 0.004, 0.0, Fz, 0.0, 0.0, 0.0};
+        mft_transient_input ti = {1e-3, 0.0, -0.01, 0.004, 0.0, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
         mft_input in;
         for (int k = 0; k < 100; ++k) /* 0.1 s of creep: 1 mm and 0.4 mm of deflection */
             CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
@@ -243,7 +243,7 @@ static void test_damping(void)
 {
     mft_transient s;
     mft_transient_init(&s, MFT_DYN_LINEAR);
-    mft_transient_input ti = {0.0, 0.0, 0.02, 0.0, 0.0, p61.FNOMIN, 0.0, 0.0, 0.0};
+    mft_transient_input ti = {0.0, 0.0, 0.02, 0.0, 0.0, p61.FNOMIN, 0.0, 0.0, 0.0, 0.0, 0.0};
     mft_input in;
     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
     CHECK_NEAR(in.kappa, -MFT_TRANSIENT_DAMPING_DEFAULT * 0.02 / s.sigmax, 1e-15, 1e-12);
@@ -279,7 +279,7 @@ static void test_stability(void)
                     double r2 = (double)(seed >> 8) / 16777216.0 - 0.5;
                     double Fz = (k % 50 == 0) ? 0.0 : p61.FNOMIN * (1.0 + r1);
                     mft_transient_input ti = {dts[i], speeds[j], 10.0 * r1, 10.0 * r2,
-                                              speeds[j] / 0.37, Fz, 0.05 * r2, 3.0 * r1, 0.0};
+                                              speeds[j] / 0.37, Fz, 0.05 * r2, 3.0 * r1, 0.0, 0.0, 0.0};
                     mft_input in;
                     mft_output o;
                     mft_mode m = mft_mode_default();
@@ -313,7 +313,7 @@ static void test_bad_input(void)
     mft_transient s;
     mft_transient_init(&s, MFT_DYN_LINEAR);
     s.kappa = 0.01;
-    mft_transient_input ti = {1e-3, NAN, 0.0, 0.0, 0.0, 4000.0, 0.0, 0.0, 0.0};
+    mft_transient_input ti = {1e-3, NAN, 0.0, 0.0, 0.0, 4000.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     mft_input in;
     mft_error err;
     memset(&err, 0, sizeof err);
@@ -326,11 +326,22 @@ static void test_bad_input(void)
     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, &err), MFT_ERR_INPUT);
     ti.dt = 1e-3;
     ti.Vsy = INFINITY;
-    CHECK_INT(mft_transient_step_sigma(&s, &p61, mft_mode_default(), &ti, 0.1, 0.1, &in, &err),
+    mft_output model;
+    memset(&model, 0, sizeof model);
+    model.sigmax = model.sigmay = 0.1;
+    CHECK_INT(mft_transient_step_with(&s, &p61, mft_mode_default(), &ti, &model, &in, &err),
               MFT_ERR_INPUT);
     ti.Vsy = 0.0;
-    CHECK_INT(mft_transient_step_sigma(&s, &p61, mft_mode_default(), &ti, NAN, 0.1, &in, &err),
+    model.sigmax = NAN;
+    CHECK_INT(mft_transient_step_with(&s, &p61, mft_mode_default(), &ti, &model, &in, &err),
               MFT_ERR_INPUT);
+    model.sigmax = 0.1;
+    ti.mobility_x = -1.0;
+    CHECK_INT(mft_transient_step_with(&s, &p61, mft_mode_default(), &ti, &model, &in, &err),
+              MFT_ERR_INPUT);
+    ti.mobility_x = 0.0;
+    CHECK_INT(mft_transient_step_with(&s, &p61, mft_mode_default(), &ti, NULL, &in, &err),
+              MFT_ERR_ARGUMENT);
     CHECK_INT(mft_transient_step(NULL, &p61, mft_mode_default(), &ti, &in, &err),
               MFT_ERR_ARGUMENT);
     CHECK_INT(mft_transient_step(&s, NULL, mft_mode_default(), &ti, &in, NULL), MFT_ERR_ARGUMENT);

@@ -74,6 +74,13 @@ typedef struct mft_ode_wheel_def {
     void *ground_user;          /* passed to ground_fn */
     int finite_rotation;        /* 1 (default): dBodySetFiniteRotationMode(body, 1) with the
                                    spin axis, for accurate fast spin */
+    int implicit;               /* 1 (default): couple the slip states to the wheel body's
+                                   mobility (its mass and spin inertia) so that a step of any
+                                   size stays stable; 0: explicit (exact for small steps) */
+    dBodyID carrier;            /* optional: the body the wheel spins on (upright, axle). When
+                                   set, spin = angular velocity relative to it about the axis
+                                   and the wheel plane turns with it; when 0, the part of the
+                                   wheel's angular velocity along the axis is the spin */
 } mft_ode_wheel_def;
 
 /// What the wheel computed in its last step (for logging), all in SI and world axes unless said.
@@ -106,7 +113,8 @@ typedef struct mft_ode_wheel_state {
 } mft_ode_wheel_state;
 
 /// Defaults: axis +y, mode 111, side ASIS, linear transients, default damping, mu_road 1,
-/// ray collide bits ~0, finite rotation on; body, params and ground unset.
+/// ray collide bits ~0, finite rotation and implicit coupling on; body, params, carrier and
+/// ground unset.
 MFT_API mft_ode_wheel_def mft_ode_wheel_def_default(void);
 
 /// Creates a wheel; NULL with err filled (MFT_ERR_ARGUMENT: missing body/params/ground, zero

@@ -60,6 +60,14 @@ typedef struct mft_transient_input {
     double gamma;  /* inclination angle, rad */
     double psidot; /* yaw rate of the wheel plane about the road normal, rad/s (turn slip) */
     double P;      /* inflation pressure, Pa (0 = INFLPRES) */
+    /* Mobility of the contact slip velocity, 1/kg: dVsx/dt per newton of Fx (and dVsy/dt per
+     * newton of Fy) of the body the tyre pushes, e.g. 1/m + Rl*Re/Iyy for a free wheel of mass
+     * m and spin inertia Iyy. 0 (default) = explicit coupling. When given, the step predicts
+     * the slip velocity at its end from the change of force it makes (linearly implicit
+     * coupling, see docs/wheel.md): stable for any dt with a host that integrates explicitly,
+     * with the same steady state. */
+    double mobility_x;
+    double mobility_y;
 } mft_transient_input;
 
 /// Per-wheel relaxation state. Plain data; set up with mft_transient_init.
@@ -72,6 +80,9 @@ typedef struct mft_transient {
     double sigmay;         /* m, lateral relaxation length used in the last step */
     double ratio_x;        /* -, nonlinear model: tangent/initial Fx slip stiffness (1 if linear) */
     double ratio_y;        /* -, nonlinear model: tangent/initial Fy slip stiffness (1 if linear) */
+    double fed_kappa;      /* -, slip given to mft_eval in the last step (before sign rules) */
+    double fed_tan_alpha;  /* -, tan of the slip angle given in the last step */
+    double direction;      /* +1 / -1: travel direction last seen above VXLOW (see .c) */
 } mft_transient;
 
 /// Zero state with the given dynamics and the default damping.
@@ -82,7 +93,8 @@ MFT_API void mft_transient_reset(mft_transient *s);
 
 /// Advances the state by in->dt and fills `out` with the inputs to pass to mft_eval (same p and
 /// mode): lagged slips plus damping, Fz, gamma, turn slip phit = -psidot/max(|V|, VXLOW), P,
-/// omega. In the transient dynamics out->Vx is |Vx| raised to VXLOW (keeping the sign), so that
+/// omega. In the transient dynamics out->Vx is |Vx| raised to VXLOW (below VXLOW with the
+/// direction last seen above it), so that
 /// mft_eval's steady-state low-speed reductions of kappa and alpha (made for slips computed from
 /// velocities) do not cancel the lagged slips at standstill; the host should then scale My and
 /// Mzr by mft_low_speed_weight() as MFeval's low-speed model does (the ODE wheel does).
@@ -93,11 +105,13 @@ MFT_API mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft
                                       const mft_transient_input *in, mft_input *out,
                                       mft_error *err);
 
-/// Same as mft_transient_step with the relaxation lengths given (m, e.g. sigmax/sigmay of the
-/// previous step's mft_eval output): no evaluation in the linear and steady dynamics.
-MFT_API mft_status mft_transient_step_sigma(mft_transient *s, const mft_params *p, mft_mode mode,
-                                            const mft_transient_input *in, double sigmax,
-                                            double sigmay, mft_input *out, mft_error *err);
+/// Same as mft_transient_step with the model's quantities taken from `model`, an mft_eval output
+/// at (nearly) this load, e.g. the previous step's: sigmax, sigmay, Kxk and Kya are read. No
+/// evaluation in the linear and steady dynamics (the nonlinear one still makes two).
+MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p, mft_mode mode,
+                                           const mft_transient_input *in,
+                                           const mft_output *model, mft_input *out,
+                                           mft_error *err);
 
 /// MFeval's smooth low-speed weight of the residual moments: 1 - 0.5*(1 + cos(pi*Vx/VXLOW)) for
 /// |Vx| <= VXLOW, else 1 (Pacejka 2012 (9.126)). 0 at standstill.

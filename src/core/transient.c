@@ -30,12 +30,15 @@ void mft_transient_init(mft_transient *s, mft_dynamics dynamics)
     s->damping = MFT_TRANSIENT_DAMPING_DEFAULT;
     s->ratio_x = 1.0;
     s->ratio_y = 1.0;
+    s->direction = 1.0;
 }
 
 void mft_transient_reset(mft_transient *s)
 {
     s->kappa = 0.0;
     s->tan_alpha = 0.0;
+    s->fed_kappa = 0.0;
+    s->fed_tan_alpha = 0.0;
     s->ratio_x = 1.0;
     s->ratio_y = 1.0;
 }
@@ -128,7 +131,9 @@ static int finite_input(const mft_transient_input *in)
 {
     return isfinite(in->dt) && isfinite(in->Vx) && isfinite(in->Vsx) && isfinite(in->Vsy) &&
            isfinite(in->omega) && isfinite(in->Fz) && isfinite(in->gamma) &&
-           isfinite(in->psidot) && isfinite(in->P) && in->dt >= 0.0;
+           isfinite(in->psidot) && isfinite(in->P) && isfinite(in->mobility_x) &&
+           isfinite(in->mobility_y) && in->dt >= 0.0 && in->mobility_x >= 0.0 &&
+           in->mobility_y >= 0.0;
 }
 
 static double clamp(double x, double lo, double hi)
@@ -136,12 +141,18 @@ static double clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-/* Speed given to mft_eval in the transient dynamics: |Vx| raised to VXLOW, sign kept (+ at 0). */
-static double eval_speed(const mft_params *p, double Vx)
+/* Speed given to mft_eval in the transient dynamics: |Vx| raised to VXLOW. Below VXLOW the
+ * direction is the last one seen above VXLOW (hysteresis): mft_eval's backward-speed rule and
+ * shifts (SHx, SVx, ...) are not odd in Vx, and a sign that followed the jitter of a body at
+ * rest would make the force chatter between two values. */
+static double eval_speed(const mft_params *p, double Vx, double *sign)
 {
     double floor_v = p->VXLOW > 0.0 ? p->VXLOW : 0.0;
-    double sgn = Vx < 0.0 ? -1.0 : 1.0;
-    return fabs(Vx) >= floor_v ? Vx : sgn * floor_v;
+    if (fabs(Vx) >= floor_v && Vx != 0.0) {
+        *sign = Vx < 0.0 ? -1.0 : 1.0;
+        return Vx;
+    }
+    return (*sign < 0.0 ? -1.0 : 1.0) * floor_v;
 }
 
 /* The common fields of the mft_eval input. */
@@ -161,36 +172,29 @@ static void base_input(const mft_params *p, mft_mode mode, const mft_transient_i
     }
 }
 
-/* Fills the mft_eval input of the transient dynamics from the state and the damping. */
-static void transient_output(const mft_transient *s, const mft_params *p,
-                             const mft_transient_input *in, double sx0, double sy0,
-                             mft_input *out)
-{
-    double Wvlow = 1.0 - mft_low_speed_weight(p, in->Vx);
-    double k = s->kappa - Wvlow * s->damping * in->Vsx / sx0; /* carcass damping c = tau*Cx */
-    double ta = s->tan_alpha + Wvlow * s->damping * in->Vsy / sy0;
-    double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
-    double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
-    k = clamp(k, p->KPUMIN, p->KPUMAX);
-    ta = clamp(ta, amin, amax);
-    out->Vx = eval_speed(p, in->Vx);
-    /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
-     * force has the sign of the deflection. */
-    out->kappa = out->Vx < 0.0 ? -k : k;
-    out->alpha = atan(ta);
-}
-
-/* One exponential-integrator step of sigma*dx/dt + |Vx|*x = f with f held over dt. */
-static double relax(double x, double f, double sigma, double Vx, double dt)
+/* One exponential-integrator step of sigma*dx/dt + |Vx|*x = f with f held over dt is
+ * x*e + f*g: e = exp(-z), g = (dt/sigma)*(1 - e)/z, z = |Vx|*dt/sigma. */
+static void relax_coeffs(double sigma, double Vx, double dt, double *e, double *g)
 {
     double z = fabs(Vx) * dt / sigma;
-    double e = exp(-z);
-    double phi = z > 1e-8 ? -expm1(-z) / z : 1.0 - 0.5 * z; /* (1 - e^-z)/z */
-    return x * e + f * (dt / sigma) * phi;
+    double phi = z > 1e-8 ? -expm1(-z) / z : 1.0 - 0.5 * z;
+    *e = exp(-z);
+    *g = (dt / sigma) * phi;
+}
+
+/* Slip velocity at the end of the step, for the linearly implicit coupling: the force changes
+ * by K*(fed - fed_prev) and moves the slip velocity by dt*mobility times that, while
+ * fed = e*x - (g + d)*Vp (state update plus damping, in the sign where the force grows with the
+ * slip and Vp drives the slip down). Solved for Vp; mobility 0 gives Vp = V. */
+static double predicted_speed(double V, double x, double fed_prev, double e, double g, double d,
+                              double K, double mobility, double dt)
+{
+    double b = dt * mobility * K;
+    return (V + b * (e * x - fed_prev)) / (1.0 + b * (g + d));
 }
 
 static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
-                            const mft_transient_input *in, double sigmax, double sigmay,
+                            const mft_transient_input *in, const mft_output *model,
                             mft_input *out)
 {
     base_input(p, mode, in, out);
@@ -198,8 +202,10 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
         double aVx = fabs(in->Vx);
         s->kappa = aVx > VX_EPS ? -in->Vsx / in->Vx : 0.0; /* (2.5) with MFeval's sign for Vx<0 */
         s->tan_alpha = aVx > VX_EPS ? in->Vsy / aVx : 0.0; /* (2.12), ISO signs */
-        s->sigmax = sigmax;
-        s->sigmay = sigmay;
+        s->fed_kappa = s->kappa;
+        s->fed_tan_alpha = s->tan_alpha;
+        s->sigmax = model->sigmax;
+        s->sigmay = model->sigmay;
         out->Vx = in->Vx;
         out->kappa = s->kappa;
         out->alpha = atan(s->tan_alpha);
@@ -208,12 +214,12 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
     if (!(in->Fz > 0.0)) {
         /* Not in contact: the unloaded carcass has no deflection. */
         mft_transient_reset(s);
-        out->Vx = eval_speed(p, in->Vx);
+        out->Vx = eval_speed(p, in->Vx, &s->direction);
         return MFT_OK;
     }
-    double sx0 = sigmax > MFT_TRANSIENT_SIGMA_MIN ? sigmax : MFT_TRANSIENT_SIGMA_MIN;
-    double sy0 = sigmay > MFT_TRANSIENT_SIGMA_MIN ? sigmay : MFT_TRANSIENT_SIGMA_MIN;
-    double sx = sx0, sy = sy0;
+    double sx0 = model->sigmax > MFT_TRANSIENT_SIGMA_MIN ? model->sigmax : MFT_TRANSIENT_SIGMA_MIN;
+    double sy0 = model->sigmay > MFT_TRANSIENT_SIGMA_MIN ? model->sigmay : MFT_TRANSIENT_SIGMA_MIN;
+    double sx = sx0, sy = sy0, Kx = fabs(model->Kxk), Ky = fabs(model->Kya);
     if (s->dynamics == MFT_DYN_NONLINEAR) {
         sx = sx0 * s->ratio_x;
         sy = sy0 * s->ratio_y;
@@ -221,9 +227,24 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
             sx = MFT_TRANSIENT_SIGMA_MIN;
         if (sy < MFT_TRANSIENT_SIGMA_MIN)
             sy = MFT_TRANSIENT_SIGMA_MIN;
+        Kx *= s->ratio_x;
+        Ky *= s->ratio_y;
     }
-    s->kappa = relax(s->kappa, -in->Vsx, sx, in->Vx, in->dt);      /* (7.9) */
-    s->tan_alpha = relax(s->tan_alpha, in->Vsy, sy, in->Vx, in->dt); /* (7.6), ISO signs */
+    /* Low-speed carcass damping c = damping*C below VXLOW, as slip: damping*Vs/sigma0. */
+    double Wvlow = 1.0 - mft_low_speed_weight(p, in->Vx);
+    double dx = Wvlow * s->damping / sx0, dy = Wvlow * s->damping / sy0;
+    double ex, gx, ey, gy;
+    relax_coeffs(sx, in->Vx, in->dt, &ex, &gx);
+    relax_coeffs(sy, in->Vx, in->dt, &ey, &gy);
+    /* Longitudinal in kappa: Fx grows with kappa and accelerates Vsx, which drives kappa down.
+     * Lateral in -tan(alpha): Fy ~ -|Kya| tan(alpha) accelerates Vsy, which drives -tan(alpha)
+     * down. Vpx, Vpy: the slip velocities predicted for the end of the step. */
+    double Vpx = predicted_speed(in->Vsx, s->kappa, s->fed_kappa, ex, gx, dx, Kx, in->mobility_x,
+                                 in->dt);
+    double Vpy = predicted_speed(in->Vsy, -s->tan_alpha, -s->fed_tan_alpha, ey, gy, dy, Ky,
+                                 in->mobility_y, in->dt);
+    s->kappa = ex * s->kappa - gx * Vpx;         /* (7.9) */
+    s->tan_alpha = ey * s->tan_alpha + gy * Vpy; /* (7.6), ISO signs */
     /* Sliding bounds the deflection: the state stays inside the file's slip ranges. */
     double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
     double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
@@ -231,25 +252,32 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
     s->tan_alpha = clamp(s->tan_alpha, amin, amax);
     s->sigmax = sx;
     s->sigmay = sy;
-    transient_output(s, p, in, sx0, sy0, out);
+    s->fed_kappa = clamp(s->kappa - dx * Vpx, p->KPUMIN, p->KPUMAX);
+    s->fed_tan_alpha = clamp(s->tan_alpha + dy * Vpy, amin, amax);
+    out->Vx = eval_speed(p, in->Vx, &s->direction);
+    /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
+     * force has the sign of the deflection. */
+    out->kappa = out->Vx < 0.0 ? -s->fed_kappa : s->fed_kappa;
+    out->alpha = atan(s->fed_tan_alpha);
     return MFT_OK;
 }
 
-mft_status mft_transient_step_sigma(mft_transient *s, const mft_params *p, mft_mode mode,
-                                    const mft_transient_input *in, double sigmax, double sigmay,
-                                    mft_input *out, mft_error *err)
+mft_status mft_transient_step_with(mft_transient *s, const mft_params *p, mft_mode mode,
+                                   const mft_transient_input *in, const mft_output *model,
+                                   mft_input *out, mft_error *err)
 {
-    if (!s || !p || !in || !out) {
+    if (!s || !p || !in || !out || !model) {
         mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_transient_step: NULL argument");
         return MFT_ERR_ARGUMENT;
     }
-    if (!finite_input(in) || !isfinite(sigmax) || !isfinite(sigmay)) {
+    if (!finite_input(in) || !isfinite(model->sigmax) || !isfinite(model->sigmay) ||
+        !isfinite(model->Kxk) || !isfinite(model->Kya)) {
         memset(out, 0, sizeof *out);
         mft_set_error(err, MFT_ERR_INPUT, "", 0,
-                      "mft_transient_step: non-finite input (or dt < 0)");
+                      "mft_transient_step: non-finite input (or dt < 0, mobility < 0)");
         return MFT_ERR_INPUT;
     }
-    return step_core(s, p, mode, in, sigmax, sigmay, out);
+    return step_core(s, p, mode, in, model, out);
 }
 
 /* Nonlinear dynamics: ratio of tangent to initial slip stiffness at the current lagged slips. */
@@ -286,15 +314,21 @@ mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft_mode mo
     if (!finite_input(in)) {
         memset(out, 0, sizeof *out);
         mft_set_error(err, MFT_ERR_INPUT, "", 0,
-                      "mft_transient_step: non-finite input (or dt < 0)");
+                      "mft_transient_step: non-finite input (or dt < 0, mobility < 0)");
         return MFT_ERR_INPUT;
     }
-    if (s->dynamics == MFT_DYN_STEADY || !(in->Fz > 0.0))
-        return step_core(s, p, mode, in, s->sigmax, s->sigmay, out);
+    if (s->dynamics == MFT_DYN_STEADY || !(in->Fz > 0.0)) {
+        mft_output none;
+        memset(&none, 0, sizeof none);
+        none.sigmax = s->sigmax;
+        none.sigmay = s->sigmay;
+        return step_core(s, p, mode, in, &none, out);
+    }
     /* Relaxation lengths (and stiffnesses) of the model at this load and the current slips. */
     mft_input at;
     base_input(p, mode, in, &at);
-    at.Vx = eval_speed(p, in->Vx);
+    double dir = s->direction; /* the step itself updates it */
+    at.Vx = eval_speed(p, in->Vx, &dir);
     at.kappa = at.Vx < 0.0 ? -s->kappa : s->kappa;
     at.alpha = atan(s->tan_alpha);
     mft_output o0;
@@ -303,5 +337,5 @@ mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft_mode mo
         return st;
     if (s->dynamics == MFT_DYN_NONLINEAR && (st = tangent_ratios(s, p, mode, &at, &o0, err)))
         return st;
-    return step_core(s, p, mode, in, o0.sigmax, o0.sigmay, out);
+    return step_core(s, p, mode, in, &o0, out);
 }

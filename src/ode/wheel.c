@@ -32,6 +32,8 @@ struct mft_ode_wheel {
     dGeomID ray;
     double ray_length;
     int finite_rotation;
+    int implicit;
+    dBodyID carrier;
     double n_prev[3]; /* last road normal: first guess of the next query */
     int have_sigma;   /* sigmax/sigmay of the last evaluation are valid for this contact */
     mft_transient tr;
@@ -219,6 +221,7 @@ mft_ode_wheel_def mft_ode_wheel_def_default(void)
     d.mu_road = 1.0;
     d.ray_collide_bits = ~0ul;
     d.finite_rotation = 1;
+    d.implicit = 1;
     return d;
 }
 
@@ -282,6 +285,8 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
     w->ground_fn = def->ground_fn;
     w->ground_user = def->ground_user;
     w->finite_rotation = def->finite_rotation;
+    w->implicit = def->implicit;
+    w->carrier = def->carrier;
     mft_transient_init(&w->tr, def->dynamics);
     w->tr.damping = def->damping;
     /* First guess of the road normal: against gravity, else world +z. */
@@ -364,9 +369,23 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 
     double mu_scale = 1.0;
     hit h = query_ground(w, c, s, &mu_scale);
+    /* Spin about the axis, and the rotation of the wheel plane (w_plane): relative to the
+     * carrier when there is one, else the wheel's rotation split along and across the axis. */
     const dReal *wv = dBodyGetAngularVel(w->body);
-    double wb[3] = {wv[0], wv[1], wv[2]};
-    double omega_abs = dot3(wb, s);
+    double wb[3] = {wv[0], wv[1], wv[2]}, w_plane[3];
+    double omega_abs;
+    if (w->carrier) {
+        const dReal *cw = dBodyGetAngularVel(w->carrier);
+        double wc[3] = {cw[0], cw[1], cw[2]}, rel[3] = {wb[0] - cw[0], wb[1] - cw[1],
+                                                        wb[2] - cw[2]};
+        omega_abs = dot3(rel, s);
+        for (int k = 0; k < 3; ++k)
+            w_plane[k] = wc[k];
+    } else {
+        omega_abs = dot3(wb, s);
+        for (int k = 0; k < 3; ++k)
+            w_plane[k] = wb[k] - omega_abs * s[k];
+    }
     double Romega;
     mft_effective_radius(p, 0.0, omega_abs, w->pressure, &Romega, NULL);
     st->Romega = Romega;
@@ -392,12 +411,14 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double sn = dot3(s, ez);
     double gamma = asin(sn > 1.0 ? 1.0 : (sn < -1.0 ? -1.0 : sn)); /* tilt of the spin axis */
 
-    /* Contact-centre velocity: the point C moving with the wheel carrier (the body's velocity at
-     * C minus the spin part), relative to the ground's body when it has one. */
+    /* Contact-centre velocity: the point C moving with the wheel plane (the body's velocity at
+     * C minus the part of the spin about the axis), relative to the ground's body if any. */
     double r[3] = {h.pos[0] - c[0], h.pos[1] - c[1], h.pos[2] - c[2]};
     dVector3 pv;
     dBodyGetPointVel(w->body, h.pos[0], h.pos[1], h.pos[2], pv);
-    double spin_v[3], ws[3] = {omega_abs * s[0], omega_abs * s[1], omega_abs * s[2]};
+    double spin_v[3], ws[3];
+    for (int k = 0; k < 3; ++k)
+        ws[k] = wb[k] - w_plane[k];
     cross3(ws, r, spin_v);
     double vC[3] = {pv[0] - spin_v[0], pv[1] - spin_v[1], pv[2] - spin_v[2]};
     double omega = omega_abs;
@@ -409,15 +430,14 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
         const dReal *gw = dBodyGetAngularVel(h.ground_body);
         double gwv[3] = {gw[0], gw[1], gw[2]};
         omega -= dot3(gwv, s);
-        wb[0] -= gw[0];
-        wb[1] -= gw[1];
-        wb[2] -= gw[2];
+        for (int k = 0; k < 3; ++k)
+            w_plane[k] -= gwv[k];
     }
     double Vx = dot3(vC, ex);
     double Vy = dot3(vC, ey);
     double rho = Romega - h.depth;
     double rho_dot = -dot3(vC, ez);
-    double psidot = dot3(wb, ez) - omega * sn; /* yaw rate of the wheel plane */
+    double psidot = dot3(w_plane, ez); /* yaw rate of the wheel plane */
 
     /* Vertical model; Fx, Fy of the previous step enter its small corrections (Q_FCX, Q_FCY). */
     double Fz = mft_vertical_force(p, rho, rho_dot, omega, gamma, st->out.Fx, st->out.Fy,
@@ -427,12 +447,27 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double Vsx = Vx - omega * Re; /* (2.3) */
 
     set_mu(w, w->mu_road * mu_scale);
-    mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure};
+    mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure, 0.0, 0.0};
+    if (w->implicit) {
+        /* Mobility of the slip velocities of this body alone: translation 1/m, plus the spin
+         * (Fx at the loaded radius turns the wheel; Vsx changes by Rl*Re/Iyy per N.s). Joints
+         * only add mass, so this is the largest mobility: the coupling then errs on the
+         * damped side. */
+        dMass m;
+        dBodyGetMass(w->body, &m);
+        double Is = 0.0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
+        if (m.mass > 0.0) {
+            ti.mobility_x = 1.0 / m.mass + (Is > 0.0 ? h.depth * Re / Is : 0.0);
+            ti.mobility_y = 1.0 / m.mass;
+        }
+    }
     mft_input in;
     mft_status status;
     if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
-        status = mft_transient_step_sigma(&w->tr, p, w->mode, &ti, st->out.sigmax,
-                                          st->out.sigmay, &in, err);
+        status = mft_transient_step_with(&w->tr, p, w->mode, &ti, &st->out, &in, err);
     else
         status = mft_transient_step(&w->tr, p, w->mode, &ti, &in, err);
     mft_output o;

@@ -1,0 +1,878 @@
+/* test_ode_wheel.c: the ODE wheel binding in real ODE simulations.
+ * - kinematics of one update (contact point, ISO-W frame, camber, contact-centre velocities,
+ *   slips, Fz) against hand-built expectations, and the wrench in ODE's force accumulators
+ *   (M_centre = M_patch + (C - centre) x F);
+ * - the same contact from a plane, a box, a trimesh, a heightfield and a height callback;
+ * - road friction scaling (def, setter, callback);
+ * - a free-rolling wheel decelerates as its rolling-resistance moment predicts;
+ * - standstill: a 4-wheel cart with locked wheels on a 10 % slope for 20 s, and at rest on flat
+ *   ground (no creep, no jitter);
+ * - airborne and landing: Fz = 0 in the air, the impact peak of a 1-DOF reference;
+ * - bad input. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "mftyre/mftyre.h"
+#include "mftyre/ode.h"
+#include "mftyre/transient.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define DEG (M_PI / 180.0)
+#define GRAVITY 9.81
+
+/* Geometry of one update is closed-form: only rounding separates the wheel and the test. */
+#define GEOM_TOL 1e-9
+/* The same contact from different ground geoms: ODE's ray colliders work in double precision
+ * but trimesh and heightfield go through their own plane fits; 1e-9 m of height is 3e-4 N. */
+#define GROUND_TOL 1e-7
+/* ... and the forces: GROUND_TOL times a stiffness of 1e6 N/m (vertical, or slip stiffness over
+ * the speed) is 0.1 N. */
+#define GROUND_FORCE_TOL 0.1
+/* Free rolling: the prediction neglects the change of the small slip (dkappa/dt) and the
+ * vertical motion; 2 % of the speed lost. */
+#define ROLL_DECAY_REL_TOL 0.02
+/* The standstill bounds. */
+#define SLOPE_DRIFT_MAX 1e-3    /* m in 20 s */
+#define REST_SPEED_MAX 1e-3     /* m/s */
+/* Landing: ODE's step is 1 ms against a ~20 ms contact; peak within 5 % of a 1-DOF RK4
+ * reference of the same vertical model. */
+#define LANDING_PEAK_REL_TOL 0.05
+
+static mft_params tyre;
+
+static void cross(const double a[3], const double b[3], double o[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
+           z = a[0] * b[1] - a[1] * b[0];
+    o[0] = x;
+    o[1] = y;
+    o[2] = z;
+}
+
+static double dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void unit(double a[3])
+{
+    double l = sqrt(dot(a, a));
+    a[0] /= l;
+    a[1] /= l;
+    a[2] /= l;
+}
+
+static double wheel_mass(void)
+{
+    return tyre.MASS1 > 0 ? tyre.MASS1 : 10.0;
+}
+
+/* A wheel body at c with heading ex (in the road plane) and spin axis s: body y = s. */
+static dBodyID make_wheel(dWorldID world, const double c[3], const double ex[3],
+                          const double s[3])
+{
+    dBodyID b = dBodyCreate(world);
+    dMass m;
+    dMassSetZero(&m);
+    dMassSetParameters(&m, wheel_mass(), 0, 0, 0, tyre.IXX, tyre.IYY, tyre.IXX, 0, 0, 0);
+    dBodySetMass(b, &m);
+    double bz[3], bx[3];
+    cross(ex, s, bz);
+    unit(bz);
+    cross(s, bz, bx);
+    dMatrix3 R = {bx[0], s[0], bz[0], 0, bx[1], s[1], bz[1], 0, bx[2], s[2], bz[2], 0};
+    dBodySetRotation(b, R);
+    dBodySetPosition(b, c[0], c[1], c[2]);
+    return b;
+}
+
+static mft_ode_wheel *make_tyre(dBodyID body, dSpaceID space, dGeomID geom, mft_ground_fn fn,
+                                void *user, mft_dynamics dyn)
+{
+    mft_ode_wheel_def def = mft_ode_wheel_def_default();
+    def.body = body;
+    def.params = &tyre;
+    def.ground_space = space;
+    def.ground_geom = geom;
+    def.ground_fn = fn;
+    def.ground_user = user;
+    def.dynamics = dyn;
+    mft_error err;
+    memset(&err, 0, sizeof err);
+    mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+    CHECK_MSG(w != NULL, "create: %s", err.message);
+    return w;
+}
+
+/* Deflection at which the vertical model carries Fz (bisection). */
+static double rho_for(double Fz, double omega)
+{
+    double lo = 0.0, hi = 0.5 * tyre.UNLOADED_RADIUS;
+    for (int i = 0; i < 100; ++i) {
+        double mid = 0.5 * (lo + hi);
+        if (mft_vertical_force(&tyre, mid, 0.0, omega, 0.0, 0.0, 0.0, 0.0, NULL) < Fz)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* ---- one update against hand kinematics -------------------------------------------------- */
+
+static void test_kinematics(void)
+{
+    for (int with_carrier = 0; with_carrier < 2; ++with_carrier) {
+        dWorldID world = dWorldCreate();
+        dSpaceID space = dSimpleSpaceCreate(0);
+        dWorldSetGravity(world, 0, 0, -GRAVITY);
+        dCreatePlane(space, 0, 0, 1, 0);
+        const double n[3] = {0, 0, 1}, psi = 20 * DEG, gamma = 3 * DEG;
+        double ex[3] = {cos(psi), sin(psi), 0}, ey[3];
+        cross(n, ex, ey);
+        double s[3];
+        for (int k = 0; k < 3; ++k)
+            s[k] = cos(gamma) * ey[k] + sin(gamma) * n[k];
+        const double h = 0.37; /* centre height */
+        double c[3] = {1.0, 2.0, h};
+        dBodyID b = make_wheel(world, c, ex, s);
+        const double v[3] = {12.0 * cos(psi + 0.05), 12.0 * sin(psi + 0.05), -0.1};
+        const double spin = 33.0, yaw = 0.3;
+        dBodySetLinearVel(b, v[0], v[1], v[2]);
+        dBodySetAngularVel(b, spin * s[0] + yaw * n[0], spin * s[1] + yaw * n[1],
+                           spin * s[2] + yaw * n[2]);
+        mft_ode_wheel_def def = mft_ode_wheel_def_default();
+        def.body = b;
+        def.params = &tyre;
+        def.ground_space = space;
+        def.dynamics = MFT_DYN_STEADY;
+        /* Expected spin and plane rotation: with a carrier turning at the yaw rate they are
+         * exactly spin and yaw; without, the wheel's rotation splits along and across s. */
+        double omega, w_plane[3];
+        if (with_carrier) {
+            def.carrier = dBodyCreate(world);
+            dBodySetAngularVel(def.carrier, yaw * n[0], yaw * n[1], yaw * n[2]);
+            omega = spin;
+            for (int k = 0; k < 3; ++k)
+                w_plane[k] = yaw * n[k];
+        } else {
+            double wb[3] = {spin * s[0] + yaw * n[0], spin * s[1] + yaw * n[1],
+                            spin * s[2] + yaw * n[2]};
+            omega = dot(wb, s);
+            for (int k = 0; k < 3; ++k)
+                w_plane[k] = wb[k] - omega * s[k];
+        }
+        mft_error err;
+        mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+        CHECK(w != NULL);
+        if (!w)
+            return;
+        CHECK_INT(mft_ode_wheel_update(w, 1e-3, &err), MFT_OK);
+        const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
+        CHECK(st->in_contact);
+        /* Contact: from the centre down the wheel plane to the road. */
+        double d[3];
+        double sn = dot(s, n);
+        for (int k = 0; k < 3; ++k)
+            d[k] = -(n[k] - sn * s[k]);
+        unit(d);
+        double Rl = h / cos(gamma);
+        double C[3] = {c[0] + Rl * d[0], c[1] + Rl * d[1], c[2] + Rl * d[2]};
+        for (int k = 0; k < 3; ++k) {
+            CHECK_NEAR(st->contact[k], C[k], GEOM_TOL, 0);
+            CHECK_NEAR(st->ex[k], ex[k], GEOM_TOL, 0);
+            CHECK_NEAR(st->ey[k], ey[k], GEOM_TOL, 0);
+            CHECK_NEAR(st->ez[k], n[k], GEOM_TOL, 0);
+        }
+        CHECK_NEAR(st->gamma, gamma, GEOM_TOL, 0);
+        CHECK_NEAR(st->Rl, Rl, GEOM_TOL, 0);
+        /* Contact-centre velocity: centre velocity plus the rotation of the wheel plane. */
+        double r[3] = {C[0] - c[0], C[1] - c[1], C[2] - c[2]}, wr[3];
+        cross(w_plane, r, wr);
+        double vC[3] = {v[0] + wr[0], v[1] + wr[1], v[2] + wr[2]};
+        double Vx = dot(vC, ex), Vy = dot(vC, ey);
+        CHECK_NEAR(st->Vx, Vx, GEOM_TOL, 0);
+        CHECK_NEAR(st->Vsy, Vy, GEOM_TOL, 0);
+        CHECK_NEAR(st->omega, omega, GEOM_TOL, 0);
+        CHECK_NEAR(st->psidot, dot(w_plane, n), GEOM_TOL, 0);
+        if (with_carrier)
+            CHECK_NEAR(st->psidot, yaw, GEOM_TOL, 0);
+        double Romega;
+        mft_effective_radius(&tyre, 0, omega, 0, &Romega, NULL);
+        double Fz = mft_vertical_force(&tyre, Romega - Rl, -dot(vC, n), omega, gamma, 0, 0, 0,
+                                       NULL);
+        double Re;
+        mft_effective_radius(&tyre, Fz, omega, 0, NULL, &Re);
+        CHECK_NEAR(st->out.Fz, Fz, 1e-6, 0);
+        CHECK_NEAR(st->Re, Re, GEOM_TOL, 0);
+        CHECK_NEAR(st->input.kappa, -(Vx - omega * Re) / Vx, GEOM_TOL, 0);
+        CHECK_NEAR(st->input.alpha, atan(Vy / fabs(Vx)), GEOM_TOL, 0);
+        CHECK_NEAR(st->input.gamma, gamma, GEOM_TOL, 0);
+        CHECK(Fz > 1000.0 && fabs(st->input.alpha) > 0.01 && fabs(st->input.kappa) > 0.01);
+        /* The output is mft_eval of exactly that input. */
+        mft_output o;
+        CHECK_INT(mft_eval(&tyre, &st->input, mft_mode_default(), &o, NULL), MFT_OK);
+        CHECK_NEAR(st->out.Fx, o.Fx, 0, 0);
+        CHECK_NEAR(st->out.Fy, o.Fy, 0, 0);
+        CHECK_NEAR(st->out.Mz, o.Mz, 0, 0);
+        /* Applied: ODE's accumulators hold F and M_patch + (C - centre) x F. */
+        mft_ode_wheel_apply(w);
+        const dReal *f = dBodyGetForce(b), *t = dBodyGetTorque(b);
+        double F[3], Mp[3];
+        for (int k = 0; k < 3; ++k) {
+            F[k] = o.Fx * ex[k] + o.Fy * ey[k] + Fz * n[k];
+            Mp[k] = o.Mx * ex[k] + o.My * ey[k] + o.Mz * n[k];
+        }
+        double rF[3];
+        cross(r, F, rF);
+        for (int k = 0; k < 3; ++k) {
+            CHECK_NEAR(f[k], F[k], 1e-6, 1e-12);
+            CHECK_NEAR(t[k], Mp[k] + rF[k], 1e-6, 1e-12);
+            CHECK_NEAR(st->torque_centre[k], Mp[k] + rF[k], 1e-6, 1e-12);
+        }
+        mft_ode_wheel_destroy(w);
+        dSpaceDestroy(space);
+        dWorldDestroy(world);
+        printf("kinematics (%s): contact, frame, camber, velocities, slips, Fz and the applied "
+               "wrench match (Fz %.1f N, kappa %.4f, alpha %.4f, psidot %.4f)\n",
+               with_carrier ? "spin relative to a carrier" : "no carrier", Fz,
+               -(Vx - omega * Re) / Vx, atan(Vy / fabs(Vx)), st->psidot);
+    }
+}
+
+/* ---- ground types -------------------------------------------------------------------------- */
+
+typedef struct slope {
+    double nx, nz, mu; /* plane through the origin with normal (nx, 0, nz) */
+} slope;
+
+static int slope_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+{
+    const slope *sl = user;
+    (void)y;
+    *z = -sl->nx * x / sl->nz;
+    normal[0] = sl->nx;
+    normal[1] = 0;
+    normal[2] = sl->nz;
+    *mu = sl->mu;
+    return 1;
+}
+
+static int no_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+{
+    (void)user;
+    (void)x;
+    (void)y;
+    (void)z;
+    (void)normal;
+    (void)mu;
+    return 0;
+}
+
+/* Contact state of a wheel at rest-ish over the ground: a helper for the ground types. */
+static int ground_state(dGeomID geom, dSpaceID space, mft_ground_fn fn, void *user, double tilt,
+                        mft_ode_wheel_state *out)
+{
+    dWorldID world = dWorldCreate();
+    const double n[3] = {sin(tilt), 0, cos(tilt)};
+    double ex[3] = {cos(tilt), 0, -sin(tilt)}, s[3] = {0, 1, 0};
+    double c[3] = {0.02 + 0.36 * n[0], 0.03, 0.36 * n[2] - 0.02 * sin(tilt) / cos(tilt) * 0};
+    /* Centre 0.36 m from the plane through the origin, along its normal, above (0.02, 0.03). */
+    c[0] = 0.02 * cos(tilt) + 0.36 * n[0];
+    c[2] = -0.02 * sin(tilt) + 0.36 * n[2];
+    dBodyID b = make_wheel(world, c, ex, s);
+    dBodySetLinearVel(b, 5.0 * ex[0], 0.2, 5.0 * ex[2]);
+    dBodySetAngularVel(b, 0, 5.0 / 0.37, 0);
+    mft_ode_wheel *w = make_tyre(b, space, geom, fn, user, MFT_DYN_STEADY);
+    int ok = 0;
+    if (w) {
+        ok = mft_ode_wheel_update(w, 1e-3, NULL) == MFT_OK;
+        *out = *mft_ode_wheel_get_state(w);
+        mft_ode_wheel_destroy(w);
+    }
+    dWorldDestroy(world);
+    return ok;
+}
+
+static void compare_states(const char *name, const mft_ode_wheel_state *a,
+                           const mft_ode_wheel_state *b)
+{
+    CHECK_MSG(a->in_contact && b->in_contact, "%s: no contact", name);
+    for (int k = 0; k < 3; ++k) {
+        CHECK_NEAR(a->contact[k], b->contact[k], GROUND_TOL, 0);
+        CHECK_NEAR(a->ez[k], b->ez[k], GROUND_TOL, 0);
+    }
+    CHECK_NEAR(a->out.Fz, b->out.Fz, GROUND_FORCE_TOL, 0);
+    CHECK_NEAR(a->out.Fx, b->out.Fx, GROUND_FORCE_TOL, 0);
+    CHECK_NEAR(a->out.Fy, b->out.Fy, GROUND_FORCE_TOL, 0);
+}
+
+static void test_ground_types(void)
+{
+    for (int tilted = 0; tilted < 2; ++tilted) {
+        const double tilt = tilted ? 5.0 * DEG : 0.0;
+        const double n[3] = {sin(tilt), 0, cos(tilt)};
+        mft_ode_wheel_state ref, st;
+        dSpaceID space = dSimpleSpaceCreate(0);
+        dGeomID plane = dCreatePlane(space, n[0], n[1], n[2], 0.0);
+        CHECK(ground_state(NULL, space, NULL, NULL, tilt, &ref));
+        CHECK(ref.out.Fz > 500.0);
+        /* The plane as a single geom instead of a space. */
+        CHECK(ground_state(plane, NULL, NULL, NULL, tilt, &st));
+        compare_states("plane geom", &ref, &st);
+        dSpaceDestroy(space);
+
+        /* Box whose top face is the plane. */
+        space = dSimpleSpaceCreate(0);
+        dGeomID box = dCreateBox(space, 20, 20, 1);
+        dMatrix3 R;
+        dRFromAxisAndAngle(R, 0, 1, 0, tilt);
+        dGeomSetRotation(box, R);
+        dGeomSetPosition(box, -0.5 * n[0], 0, -0.5 * n[2]);
+        CHECK(ground_state(NULL, space, NULL, NULL, tilt, &st));
+        compare_states("box", &ref, &st);
+        dSpaceDestroy(space);
+
+        /* Trimesh: two triangles spanning the plane (counter-clockwise seen from above). */
+        space = dSimpleSpaceCreate(0);
+        double verts[4][3] = {{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}};
+        for (int i = 0; i < 4; ++i) {
+            double x = verts[i][0];
+            verts[i][0] = x * cos(tilt);
+            verts[i][2] = -x * sin(tilt);
+        }
+        dTriIndex idx[6] = {0, 1, 2, 0, 2, 3};
+        dTriMeshDataID tmd = dGeomTriMeshDataCreate();
+        dGeomTriMeshDataBuildDouble(tmd, verts, 3 * sizeof(double), 4, idx, 6,
+                                    3 * sizeof(dTriIndex));
+        dCreateTriMesh(space, tmd, NULL, NULL, NULL);
+        CHECK(ground_state(NULL, space, NULL, NULL, tilt, &st));
+        compare_states("trimesh", &ref, &st);
+        dSpaceDestroy(space);
+        dGeomTriMeshDataDestroy(tmd);
+
+        /* Heightfield (heights along its local y; turned so y is the plane normal). */
+        if (!tilted) {
+            space = dSimpleSpaceCreate(0);
+            double heights[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+            dHeightfieldDataID hd = dGeomHeightfieldDataCreate();
+            dGeomHeightfieldDataBuildDouble(hd, heights, 1, 20.0, 20.0, 3, 3, 1.0, 0.0, 1.0, 0);
+            dGeomID hf = dCreateHeightfield(space, hd, 1);
+            dRFromAxisAndAngle(R, 1, 0, 0, M_PI / 2);
+            dGeomSetRotation(hf, R);
+            CHECK(ground_state(NULL, space, NULL, NULL, tilt, &st));
+            compare_states("heightfield", &ref, &st);
+            dSpaceDestroy(space);
+            dGeomHeightfieldDataDestroy(hd);
+        }
+
+        /* Height callback. */
+        slope sl = {n[0], n[2], 1.0};
+        CHECK(ground_state(NULL, NULL, slope_ground, &sl, tilt, &st));
+        compare_states("callback", &ref, &st);
+    }
+    /* A hole: no contact, no force, no NaN. */
+    mft_ode_wheel_state st;
+    CHECK(ground_state(NULL, NULL, no_ground, NULL, 0.0, &st));
+    CHECK(!st.in_contact && st.out.Fz == 0.0 && st.force[2] == 0.0);
+    printf("ground types: plane (space and geom), box, trimesh, heightfield and callback give "
+           "the same contact (flat and 5 deg)\n");
+}
+
+/* ---- road friction ------------------------------------------------------------------------- */
+
+static void test_mu_road(void)
+{
+    const double tilt = 0.0;
+    mft_ode_wheel_state base, half_cb;
+    slope sl = {0.0, 1.0, 1.0};
+    CHECK(ground_state(NULL, NULL, slope_ground, &sl, tilt, &base));
+    sl.mu = 0.5;
+    CHECK(ground_state(NULL, NULL, slope_ground, &sl, tilt, &half_cb));
+    mft_params half = tyre;
+    half.LMUX *= 0.5;
+    half.LMUY *= 0.5;
+    mft_output o;
+    CHECK_INT(mft_eval(&half, &half_cb.input, mft_mode_default(), &o, NULL), MFT_OK);
+    CHECK_NEAR(half_cb.out.Fy, o.Fy, 0, 0);
+    CHECK_NEAR(half_cb.out.Fx, o.Fx, 0, 0);
+    CHECK(half_cb.mu_road == 0.5);
+    CHECK(fabs(half_cb.out.Fy) < fabs(base.out.Fy));
+    /* The setter and the def field act the same way. */
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    double c[3] = {0.02, 0.03, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dBodyID b = make_wheel(world, c, ex, s);
+    dBodySetLinearVel(b, 5.0, 0.2, 0.0);
+    dBodySetAngularVel(b, 0, 5.0 / 0.37, 0);
+    mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_STEADY);
+    if (w) {
+        mft_ode_wheel_set_mu_road(w, 0.5);
+        CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+        CHECK_NEAR(mft_ode_wheel_get_state(w)->out.Fy, half_cb.out.Fy, 1e-9, 1e-12);
+        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
+        mft_ode_wheel_set_mu_road(w, -1.0); /* refused */
+        CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
+        mft_ode_wheel_destroy(w);
+    }
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
+/* ---- a wheel on a slider rig: free in x and z, hinge free ------------------------------------ */
+
+typedef struct xz_rig {
+    dWorldID world;
+    dSpaceID space;
+    dBodyID a, hub, wheel;
+    dJointID jx, jz, hinge;
+    mft_ode_wheel *w;
+    double mass_x; /* mass moving along x */
+    double mass_z; /* mass moving along z */
+} xz_rig;
+
+#define RIG_PART_MASS 1.0
+
+static int xz_rig_make(xz_rig *r, double height, double V, double omega, mft_dynamics dyn)
+{
+    memset(r, 0, sizeof *r);
+    r->world = dWorldCreate();
+    r->space = dSimpleSpaceCreate(0);
+    dWorldSetGravity(r->world, 0, 0, -GRAVITY);
+    dCreatePlane(r->space, 0, 0, 1, 0);
+    double c[3] = {0, 0, height}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dMass m;
+    r->a = dBodyCreate(r->world);
+    r->hub = dBodyCreate(r->world);
+    dMassSetBoxTotal(&m, RIG_PART_MASS, 0.1, 0.1, 0.1);
+    dBodySetMass(r->a, &m);
+    dBodySetMass(r->hub, &m);
+    dBodySetPosition(r->a, c[0], c[1], c[2]);
+    dBodySetPosition(r->hub, c[0], c[1], c[2]);
+    r->wheel = make_wheel(r->world, c, ex, s);
+    dBodySetLinearVel(r->a, V, 0, 0);
+    dBodySetLinearVel(r->hub, V, 0, 0);
+    dBodySetLinearVel(r->wheel, V, 0, 0);
+    dBodySetAngularVel(r->wheel, 0, omega, 0);
+    r->jx = dJointCreateSlider(r->world, 0);
+    dJointAttach(r->jx, r->a, 0);
+    dJointSetSliderAxis(r->jx, 1, 0, 0);
+    r->jz = dJointCreateSlider(r->world, 0);
+    dJointAttach(r->jz, r->hub, r->a);
+    dJointSetSliderAxis(r->jz, 0, 0, 1);
+    r->hinge = dJointCreateHinge(r->world, 0);
+    dJointAttach(r->hinge, r->wheel, r->hub);
+    dJointSetHingeAnchor(r->hinge, c[0], c[1], c[2]);
+    dJointSetHingeAxis(r->hinge, 0, 1, 0);
+    r->mass_x = wheel_mass() + 2 * RIG_PART_MASS;
+    r->mass_z = wheel_mass() + RIG_PART_MASS;
+    r->w = make_tyre(r->wheel, r->space, NULL, NULL, NULL, dyn);
+    return r->w != NULL;
+}
+
+static void xz_rig_free(xz_rig *r)
+{
+    mft_ode_wheel_destroy(r->w);
+    dSpaceDestroy(r->space);
+    dWorldDestroy(r->world);
+}
+
+/* Free rolling on flat ground under a load: the speed decays as
+ * dV/dt = My / (Iyy/Re + M*Rl)  (wheel spin: Iyy dw/dt = My - Fx*Rl; translation M dV/dt = Fx;
+ * rolling V = w*Re), with My of mft_eval at the operating point. */
+static void test_free_rolling(void)
+{
+    const double load = 3000.0, V0 = 20.0, T = 3.0, dt = 1e-3;
+    xz_rig r;
+    const double Fz = load + (wheel_mass() + RIG_PART_MASS) * GRAVITY;
+    double Romega, Re;
+    mft_effective_radius(&tyre, Fz, V0 / 0.37, 0, &Romega, &Re);
+    double omega0 = V0 / Re;
+    mft_effective_radius(&tyre, Fz, omega0, 0, &Romega, &Re);
+    double Rl0 = Romega - rho_for(Fz, omega0);
+    if (!xz_rig_make(&r, Rl0, V0, V0 / Re, MFT_DYN_LINEAR))
+        return;
+    int steps = (int)(T / dt + 0.5);
+    double min_My = 0.0;
+    for (int i = 0; i < steps; ++i) {
+        CHECK_INT(mft_ode_wheel_step(r.w, dt, NULL), MFT_OK);
+        dBodyAddForce(r.hub, 0, 0, -load);
+        dWorldStep(r.world, dt);
+        double My = mft_ode_wheel_get_state(r.w)->out.My;
+        if (My < min_My)
+            min_My = My;
+    }
+    double V_sim = dBodyGetLinearVel(r.wheel)[0];
+    /* Prediction: integrate the same equation with mft_eval's My(V) at the static load. */
+    double V = V0;
+    for (int i = 0; i < steps; ++i) {
+        double om = V / Re;
+        double Rw, Re_v;
+        mft_effective_radius(&tyre, Fz, om, 0, &Rw, &Re_v);
+        double Rl = Rw - rho_for(Fz, om);
+        mft_input in = {Fz, 0.0, 0.0, 0.0, 0.0, V, 0.0, V / Re_v};
+        mft_output o;
+        mft_eval(&tyre, &in, mft_mode_default(), &o, NULL);
+        V += dt * o.My / (tyre.IYY / Re_v + r.mass_x * Rl);
+    }
+    double lost_sim = V0 - V_sim, lost_pred = V0 - V;
+    printf("free rolling %.0f m/s for %.0f s: speed lost %.4f m/s simulated, %.4f predicted "
+           "(error %.2f %%), My about %.1f N.m\n",
+           V0, T, lost_sim, lost_pred, 100 * fabs(lost_sim - lost_pred) / lost_pred, min_My);
+    CHECK(lost_pred > 1.0); /* a measurable decay */
+    CHECK_NEAR(lost_sim, lost_pred, 0, ROLL_DECAY_REL_TOL);
+    xz_rig_free(&r);
+}
+
+/* ---- landing -------------------------------------------------------------------------------- */
+
+/* 1-DOF reference: M z'' = -M g + Fz(rho = R_omega - z, rho_dot = -z') by RK4 at 10 us. */
+static double landing_reference(double M, double z0, double omega)
+{
+    double Romega;
+    mft_effective_radius(&tyre, 0, omega, 0, &Romega, NULL);
+    double z = z0, v = 0.0, peak = 0.0;
+    const double h = 1e-5;
+    for (int i = 0; i < 200000; ++i) {
+        double kz[4], kv[4], zz = z, vv = v;
+        for (int j = 0; j < 4; ++j) {
+            double F = mft_vertical_force(&tyre, Romega - zz, -vv, omega, 0, 0, 0, 0, NULL);
+            if (F > peak)
+                peak = F;
+            kz[j] = vv;
+            kv[j] = -GRAVITY + F / M;
+            double f = j < 2 ? 0.5 : 1.0;
+            zz = z + f * h * kz[j];
+            vv = v + f * h * kv[j];
+        }
+        z += h / 6 * (kz[0] + 2 * kz[1] + 2 * kz[2] + kz[3]);
+        v += h / 6 * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
+        if (v > 0 && peak > 0 && z > Romega)
+            break; /* bounced off */
+    }
+    return peak;
+}
+
+static void test_airborne_landing(void)
+{
+    const double drop = 0.3, dt = 1e-3;
+    xz_rig r;
+    double Romega;
+    mft_effective_radius(&tyre, 0, 0, 0, &Romega, NULL);
+    if (!xz_rig_make(&r, Romega + drop, 0.0, 0.0, MFT_DYN_LINEAR))
+        return;
+    double peak = 0.0, air_Fz = 0.0;
+    int air_steps = 0, nan = 0;
+    for (int i = 0; i < 3000; ++i) {
+        CHECK_INT(mft_ode_wheel_step(r.w, dt, NULL), MFT_OK);
+        dWorldStep(r.world, dt);
+        const mft_ode_wheel_state *st = mft_ode_wheel_get_state(r.w);
+        if (!st->in_contact) {
+            ++air_steps;
+            air_Fz += fabs(st->out.Fz) + fabs(st->force[0]) + fabs(st->force[1]) +
+                      fabs(st->force[2]);
+        }
+        if (st->out.Fz > peak)
+            peak = st->out.Fz;
+        const dReal *p = dBodyGetPosition(r.wheel);
+        if (!isfinite(p[0] + p[1] + p[2] + st->out.Fx + st->out.Fy + st->out.Fz))
+            ++nan;
+    }
+    double ref = landing_reference(r.mass_z, Romega + drop, 0.0);
+    double rest = mft_ode_wheel_get_state(r.w)->out.Fz;
+    printf("landing from %.2f m: %d steps airborne with Fz = 0, impact peak %.0f N (1-DOF "
+           "reference %.0f N, %.2f %%), at rest %.1f N (weight %.1f N)\n",
+           drop, air_steps, peak, ref, 100 * fabs(peak - ref) / ref, rest, r.mass_z * GRAVITY);
+    CHECK(air_steps > 200); /* sqrt(2*0.3/9.81) = 0.247 s of free fall */
+    CHECK(air_Fz == 0.0);
+    CHECK_INT(nan, 0);
+    CHECK_NEAR(peak, ref, 0, LANDING_PEAK_REL_TOL);
+    CHECK_NEAR(rest, r.mass_z * GRAVITY, 0, 0.01);
+    xz_rig_free(&r);
+
+    /* Landing while rolling at 15 m/s with the wheel not spinning: a locked-wheel impact; the
+     * force stays within friction and nothing is NaN. */
+    if (!xz_rig_make(&r, Romega + 0.1, 15.0, 0.0, MFT_DYN_NONLINEAR))
+        return;
+    double worst_ratio = 0.0;
+    nan = 0;
+    for (int i = 0; i < 1500; ++i) {
+        CHECK_INT(mft_ode_wheel_step(r.w, dt, NULL), MFT_OK);
+        dWorldStep(r.world, dt);
+        const mft_ode_wheel_state *st = mft_ode_wheel_get_state(r.w);
+        if (!isfinite(st->out.Fx + st->out.Fz + dBodyGetAngularVel(r.wheel)[1]))
+            ++nan;
+        if (st->out.Fz > 100.0 && fabs(st->out.Fx) / st->out.Fz > worst_ratio)
+            worst_ratio = fabs(st->out.Fx) / st->out.Fz;
+    }
+    double spin = dBodyGetAngularVel(r.wheel)[1], v = dBodyGetLinearVel(r.wheel)[0];
+    printf("rolling landing at 15 m/s: max |Fx|/Fz %.2f, after 1.5 s v = %.2f m/s, omega*Re = "
+           "%.2f m/s\n",
+           worst_ratio, v, spin * 0.37);
+    CHECK_INT(nan, 0);
+    CHECK(worst_ratio > 0.3 && worst_ratio < 1.6); /* friction, not an explosion */
+    CHECK(spin > 0.0);                             /* the road spun the wheel up */
+    xz_rig_free(&r);
+}
+
+/* ---- standstill: 4-wheel cart ---------------------------------------------------------------- */
+
+#define CART_MASS 400.0
+#define CART_WHEELBASE 2.5
+#define CART_TRACK 1.5
+
+typedef struct cart {
+    dWorldID world;
+    dSpaceID space;
+    dBodyID chassis, wheel[4];
+    dJointID joint[4];
+    mft_ode_wheel *w[4];
+} cart;
+
+/* A cart on the plane through the origin with normal (-sin(theta), 0, cos(theta)) (uphill
+ * toward +x); wheels locked (fixed joints) or free (hinges). */
+static int cart_make(cart *ct, double theta, int locked, mft_dynamics dyn)
+{
+    memset(ct, 0, sizeof *ct);
+    ct->world = dWorldCreate();
+    ct->space = dSimpleSpaceCreate(0);
+    dWorldSetGravity(ct->world, 0, 0, -GRAVITY);
+    const double n[3] = {-sin(theta), 0, cos(theta)}, ex[3] = {cos(theta), 0, sin(theta)};
+    const double s[3] = {0, 1, 0};
+    dCreatePlane(ct->space, n[0], n[1], n[2], 0.0);
+    const double Fz = (CART_MASS / 4 + wheel_mass()) * GRAVITY * cos(theta);
+    double Romega;
+    mft_effective_radius(&tyre, 0, 0, 0, &Romega, NULL);
+    const double Rl = Romega - rho_for(Fz, 0.0);
+    double c0[3] = {Rl * n[0], 0, Rl * n[2]};
+    ct->chassis = dBodyCreate(ct->world);
+    dMass m;
+    dMassSetBoxTotal(&m, CART_MASS, CART_WHEELBASE, CART_TRACK, 0.3);
+    dBodySetMass(ct->chassis, &m);
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, 0, 1, 0, -theta);
+    dBodySetRotation(ct->chassis, R);
+    dBodySetPosition(ct->chassis, c0[0], c0[1], c0[2]);
+    for (int i = 0; i < 4; ++i) {
+        double along = (i < 2 ? 0.5 : -0.5) * CART_WHEELBASE;
+        double side = (i % 2 ? -0.5 : 0.5) * CART_TRACK;
+        double c[3] = {c0[0] + along * ex[0], side, c0[2] + along * ex[2]};
+        ct->wheel[i] = make_wheel(ct->world, c, ex, s);
+        if (locked) {
+            ct->joint[i] = dJointCreateFixed(ct->world, 0);
+            dJointAttach(ct->joint[i], ct->wheel[i], ct->chassis);
+            dJointSetFixed(ct->joint[i]);
+        } else {
+            ct->joint[i] = dJointCreateHinge(ct->world, 0);
+            dJointAttach(ct->joint[i], ct->wheel[i], ct->chassis);
+            dJointSetHingeAnchor(ct->joint[i], c[0], c[1], c[2]);
+            dJointSetHingeAxis(ct->joint[i], 0, 1, 0);
+        }
+        mft_ode_wheel_def def = mft_ode_wheel_def_default();
+        def.body = ct->wheel[i];
+        def.params = &tyre;
+        def.ground_space = ct->space;
+        def.dynamics = dyn;
+        def.side = side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT;
+        def.implicit = getenv("CART_EXPLICIT") ? 0 : 1;
+        ct->w[i] = mft_ode_wheel_create(&def, NULL);
+        CHECK(ct->w[i] != NULL);
+        if (!ct->w[i])
+            return 0;
+    }
+    return 1;
+}
+
+static void cart_free(cart *ct)
+{
+    for (int i = 0; i < 4; ++i)
+        mft_ode_wheel_destroy(ct->w[i]);
+    dSpaceDestroy(ct->space);
+    dWorldDestroy(ct->world);
+}
+
+static int cart_step(cart *ct, double dt)
+{
+    int ok = 1;
+    for (int i = 0; i < 4; ++i)
+        ok &= mft_ode_wheel_step(ct->w[i], dt, NULL) == MFT_OK;
+    dWorldStep(ct->world, dt);
+    return ok;
+}
+
+static double body_speed(dBodyID b)
+{
+    const dReal *v = dBodyGetLinearVel(b);
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+static void test_slope_standstill(double dt)
+{
+    const double theta = atan(0.10); /* 10 % slope */
+    cart ct;
+    if (!cart_make(&ct, theta, 1, MFT_DYN_LINEAR))
+        return;
+    const double t_settle = 1.0, t_hold = 20.0;
+    const double down[3] = {-cos(theta), 0, -sin(theta)};
+    int ok = 1;
+    int n_settle = (int)(t_settle / dt + 0.5), n_hold = (int)(t_hold / dt + 0.5);
+    for (int i = 0; i < n_settle; ++i)
+        ok &= cart_step(&ct, dt);
+    const dReal *p = dBodyGetPosition(ct.chassis);
+    double p0[3] = {p[0], p[1], p[2]};
+    double max_v = 0.0;
+    for (int i = 0; i < n_hold; ++i) {
+        ok &= cart_step(&ct, dt);
+        double v = body_speed(ct.chassis);
+        if (v > max_v)
+            max_v = v;
+    }
+    p = dBodyGetPosition(ct.chassis);
+    double dp[3] = {p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]};
+    double drift = dot(dp, down);
+    double lateral = fabs(dp[1]);
+    double Fx = 0.0;
+    for (int i = 0; i < 4; ++i)
+        Fx += mft_ode_wheel_get_state(ct.w[i])->out.Fx;
+    if (getenv("SLOPE_VERBOSE")) {
+        double Fw[3] = {0, 0, 0};
+        for (int i = 0; i < 4; ++i) {
+            const mft_ode_wheel_state *q = mft_ode_wheel_get_state(ct.w[i]);
+            printf("  wheel %d: Fx %.3f Fy %.3f Fz %.3f kappa %.3e Vsx %.3e force %.3f %.3f %.3f\n", i,
+                   q->out.Fx, q->out.Fy, q->out.Fz, q->input.kappa, q->Vsx, q->force[0],
+                   q->force[1], q->force[2]);
+            for (int k = 0; k < 3; ++k)
+                Fw[k] += q->force[k];
+        }
+        printf("  sum force %.3f %.3f %.3f, weight %.3f\n", Fw[0], Fw[1], Fw[2],
+               (CART_MASS + 4 * wheel_mass()) * GRAVITY);
+    }
+    printf("10 %% slope, locked wheels, dt %g ms: drift downhill in 20 s %.2e m (lateral "
+           "%.1e m), max speed %.1e m/s, sum Fx %.1f N (slope force %.1f N)\n",
+           dt * 1e3, drift, lateral, max_v, Fx, (CART_MASS + 4 * wheel_mass()) * GRAVITY *
+           sin(theta));
+    CHECK(ok);
+    CHECK_MSG(fabs(drift) < SLOPE_DRIFT_MAX, "drift %.3g m", drift);
+    CHECK(lateral < SLOPE_DRIFT_MAX);
+    CHECK_NEAR(Fx, (CART_MASS + 4 * wheel_mass()) * GRAVITY * sin(theta), 0, 0.01);
+    cart_free(&ct);
+}
+
+static void test_flat_rest(double dt)
+{
+    cart ct;
+    if (!cart_make(&ct, 0.0, 0, MFT_DYN_LINEAR))
+        return;
+    double max_v = 0.0, max_w = 0.0;
+    int ok = 1, n = (int)(10.0 / dt + 0.5);
+    const dReal *p = dBodyGetPosition(ct.chassis);
+    double p0[3] = {p[0], p[1], p[2]};
+    for (int i = 0; i < n; ++i) {
+        ok &= cart_step(&ct, dt);
+        for (int k = 0; k < 4; ++k) {
+            double v = body_speed(ct.wheel[k]);
+            double w = fabs(dBodyGetAngularVel(ct.wheel[k])[1]) * tyre.UNLOADED_RADIUS;
+            if (v > max_v)
+                max_v = v;
+            if (w > max_w)
+                max_w = w;
+        }
+        double v = body_speed(ct.chassis);
+        if (v > max_v)
+            max_v = v;
+    }
+    p = dBodyGetPosition(ct.chassis);
+    double moved = sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]));
+    printf("flat ground at rest, free wheels, dt %g ms, 10 s: max body speed %.2e m/s, max "
+           "wheel rim speed %.2e m/s, moved %.2e m\n",
+           dt * 1e3, max_v, max_w, moved);
+    CHECK(ok);
+    CHECK_MSG(max_v < REST_SPEED_MAX, "max speed %.3g", max_v);
+    CHECK_MSG(max_w < REST_SPEED_MAX, "max rim speed %.3g", max_w);
+    cart_free(&ct);
+}
+
+/* ---- bad input ------------------------------------------------------------------------------- */
+
+static void test_bad_input(void)
+{
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dBodyID b = make_wheel(world, c, ex, s);
+    mft_error err;
+    mft_ode_wheel_def def = mft_ode_wheel_def_default();
+    memset(&err, 0, sizeof err);
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_INT(err.code, MFT_ERR_ARGUMENT);
+    CHECK(mft_ode_wheel_create(NULL, NULL) == NULL);
+    def.body = b;
+    def.params = &tyre;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL); /* no ground */
+    CHECK_STR_CONTAINS(err.message, "ground");
+    def.ground_space = space;
+    def.axis[0] = def.axis[1] = def.axis[2] = 0.0;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_STR_CONTAINS(err.message, "axis");
+    def.axis[1] = 1.0;
+    def.mu_road = -1.0;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    def.mu_road = 1.0;
+    mft_params raw;
+    mft_params_default(&raw); /* not finalized: no model */
+    def.params = &raw;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_INT(err.code, MFT_ERR_MODEL);
+    def.params = &tyre;
+    mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+    CHECK(w != NULL);
+    if (w) {
+        CHECK_INT(mft_ode_wheel_update(w, -1.0, &err), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_update(w, NAN, &err), MFT_ERR_ARGUMENT);
+        dBodySetLinearVel(b, NAN, 0, 0);
+        CHECK_INT(mft_ode_wheel_step(w, 1e-3, &err), MFT_ERR_INPUT);
+        const dReal *f = dBodyGetForce(b);
+        CHECK(f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0); /* nothing applied */
+        CHECK(!mft_ode_wheel_get_state(w)->in_contact);
+        dBodySetLinearVel(b, 0, 0, 0);
+        CHECK_INT(mft_ode_wheel_step(w, 1e-3, &err), MFT_OK);
+        CHECK(mft_ode_wheel_get_state(w)->in_contact);
+        mft_ode_wheel_destroy(w);
+    }
+    mft_ode_wheel_destroy(NULL);
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
+int main(void)
+{
+    char path[512];
+    mft_error err;
+    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
+    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
+        CHECK_MSG(0, "load %s: %s", path, err.message);
+        return check_report("test_ode_wheel");
+    }
+    dInitODE2(0);
+    CHECK(dCheckConfiguration("ODE_double_precision"));
+    test_kinematics();
+    test_ground_types();
+    test_mu_road();
+    test_free_rolling();
+    test_airborne_landing();
+    test_slope_standstill(1e-3);
+    test_slope_standstill(5e-3);
+    test_flat_rest(1e-3);
+    test_flat_rest(5e-3);
+    test_bad_input();
+    dCloseODE();
+    return check_report("test_ode_wheel");
+}
