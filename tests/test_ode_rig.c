@@ -48,6 +48,7 @@ typedef struct rig_case {
     double load;                /* force pushing the hub onto the road, N */
     mft_side side;              /* mounting side */
     mft_dynamics dynamics;
+    int explicit_coupling;      /* 1: def.implicit = 0 */
 } rig_case;
 
 typedef struct rig_result {
@@ -175,7 +176,7 @@ static void run_rig(const rig_case *rc, rig_result *res)
     def.ground_space = space;
     def.side = rc->side;
     def.dynamics = rc->dynamics;
-    def.implicit = getenv("RIG_EXPLICIT") ? 0 : 1;
+    def.implicit = !rc->explicit_coupling;
     mft_error err;
     mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
     CHECK_MSG(w != NULL, "create: %s", err.message);
@@ -299,31 +300,34 @@ static void test_sweeps(void)
     int n = 0;
     const double kappas[] = {-0.5, -0.15, -0.05, -0.01, 0.0, 0.01, 0.05, 0.15, 0.5};
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; ++i)
-        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR};
+        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0};
     sweep("kappa sweep (flat, linear transients)", c, n);
+    for (int i = 0; i < n; ++i)
+        c[i].explicit_coupling = 1;
+    sweep("kappa sweep (flat, linear transients, explicit coupling)", c, n);
 
     n = 0;
     const double alphas[] = {-12, -6, -2, -0.5, 0.5, 2, 6, 12};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; ++i)
         c[n++] = (rig_case){0.0, alphas[i] * DEG, 0.0, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR};
+                            MFT_DYN_LINEAR, 0};
     sweep("alpha sweep (flat, linear transients)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
         c[n++] = (rig_case){0.05, alphas[i] * DEG, 3.0 * DEG, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_NONLINEAR};
+                            MFT_DYN_NONLINEAR, 0};
     c[n++] = (rig_case){-0.1, 4.0 * DEG, -2.0 * DEG, 0.0, 25.0, 6000.0, MFT_SIDE_ASIS,
-                        MFT_DYN_STEADY};
+                        MFT_DYN_STEADY, 0};
     sweep("combined slip and camber (flat, nonlinear/steady)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; i += 2)
         c[n++] = (rig_case){kappas[i], 0.0, 0.0, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR};
+                            MFT_DYN_LINEAR, 0};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
         c[n++] = (rig_case){0.0, alphas[i] * DEG, 2.0 * DEG, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR};
+                            MFT_DYN_LINEAR, 0};
     sweep("10 deg banked plane", c, n);
 }
 
@@ -334,7 +338,7 @@ static void test_mirror(void)
     double worst = 0.0;
     for (int i = 0; i < 3; ++i) {
         rig_case a = {0.04, alphas[i] * DEG, 2.0 * DEG, 0.0, 15.0, 4000.0, MFT_SIDE_RIGHT,
-                      MFT_DYN_LINEAR};
+                      MFT_DYN_LINEAR, 0};
         rig_case b = a;
         b.alpha = -a.alpha;
         b.gamma = -a.gamma;

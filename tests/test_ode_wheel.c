@@ -681,7 +681,6 @@ static int cart_make(cart *ct, double theta, int locked, mft_dynamics dyn)
         def.ground_space = ct->space;
         def.dynamics = dyn;
         def.side = side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT;
-        def.implicit = getenv("CART_EXPLICIT") ? 0 : 1;
         ct->w[i] = mft_ode_wheel_create(&def, NULL);
         CHECK(ct->w[i] != NULL);
         if (!ct->w[i])
@@ -770,36 +769,46 @@ static void test_flat_rest(double dt)
     cart ct;
     if (!cart_make(&ct, 0.0, 0, MFT_DYN_LINEAR))
         return;
-    double max_v = 0.0, max_w = 0.0;
-    int ok = 1, n = (int)(10.0 / dt + 0.5);
+    /* The first steps take up the tyre's zero-slip force (shifts SHx, SVx, SVy: about 10 N
+     * here) into a small deflection; "at rest" is measured after that. */
+    const double t_settle = 100 * dt; /* 0.1 s at 1 ms, 0.5 s at 5 ms */
+    double max_v = 0.0, max_w = 0.0, first_w = 0.0;
+    int ok = 1, n = (int)(10.0 / dt + 0.5), n_settle = (int)(t_settle / dt + 0.5);
     const dReal *p = dBodyGetPosition(ct.chassis);
     double p0[3] = {p[0], p[1], p[2]};
     for (int i = 0; i < n; ++i) {
         ok &= cart_step(&ct, dt);
+        double vi = body_speed(ct.chassis), wi = 0.0;
         for (int k = 0; k < 4; ++k) {
             double v = body_speed(ct.wheel[k]);
             double w = fabs(dBodyGetAngularVel(ct.wheel[k])[1]) * tyre.UNLOADED_RADIUS;
-            if (v > max_v)
-                max_v = v;
-            if (w > max_w)
-                max_w = w;
+            if (v > vi)
+                vi = v;
+            if (w > wi)
+                wi = w;
         }
-        double v = body_speed(ct.chassis);
-        if (v > max_v)
-            max_v = v;
+        if (i < n_settle) {
+            if (wi > first_w)
+                first_w = wi;
+            continue;
+        }
+        if (vi > max_v)
+            max_v = vi;
+        if (wi > max_w)
+            max_w = wi;
     }
     p = dBodyGetPosition(ct.chassis);
     double moved = sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]));
-    printf("flat ground at rest, free wheels, dt %g ms, 10 s: max body speed %.2e m/s, max "
-           "wheel rim speed %.2e m/s, moved %.2e m\n",
-           dt * 1e3, max_v, max_w, moved);
+    printf("flat ground at rest, free wheels, dt %g ms: rim speed up to %.1e m/s while the "
+           "first %.1f s settle; then for 10 s max body speed %.1e m/s, max rim speed %.1e m/s; "
+           "moved %.1e m\n",
+           dt * 1e3, first_w, t_settle, max_v, max_w, moved);
     CHECK(ok);
     CHECK_MSG(max_v < REST_SPEED_MAX, "max speed %.3g", max_v);
     CHECK_MSG(max_w < REST_SPEED_MAX, "max rim speed %.3g", max_w);
+    CHECK(moved < SLOPE_DRIFT_MAX);
     cart_free(&ct);
 }
-
-/* ---- bad input ------------------------------------------------------------------------------- */
 
 static void test_bad_input(void)
 {

@@ -329,6 +329,16 @@ void mft_ode_wheel_destroy(mft_ode_wheel *w)
     free(w);
 }
 
+/* 1 when a fixed joint holds the wheel to another body (no spin). */
+static int spin_locked(dBodyID body)
+{
+    int n = dBodyGetNumJoints(body);
+    for (int i = 0; i < n; ++i)
+        if (dJointGetType(dBodyGetJoint(body, i)) == dJointTypeFixed)
+            return 1;
+    return 0;
+}
+
 static void airborne(mft_ode_wheel *w)
 {
     mft_ode_wheel_state *st = &w->st;
@@ -448,21 +458,20 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 
     set_mu(w, w->mu_road * mu_scale);
     mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure, 0.0, 0.0};
-    if (w->implicit) {
-        /* Mobility of the slip velocities of this body alone: translation 1/m, plus the spin
-         * (Fx at the loaded radius turns the wheel; Vsx changes by Rl*Re/Iyy per N.s). Joints
-         * only add mass, so this is the largest mobility: the coupling then errs on the
-         * damped side. */
+    if (w->implicit && !spin_locked(w->body)) {
+        /* Mobility of the slip velocity through the wheel's spin: Fx at the loaded radius
+         * turns the wheel, so Vsx = Vx - omega*Re changes by Rl*Re/Iyy per N.s. This light mode
+         * (a few kg of equivalent mass on the tread spring) is what limits an explicit step;
+         * the translations carry the vehicle's mass through the joints and are left explicit.
+         * A wheel held by a fixed joint has no spin mode. */
         dMass m;
         dBodyGetMass(w->body, &m);
         double Is = 0.0;
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
                 Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
-        if (m.mass > 0.0) {
-            ti.mobility_x = 1.0 / m.mass + (Is > 0.0 ? h.depth * Re / Is : 0.0);
-            ti.mobility_y = 1.0 / m.mass;
-        }
+        if (Is > 0.0)
+            ti.mobility_x = h.depth * Re / Is;
     }
     mft_input in;
     mft_status status;
