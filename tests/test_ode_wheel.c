@@ -764,14 +764,14 @@ static void test_slope_standstill(double dt)
     cart_free(&ct);
 }
 
-static void test_flat_rest(double dt)
+static void test_flat_rest(double dt, double t_settle)
 {
     cart ct;
     if (!cart_make(&ct, 0.0, 0, MFT_DYN_LINEAR))
         return;
     /* The first steps take up the tyre's zero-slip force (shifts SHx, SVx, SVy: about 10 N
-     * here) into a small deflection; "at rest" is measured after that. */
-    const double t_settle = 100 * dt; /* 0.1 s at 1 ms, 0.5 s at 5 ms */
+     * here) into a small deflection; "at rest" is measured after that (t_settle: longer for
+     * big steps, where the implicit coupling damps the wheel's spin mode heavily). */
     double max_v = 0.0, max_w = 0.0, first_w = 0.0;
     int ok = 1, n = (int)(10.0 / dt + 0.5), n_settle = (int)(t_settle / dt + 0.5);
     const dReal *p = dBodyGetPosition(ct.chassis);
@@ -879,8 +879,10 @@ int main(void)
     test_airborne_landing();
     test_slope_standstill(1e-3);
     test_slope_standstill(5e-3);
-    test_flat_rest(1e-3);
-    test_flat_rest(5e-3);
+    test_flat_rest(1e-3, 0.1);
+    test_flat_rest(5e-3, 0.5);
+    test_flat_rest(1e-2, 3.0);
+    test_slope_standstill(1e-2);
     test_bad_input();
     dCloseODE();
     return check_report("test_ode_wheel");
