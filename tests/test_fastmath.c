@@ -5,11 +5,12 @@
  * atanl/sinl/cosl, so the error is the true one (fractional ulps); otherwise it is libm's
  * double, whose own ~0.5 ulp then adds to it. The bound asserted is 2 ulp.
  *
- * Measured on x86-64 (glibc 2.36, gcc 12, -O2 and Debug+ASan alike, long double reference):
- *   atan max 0.87 ulp (2e6 log-uniform points stratified over every decade 1e-300..1e300,
- *        both signs), sin max 0.80 ulp, cos max 0.81 ulp (2e6 uniform in [-64, 64], 2e5
- *        log-uniform tiny ones, and the doubles around k pi/2); against libm's double
- *        results every value is within 1 ulp.
+ * Measured on x86-64 (glibc 2.36, gcc 12, Release and Debug+ASan alike, long double reference):
+ *   atan max 1.00 ulp (0.997; 2e6 log-uniform points stratified over the 600 decades
+ *        1e-300..1e300, both signs, 5e5 more in the tyre range 1e-4..1e3, the doubles around
+ *        the reduction's case boundaries); sin max 0.79 ulp, cos max 0.82 ulp (2e6 uniform in
+ *        [-64, 64], 2e5 log-uniform tiny ones, the doubles around every k pi/4). Against
+ *        libm's double results every value is within 1 ulp.
  * Under a sanitizer the random counts drop by 4x to keep the runner quick. */
 #include <float.h>
 #include <math.h>

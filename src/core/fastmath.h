@@ -77,43 +77,54 @@
 
 /* ---- atan ------------------------------------------------------------------------------------- */
 
-/* atan for every double: odd, atan(+-0) = +-0, +-inf -> +-pi/2, NaN -> NaN.
- * Reduction of a = |x| to |z| <= 1/2 (one division, no table):
- *   a <= 1/2:     atan(a) = atan(z),           z = a
- *   1/2 < a <= 2: atan(a) = pi/4 + atan(z),    z = (a - 1)/(a + 1)   (addition formula;
- *                 a - 1 is exact there by Sterbenz, |z| <= 1/3)
- *   a > 2:        atan(a) = pi/2 + atan(z),    z = -1/a              (atan(a) = pi/2 - atan(1/a))
- * The three cases are written as one division n/d with selected n, d and offset so the
- * compiler can avoid unpredictable branches (a/1 is exact). The offset is added as hi + lo
- * with the rounding of hi + z recovered exactly (Fast2Sum, |hi| >= |z| whenever hi != 0), so
- * the result carries little more than the final rounding and the division's. Tiny a: u underflows to 0 and the result is a;
- * huge a: z = -1/a and the result is pi/2 - 1/a; NaN falls through every comparison into the
- * last case and propagates. */
-static inline double fm_atan(double x)
+/* A(u) as above by Estrin's scheme: six independent pairs c_2i + c_2i+1 u, combined with
+ * u^2, u^4, u^8. A few more instructions than Horner (no FMA in baseline SSE2) but the
+ * dependency chain is 8 operations instead of 22, which is what a chained caller waits on. */
+static inline double fm_atan_poly_(double u)
 {
-    const double a = fabs(x);
-    const int small = a <= 0.5, mid = a <= 2.0;
-    const double n = small ? a : mid ? a - 1.0 : -1.0;
-    const double d = small ? 1.0 : mid ? a + 1.0 : a;
-    const double hi = small ? 0.0 : mid ? FM_PIO4_HI : FM_PIO2_HI;
-    const double lo = small ? 0.0 : mid ? FM_PIO4_LO : FM_PIO2_LO;
-    const double z = n / d;
-    /* a + 1 is rounded; its error dd (2Sum, exact) would cost up to 0.7 ulp near a = 1/2,
-     * so fold in z (-dd/d) with 1/d = (1 - z)/2 (from z = (a - 1)/(a + 1)). */
-    const double bb = d - a;
-    const double dd = mid && !small ? (a - (d - bb)) + (1.0 - bb) : 0.0;
-    const double zc = -(z * dd) * (0.5 * (1.0 - z));
-    const double u = z * z, u2 = u * u, u4 = u2 * u2;
-    /* Estrin-style evaluation: independent pairs shorten the dependency chain. */
+    const double u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
     const double e0 = FM_ATAN0 + FM_ATAN1 * u, e1 = FM_ATAN2 + FM_ATAN3 * u;
     const double e2 = FM_ATAN4 + FM_ATAN5 * u, e3 = FM_ATAN6 + FM_ATAN7 * u;
     const double e4 = FM_ATAN8 + FM_ATAN9 * u, e5 = FM_ATAN10 + FM_ATAN11 * u;
     const double q0 = e0 + e1 * u2, q1 = e2 + e3 * u2, q2 = e4 + e5 * u2;
-    const double p = q0 + u4 * (q1 + u4 * q2);
+    return (q0 + q1 * u4) + q2 * u8;
+}
+
+/* atan for every double: odd, atan(+-0) = +-0, +-inf -> +-pi/2, NaN -> NaN.
+ * Reduction of a = |x| to |z| <= 1/2 (at most one division, no table):
+ *   a <= 1/2:     atan(a) = atan(z),           z = a
+ *   1/2 < a <= 2: atan(a) = pi/4 + atan(z),    z = (a - 1)/(a + 1)   (addition formula;
+ *                 a - 1 is exact there by Sterbenz, |z| <= 1/3)
+ *   a > 2:        atan(a) = pi/2 + atan(z),    z = -1/a              (atan(a) = pi/2 - atan(1/a))
+ * The offset is added as hi + lo with the rounding of hi + z recovered exactly (Fast2Sum,
+ * |hi| >= |z|), so the result carries little more than the final rounding and the division's.
+ * Tiny a: u underflows to 0 and the result is a; huge a: the result is pi/2 - 1/a; NaN fails
+ * both comparisons, takes the last case and propagates. */
+static inline double fm_atan(double x)
+{
+    const double a = fabs(x);
+    double z, hi, lo;
+    if (a <= 0.5) {
+        const double u = a * a, au = a * u; /* au beside the polynomial, not after it */
+        return copysign(a + au * fm_atan_poly_(u), x);
+    }
+    if (a <= 2.0) {
+        /* a + 1 is rounded; its error dd (2Sum, exact) would cost up to 0.7 ulp near a = 1/2,
+         * so add z (-dd/d) with 1/d = (1 - z)/2 (from z = (a - 1)/(a + 1)) to lo. */
+        const double d = a + 1.0, bb = d - a;
+        const double dd = (a - (d - bb)) + (1.0 - bb);
+        z = (a - 1.0) / d;
+        hi = FM_PIO4_HI;
+        lo = FM_PIO4_LO - (z * dd) * (0.5 * (1.0 - z));
+    } else {
+        z = -1.0 / a;
+        hi = FM_PIO2_HI;
+        lo = FM_PIO2_LO;
+    }
+    const double u = z * z, zu = z * u;
     const double s = hi + z;
     const double err = (hi - s) + z; /* exact: hi + z = s + err */
-    const double r = s + (err + ((lo + zc) + z * (u * p)));
-    return copysign(r, x);
+    return copysign(s + ((err + lo) + zu * fm_atan_poly_(u)), x);
 }
 
 /* ---- sin, cos --------------------------------------------------------------------------------- */
@@ -122,10 +133,11 @@ static inline double fm_atan(double x)
  * sin(y + ylo) = sin y + ylo cos y, and cos y ~ 1 - u/2 is enough for the tiny ylo term. */
 static inline double fm_sin_kernel_(double y, double ylo)
 {
-    const double u = y * y, u2 = u * u;
+    const double u = y * y, u2 = u * u, yu = y * u;
+    /* Estrin: three independent pairs, so the chain is u, u^2, then two steps */
     const double p = (FM_SIN0 + FM_SIN1 * u) +
                      u2 * ((FM_SIN2 + FM_SIN3 * u) + u2 * (FM_SIN4 + FM_SIN5 * u));
-    return y + (y * (u * p) + (ylo - (0.5 * u) * ylo));
+    return y + (yu * p + (ylo - (0.5 * u) * ylo));
 }
 
 /* cos(y + ylo) = cos y - ylo sin y, sin y ~ y. 1 - u/2 is formed with its rounding error
@@ -143,7 +155,9 @@ static inline double fm_cos_kernel_(double y, double ylo)
  * k = nearest integer to x 2/pi (the rounding of x * 2/pi may make it one off when the
  * fraction is within ~1e-16 of 1/2; the kernels' fitting interval has a margin for that).
  * Three-constant Cody-Waite: r1 = x - k P1 (exact), y = r1 - k P2 rounded, and the rounding
- * error (r1 - y) - k P2 (exact) joins - k P3 in ylo; y + ylo is then renormalised. */
+ * error (r1 - y) - k P2 (exact) joins - k P3 in ylo. |ylo| <= ulp(y) + |k P3| stays below
+ * 2^-8 |y| even at the closest approach of a double to k pi/2 within the bound, and the kernels
+ * use ylo only to first order, so y + ylo needs no renormalisation (off the critical path). */
 static inline unsigned fm_rem_pio2_(double x, double *y, double *ylo)
 {
     const double t = x * FM_2_PI + FM_ROUND_SHIFT;
@@ -151,56 +165,45 @@ static inline unsigned fm_rem_pio2_(double x, double *y, double *ylo)
     const double r1 = x - k * FM_PIO2_1;
     const double kp2 = k * FM_PIO2_2;
     const double r2 = r1 - kp2;
-    const double tail = ((r1 - r2) - kp2) - k * FM_PIO2_3;
-    const double hi = r2 + tail;
-    *ylo = (r2 - hi) + tail;
-    *y = hi;
+    *ylo = ((r1 - r2) - kp2) - k * FM_PIO2_3;
+    *y = r2;
     return (unsigned)(long)k & 3u;
 }
 
-/* sin: |x| <= pi/4 goes straight to the kernel (tiny x returns x itself); up to
- * FM_TRIG_BOUND reduce by pi/2 and pick the quadrant's kernel and sign; else libm. */
+/* sin(y + ylo + q pi/2) from both kernels, weighted by exact 0/1/-1 factors instead of a
+ * branch on q: for varied arguments that branch is a coin toss, and a mispredicted branch costs
+ * more than the second polynomial, which shares u and runs in parallel.
+ * sin(y + q pi/2) is sin y, cos y, -sin y, -cos y for q mod 4 = 0, 1, 2, 3. */
+static inline double fm_sin_quadrant_(double y, double ylo, unsigned q)
+{
+    const double sgn = (double)(1 - (int)(q & 2u)); /* -1 in quadrants 2 and 3 */
+    return sgn * ((q & 1u) ? fm_cos_kernel_(y, ylo) : fm_sin_kernel_(y, ylo));
+}
+
+/* sin: tiny x returns x itself (x^3/6 is below half an ulp; keeps -0); up to FM_TRIG_BOUND
+ * reduce by pi/2 (for |x| < pi/4 the reduction gives k = 0, y = x, ylo = 0 exactly, so there
+ * is no separate branch for it). Beyond the bound, inf, NaN: libm. */
 static inline double fm_sin(double x)
 {
     const double a = fabs(x);
     if (a < 0x1p-26)
-        return x; /* x^3/6 is below half an ulp; also keeps the sign of -0 */
-    if (a <= FM_PIO4_HI)
-        return fm_sin_kernel_(x, 0.0);
+        return x;
     if (!(a <= FM_TRIG_BOUND))
-        return sin(x); /* large, inf, NaN */
+        return sin(x);
     double y, ylo;
-    switch (fm_rem_pio2_(x, &y, &ylo)) {
-    case 0:
-        return fm_sin_kernel_(y, ylo);
-    case 1:
-        return fm_cos_kernel_(y, ylo);
-    case 2:
-        return -fm_sin_kernel_(y, ylo);
-    default:
-        return -fm_cos_kernel_(y, ylo);
-    }
+    const unsigned q = fm_rem_pio2_(x, &y, &ylo);
+    return fm_sin_quadrant_(y, ylo, q);
 }
 
-/* cos: the same, with cos(x) = sin(x + pi/2) selecting the kernels. */
+/* cos: cos(x) = sin(x + pi/2), i.e. the quadrant one on. */
 static inline double fm_cos(double x)
 {
     const double a = fabs(x);
-    if (a <= FM_PIO4_HI)
-        return fm_cos_kernel_(x, 0.0);
     if (!(a <= FM_TRIG_BOUND))
-        return cos(x); /* large, inf, NaN */
+        return cos(x);
     double y, ylo;
-    switch (fm_rem_pio2_(x, &y, &ylo)) {
-    case 0:
-        return fm_cos_kernel_(y, ylo);
-    case 1:
-        return -fm_sin_kernel_(y, ylo);
-    case 2:
-        return -fm_cos_kernel_(y, ylo);
-    default:
-        return fm_sin_kernel_(y, ylo);
-    }
+    const unsigned q = fm_rem_pio2_(x, &y, &ylo);
+    return fm_sin_quadrant_(y, ylo, q + 1u);
 }
 
 #endif
