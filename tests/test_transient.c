@@ -32,6 +32,9 @@
 /* Standstill drift bound (relative, of the lagged slip) after 20 s of +-1e-6 m/s jitter: the decay
  * |Vx|/sigma is 1e-5 1/s, so the deflection may change by 2e-4 of itself; allow 1e-3. */
 #define JITTER_DRIFT_REL 1e-3
+/* Spin mode at standstill: "at rest" in the issue's sense (1e-3 m/s) in the second half of
+ * 20 s. */
+#define SPIN_REST_MAX 1e-3
 
 static mft_params p61, p52, p62;
 
@@ -308,6 +311,75 @@ static void test_stability(void)
     CHECK_INT(bad, 0);
 }
 
+/* Linearly implicit coupling: a wheel's spin mode on the tread spring (mobility M = Rl*Re/Iyy,
+ * a few kg of equivalent mass) integrated by the host as ODE does (velocity from this step's
+ * force), at standstill under a constant drive force. Explicit coupling diverges at 10 ms; with
+ * the mobility the state settles at the same equilibrium (the force balances the drive). */
+static double spin_mode(mft_dynamics dyn, double dt, double mobility, double *final_force)
+{
+    const double Fz = p61.FNOMIN, M = 0.39 * 0.37 / 0.7, drive = 300.0;
+    mft_transient s;
+    mft_transient_init(&s, dyn);
+    double Vsx = 0.0, vmax = 0.0, F = 0.0;
+    int n = (int)(20.0 / dt);
+    for (int k = 0; k < n; ++k) {
+        mft_transient_input ti = {dt, 0.0, Vsx, 0.0, 0.0, Fz, 0.0, 0.0, 0.0, mobility, 0.0};
+        mft_input in;
+        mft_output o;
+        if (mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL) != MFT_OK ||
+            mft_eval(&p61, &in, mft_mode_default(), &o, NULL) != MFT_OK)
+            return INFINITY;
+        F = o.Fx;
+        Vsx += dt * M * (F - drive); /* the drive pushes Vsx negative: the tread winds up */
+        if (!isfinite(Vsx) || fabs(Vsx) > 1e3)
+            return INFINITY;
+        if (k > n / 2 && fabs(Vsx) > vmax)
+            vmax = fabs(Vsx);
+    }
+    *final_force = F;
+    return vmax;
+}
+
+static void test_implicit_coupling(void)
+{
+    const mft_dynamics dyns[] = {MFT_DYN_LINEAR, MFT_DYN_NONLINEAR};
+    for (int d = 0; d < 2; ++d) {
+        double F_exp = 0.0, F_imp = 0.0, F_ref = 0.0;
+        double v_exp = spin_mode(dyns[d], 1e-2, 0.0, &F_exp);
+        double v_imp = spin_mode(dyns[d], 1e-2, 0.39 * 0.37 / 0.7, &F_imp);
+        double v_ref = spin_mode(dyns[d], 1e-4, 0.0, &F_ref);
+        printf("spin mode at standstill, %s: dt 10 ms late |Vsx| explicit %.1e m/s, implicit "
+               "%.1e m/s with Fx %.3f N; dt 0.1 ms explicit Fx %.3f N (drive 300 N)\n",
+               d ? "nonlinear" : "linear", v_exp, v_imp, F_imp, F_ref);
+        CHECK(v_exp > 0.1); /* explicit: a limit cycle held only by the slip range */
+        CHECK(v_imp < SPIN_REST_MAX);
+        CHECK(v_ref < SPIN_REST_MAX);
+        CHECK_NEAR(F_imp, 300.0, 1e-6, 1e-9);
+        CHECK_NEAR(F_ref, 300.0, 1e-6, 1e-9);
+    }
+    /* The coupling does not move the steady state of a rolling tyre either. */
+    const double Vx = 12.0, kappa = 0.04, alpha = 0.03, Fz = 4500.0;
+    double Re;
+    mft_effective_radius(&p61, Fz, Vx / 0.37, 0.0, NULL, &Re);
+    double omega = Vx * (1.0 + kappa) / Re;
+    mft_transient a, b;
+    mft_transient_init(&a, MFT_DYN_LINEAR);
+    mft_transient_init(&b, MFT_DYN_LINEAR);
+    mft_transient_input ti = {1e-2, Vx, Vx - omega * Re, tan(alpha) * Vx, omega, Fz, 0.0, 0.0,
+                              0.0, 0.0, 0.0};
+    mft_input ia, ib;
+    for (int k = 0; k < 3000; ++k) {
+        ti.mobility_x = ti.mobility_y = 0.0;
+        CHECK_INT(mft_transient_step(&a, &p61, mft_mode_default(), &ti, &ia, NULL), MFT_OK);
+        ti.mobility_x = 0.2;
+        ti.mobility_y = 0.1;
+        CHECK_INT(mft_transient_step(&b, &p61, mft_mode_default(), &ti, &ib, NULL), MFT_OK);
+    }
+    CHECK_NEAR(ib.kappa, ia.kappa, 1e-12, 1e-9);
+    CHECK_NEAR(ib.alpha, ia.alpha, 1e-12, 1e-9);
+    CHECK_NEAR(ia.kappa, kappa, 1e-12, 1e-9);
+}
+
 static void test_bad_input(void)
 {
     mft_transient s;
@@ -424,6 +496,7 @@ int main(void)
     test_standstill();
     test_damping();
     test_stability();
+    test_implicit_coupling();
     test_bad_input();
     test_vertical(&p61, "MF 6.1");
     test_vertical(&p52, "MF 5.2");
