@@ -235,13 +235,13 @@ static void test_kinematics(void)
             CHECK_NEAR(t[k], Mp[k] + rF[k], 1e-6, 1e-12);
             CHECK_NEAR(st->torque_centre[k], Mp[k] + rF[k], 1e-6, 1e-12);
         }
-        mft_ode_wheel_destroy(w);
-        dSpaceDestroy(space);
-        dWorldDestroy(world);
         printf("kinematics (%s): contact, frame, camber, velocities, slips, Fz and the applied "
                "wrench match (Fz %.1f N, kappa %.4f, alpha %.4f, psidot %.4f)\n",
                with_carrier ? "spin relative to a carrier" : "no carrier", Fz,
                -(Vx - omega * Re) / Vx, atan(Vy / fabs(Vx)), st->psidot);
+        mft_ode_wheel_destroy(w);
+        dSpaceDestroy(space);
+        dWorldDestroy(world);
     }
 }
 
