@@ -63,7 +63,8 @@
 
 /* Cody-Waite split pi/2 = P1 + P2 + P3: P1 and P2 keep 33 significant bits, so k*P1 and k*P2
  * are exact for |k| < 2^20 and x - k*P1 is exact (Sterbenz); P3 is the remainder rounded.
- * The 119 bits leave > 60 bits in r = x - k pi/2 for every double within FM_TRIG_BOUND. */
+ * The 119 bits leave > 56 correct bits in r = x - k pi/2 for every double within
+ * FM_TRIG_BOUND (see fm_rem_pio2_). */
 #define FM_PIO2_1 0x1.921fb54400000p+0
 #define FM_PIO2_2 0x1.0b4611a600000p-34
 #define FM_PIO2_3 0x1.3198a2e037073p-69
@@ -155,9 +156,12 @@ static inline double fm_cos_kernel_(double y, double ylo)
  * k = nearest integer to x 2/pi (the rounding of x * 2/pi may make it one off when the
  * fraction is within ~1e-16 of 1/2; the kernels' fitting interval has a margin for that).
  * Three-constant Cody-Waite: r1 = x - k P1 (exact), y = r1 - k P2 rounded, and the rounding
- * error (r1 - y) - k P2 (exact) joins - k P3 in ylo. |ylo| <= ulp(y) + |k P3| stays below
- * 2^-8 |y| even at the closest approach of a double to k pi/2 within the bound, and the kernels
- * use ylo only to first order, so y + ylo needs no renormalisation (off the critical path). */
+ * error (r1 - y) - k P2 (exact, Fast2Sum) joins - k P3 in ylo. |ylo| <= ulp(y)/2 + |k P3|, and
+ * |k P3| < 2^-63: ylo is large against y only when |y| < 2^-55, where sin y = y and cos y = 1
+ * to far below an ulp, so the kernels' first-order use of ylo is enough and y + ylo needs no
+ * renormalisation (which would sit on the critical path). The closest double to a k pi/2
+ * within the bound is 29 pi/2 + 6.2e-19 (2^-60.5); the split's 119 bits still give |y|
+ * to 2^-56 relative there. */
 static inline unsigned fm_rem_pio2_(double x, double *y, double *ylo)
 {
     const double t = x * FM_2_PI + FM_ROUND_SHIFT;
