@@ -6,7 +6,8 @@
  * inflation pressure changes", Vehicle System Dynamics 48 (2010); "MFeval" marks a choice of
  * MFeval's that reproduces TNO's solver where the book differs (see docs/mfeval-choices.md).
  *
- * atan, sin and cos are fastmath.h's (within 1 ulp of libm, about 2-3x cheaper).
+ * atan is fastmath.h's fm_atan (within 1 ulp of libm, ~1.6x cheaper on this mix); sin and cos
+ * stay libm's (glibc's FMA builds are as fast as a portable polynomial).
  *
  * One point at a time, no allocation, no state: the vectorised MATLAB code's masks become
  * branches. MATLAB's sign(0) = 0 is kept where MFeval uses it bare (sign_m) and replaced by +1
@@ -60,7 +61,7 @@ static double sq(double x)
     return x * x;
 }
 
-/* fm_cos(fm_atan(x)) without the two transcendental calls (the same value to rounding). */
+/* cos(fm_atan(x)) without the two transcendental calls (the same value to rounding). */
 static double cos_atan(double x)
 {
     return 1 / sqrt(1 + x * x);
@@ -159,10 +160,10 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
 
     if (mode.limits) {
         const double VXLOW = p->VXLOW;
-        phit = phit * fm_cos(alpha); /* MFeval: empirically matches TNO */
+        phit = phit * cos(alpha); /* MFeval: empirically matches TNO */
         c->low_speed = fabs(Vcx) <= VXLOW;
         if (c->low_speed) {
-            double Wvlow = 0.5 * (1 + fm_cos(M_PI * (Vcx / VXLOW)));
+            double Wvlow = 0.5 * (1 + cos(M_PI * (Vcx / VXLOW)));
             c->reduction_smooth = 1 - Wvlow;
             double reduction_linear = fabs(Vcx / VXLOW);
             c->kappa_low = kappa * reduction_linear;
@@ -220,7 +221,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->tan_alpha = tan(alpha);
     if (mode.alpha_star) {
         c->alpha_star = c->tan_alpha * sign_m(Vcx); /* (4.E3) */
-        c->gamma_star = fm_sin(gamma);               /* (4.E4) */
+        c->gamma_star = sin(gamma);               /* (4.E4) */
     } else {
         c->alpha_star = alpha;
         c->gamma_star = gamma;
@@ -230,7 +231,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);      /* (3.39) */
     const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);      /* Vcy = Vsy (p. 67) */
     const double Vc_prime = Vc + MF_EPSILON * sign_p(Vc); /* (4.E6a) */
-    /* (4.E6) alpha' = acos(Vcx / Vc'); only fm_cos(alpha') is ever used */
+    /* (4.E6) alpha' = acos(Vcx / Vc'); only cos(alpha') is ever used */
     c->cos_alpha_prime = Vcx / Vc_prime;
     c->LMUX_star = p->LMUX / (1 + LMUV * Vs / p->LONGVL); /* (4.E7) */
     c->LMUY_star = p->LMUY / (1 + LMUV * Vs / p->LONGVL);
@@ -250,7 +251,7 @@ static void turn_slip_spin(mf_point *c)
     if (fabs(c->Vcx) < p->VXLOW)
         Vc_prime = p->VXLOW * sign_p(c->Vcx);
     const double psi_dot = -c->phit * Vc_prime;                                     /* (4.75) */
-    c->phi = (1 / Vc_prime) * (psi_dot - (1 - c->epsilong) * c->omega * fm_sin(c->gamma)); /* (4.76) */
+    c->phi = (1 / Vc_prime) * (psi_dot - (1 - c->epsilong) * c->omega * sin(c->gamma)); /* (4.76) */
 }
 
 /* --- forces ------------------------------------------------------------------------------ */
@@ -287,7 +288,7 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
         Ex = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    double Fx0 = Dx * fm_sin(Cx * mf_atan(Bx * kappax, Ex)) + SVx; /* (4.E9) */
+    double Fx0 = Dx * sin(Cx * mf_atan(Bx * kappax, Ex)) + SVx; /* (4.E9) */
     if (c->Vcx < 0)
         Fx0 = -Fx0; /* MFeval: backward running */
     *mux_out = mux;
@@ -312,14 +313,14 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     const double Kya_arg = (Fz / Fz0_prime) /
                            ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) * (1 + p->PPY2 * dpi));
     const double Kya = p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
-                       (1 - p->PKY3 * fabs(gamma_star)) * fm_sin(p->PKY4 * fm_atan(Kya_arg)) * zeta3 *
+                       (1 - p->PKY3 * fabs(gamma_star)) * sin(p->PKY4 * fm_atan(Kya_arg)) * zeta3 *
                        p->LKY; /* (4.E25) */
     const double SVyg = Fz * (p->PVY3 + p->PVY4 * dfz) * gamma_star * p->LKYC * c->LMUY_prime *
                         zeta2; /* (4.E28) */
     double Kyg0;
     if (c->mf52) {
         /* MF 5.2 equation manual (no pressure terms) */
-        double Kya0_52 = p->PKY1 * Fz0_prime * fm_sin(p->PKY4 * fm_atan(Fz / (p->PKY2 * Fz0_prime))) *
+        double Kya0_52 = p->PKY1 * Fz0_prime * sin(p->PKY4 * fm_atan(Fz / (p->PKY2 * Fz0_prime))) *
                          p->LKYC;
         Kyg0 = (p->PHY3 * Kya0_52 + Fz * (p->PVY3 + p->PVY4 * dfz)) * p->LKYC;
     } else {
@@ -329,7 +330,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
         const double Kya0 =
             p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
-            fm_sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
+            sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
             p->LKY;
         const double Kya_prime = Kya + MF_EPSILON * sign_p(Kya);    /* (4.E39) */
         const double Kyao_prime = Kya0 + MF_EPSILON * sign_p(Kya0);
@@ -344,7 +345,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
         double SHyp = 0; /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
         if (DHyp != 0) {
-            SHyp = DHyp * fm_sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * sign_m(c->Vcx); /* (4.80) */
+            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * sign_m(c->Vcx); /* (4.80) */
         }
         zeta0 = 0;                          /* (4.83) */
         zeta4 = 1 + SHyp - SVyg / Kya_prime; /* (4.84) */
@@ -375,7 +376,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         c->flags |= MFT_LIM_COEFF;
     }
     const double By = Kya / (Cy * Dy + MF_EPSILON * sign_p(Dy)); /* (4.E26) */
-    double Fy0 = Dy * fm_sin(Cy * mf_atan(By * alphay, Ey)) + SVy; /* (4.E19) */
+    double Fy0 = Dy * sin(Cy * mf_atan(By * alphay, Ey)) + SVy; /* (4.E19) */
     if (c->alpha_star_mode && c->Vcx < 0)
         Fy0 = -Fy0;
     if (Fz == 0)
@@ -406,8 +407,8 @@ static double gxa(mf_point *c)
                        cos_atan(p->RBX2 * c->kappa) * p->LXAL; /* (4.E54) */
     const double alphas = c->alpha_star + SHxa;                /* (4.E53) */
     const double b0 = Bxa * SHxa;
-    const double Gxa0 = b0 == 0 ? 1 : fm_cos(Cxa * mf_atan(b0, Exa)); /* (4.E52) */
-    return fm_cos(Cxa * mf_atan(Bxa * alphas, Exa)) / Gxa0;          /* (4.E51) */
+    const double Gxa0 = b0 == 0 ? 1 : cos(Cxa * mf_atan(b0, Exa)); /* (4.E52) */
+    return cos(Cxa * mf_atan(Bxa * alphas, Exa)) / Gxa0;          /* (4.E51) */
 }
 
 /* Weighting of Fy under longitudinal slip (4.E59)-(4.E65) and the kappa-induced side force
@@ -418,7 +419,7 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
     const double dfz = c->dfz, gs = c->gamma_star, as = c->alpha_star, kappa = c->kappa;
     const double DVyk = muy * c->Fz * (p->RVY1 + p->RVY2 * dfz + p->RVY3 * gs) *
                         cos_atan(p->RVY4 * as) * zeta2; /* (4.E67) */
-    double SVyk = DVyk == 0 ? 0 : DVyk * fm_sin(p->RVY5 * fm_atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
+    double SVyk = DVyk == 0 ? 0 : DVyk * sin(p->RVY5 * fm_atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
     const double SHyk = p->RHY1 + p->RHY2 * dfz;                          /* (4.E65) */
     double Eyk = p->REY1 + p->REY2 * dfz;                                 /* (4.E64) */
     if (c->limits && Eyk > 1) {
@@ -430,24 +431,24 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
                        p->LYKA;                                                    /* (4.E62) */
     const double kappas = kappa + SHyk;                                            /* (4.E61) */
     const double b0 = Byk * SHyk;
-    const double Gyk0 = b0 == 0 ? 1 : fm_cos(Cyk * mf_atan(b0, Eyk));  /* (4.E60) */
-    const double Gyk = fm_cos(Cyk * mf_atan(Byk * kappas, Eyk)) / Gyk0; /* (4.E59) */
+    const double Gyk0 = b0 == 0 ? 1 : cos(Cyk * mf_atan(b0, Eyk));  /* (4.E60) */
+    const double Gyk = cos(Cyk * mf_atan(Byk * kappas, Eyk)) / Gyk0; /* (4.E59) */
     if (c->low_speed)
         SVyk *= c->reduction_smooth;
     *SVyk_out = SVyk;
     return Gyk;
 }
 
-/* fm_cos(Cr * u) where Cr = (2/pi) acos(x) may be complex (|x| > 1 in turn slip): MFeval keeps
+/* cos(Cr * u) where Cr = (2/pi) acos(x) may be complex (|x| > 1 in turn slip): MFeval keeps
  * MATLAB's complex result and reports its real part. For x > 1, acos(x) = +-i acosh(x) and
- * fm_cos(i c u) = cosh(c u); for x < -1, acos(x) = pi -+ i acosh(-x) and the real part is
- * fm_cos(2u) cosh(c u). Both are independent of the branch's sign. */
+ * cos(i c u) = cosh(c u); for x < -1, acos(x) = pi -+ i acosh(-x) and the real part is
+ * cos(2u) cosh(c u). Both are independent of the branch's sign. */
 static double cos_cr(double x, double u)
 {
     if (x >= -1 && x <= 1)
-        return fm_cos((2 / M_PI) * acos(x) * u);
+        return cos((2 / M_PI) * acos(x) * u);
     const double c = (2 / M_PI) * acosh(fabs(x)) * u;
-    return x > 1 ? cosh(c) : fm_cos(2 * u) * cosh(c);
+    return x > 1 ? cosh(c) : cos(2 * u) * cosh(c);
 }
 
 /* Overturning moment: Besselink 2010 eq. (49) with QSX12-QSX14 (MFeval, matches TNO). MFeval
@@ -464,8 +465,8 @@ static double overturning_moment(const mf_point *c, double Fy)
                (p->QSX1 * p->LVMX - p->QSX2 * gamma * (1 + p->PPMX1 * c->dpi) -
                 p->QSX12 * gamma * fabs(gamma) + p->QSX3 * Fy / Fz0 +
                 (p->QSX4 == 0 ? 0
-                              : p->QSX4 * fm_cos(c_atan(p->QSX5, sq(p->QSX6 * Fz / Fz0))) *
-                                    fm_sin(p->QSX7 * gamma + c_atan(p->QSX8, p->QSX9 * Fy / Fz0))) +
+                              : p->QSX4 * cos(c_atan(p->QSX5, sq(p->QSX6 * Fz / Fz0))) *
+                                    sin(p->QSX7 * gamma + c_atan(p->QSX8, p->QSX9 * Fy / Fz0))) +
                 c_atan(p->QSX10, p->QSX11 * Fz / Fz0) * gamma) +
            R0 * Fy * p->LMX * (p->QSX13 + p->QSX14 * fabs(gamma)); /* (49) */
 }
@@ -500,7 +501,7 @@ static double rolling_moment(const mf_point *c, double Fx)
     if (kappa >= low && kappa <= high) {
         const double x0 = -1, x1 = high, y1 = M_PI / 2;
         const double reduction = (y1 * (kappa - x0)) / (x1 - x0); /* linear interpolation */
-        My *= fm_sin(reduction);
+        My *= sin(reduction);
     }
     if (kappa < low)
         My = -My;
@@ -703,7 +704,7 @@ static void relaxation(const mf_point *c, double Kxk, double Kya, mft_output *o)
         o->sigmax = (p->PTX1 + p->PTX2 * dfz) * exp(-p->PTX3 * dfz) * p->LSGKP * R0 * Fz / p->FNOMIN;
         const double sigmayg = 1 - p->PKY3 * fabs(c->gamma);
         const double PTYfzn = p->PTY2 * c->Fz0_prime;
-        o->sigmay = p->PTY1 * fm_sin(2 * fm_atan(Fz / PTYfzn)) * sigmayg * R0 * p->LFZO * p->LSGAL;
+        o->sigmay = p->PTY1 * sin(2 * fm_atan(Fz / PTYfzn)) * sigmayg * R0 * p->LFZO * p->LSGAL;
     } else {
         o->sigmax = fabs(Kxk / o->Cx); /* (19) */
         o->sigmay = fabs(Kya / o->Cy);
@@ -770,12 +771,12 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
         if (Mzp_inf < 0)
             Mzp_inf = 1e-6; /* MFeval: must stay > 0 */
         const double CDrp = p->QDRP1;                      /* (4.96) */
-        const double DDrp = Mzp_inf / fm_sin(0.5 * M_PI * CDrp); /* (4.94) */
+        const double DDrp = Mzp_inf / sin(0.5 * M_PI * CDrp); /* (4.94) */
         const double Kzgr0 = Fz * R0 *
                              (p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma))) *
                              p->LKZC; /* (4.99) as MFeval has it */
         const double BDrp = Kzgr0 / (CDrp * DDrp * (1 - c->epsilong)); /* equation manual */
-        const double Drp = DDrp == 0 ? 0 : DDrp * fm_sin(CDrp * fm_atan(BDrp * R0 * c->phit));
+        const double Drp = DDrp == 0 ? 0 : DDrp * sin(CDrp * fm_atan(BDrp * R0 * c->phit));
         const double Mzp90 = Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
         double x = Mzp90 / fabs(Drp);
         if (Drp == 0 || !isfinite(x)) {
@@ -795,7 +796,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
                            ((p->QDZ8 + p->QDZ9 * dfz) * (1 + p->PPZ2 * c->dpi) +
                             (p->QDZ10 + p->QDZ11 * dfz) * fabs(gs)) *
                                gs * p->LKZC * zeta0) *
-                          c->LMUY_star * sVx * fm_cos(as) +
+                          c->LMUY_star * sVx * cos(as) +
                       zeta8 - 1; /* (4.E47) */
     const double Br = (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f.By * f.Cy) * zeta6; /* (4.E45) */
 
@@ -812,7 +813,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     if (c->gamma_star != 0)
         fy0(c, 0, &f0);
     const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
-    double t = Dt * fm_cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
+    double t = Dt * cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
     t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
     if (c->low_speed) {
         t *= c->reduction_smooth;
