@@ -30,10 +30,8 @@
 
 #include "mftyre/mftyre.h"
 #include "core_internal.h"
+#include "mf_factors.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* Points per range axis. MFeval's coefficientCheck uses linspace(min, max, 11); 21 points
  * contain those 11 (every second one) and halve the step, so whatever MFeval flags is
@@ -157,88 +155,62 @@ static const char *key_name(int id)
 /* Error on one key of the table, named by its id (structure and the one-number factors). */
 #define ADD_KEY(r, id, ...) add_issue((r), MFT_CHECK_ERROR, (id), key_name(id), __VA_ARGS__)
 
-static double sign_m(double x) /* MATLAB sign, as the Solver uses it in (4.E14): sign(0) = 0 */
-{
-    return (double)((x > 0) - (x < 0));
-}
-
-static double sq(double x)
-{
-    return x * x;
-}
-
-/* --- the factors, with the evaluator's equations ----------------------------------------- */
+/* --- the factors: the evaluator's own equations (mf_factors.h) at the nominal scalings ---- */
 
 static double mux_of(const mft_params *p, double dfz, double dpi, double gamma)
 {
-    return (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
-           (1 - p->PDX3 * gamma * gamma) * p->LMUX; /* (4.E13), LMUV = 0 */
+    return mf_mux(p, dfz, dpi, gamma, p->LMUX);
 }
 
 static double Ex_of(const mft_params *p, double dfz, double kappa)
 {
-    const double SHx = (p->PHX1 + p->PHX2 * dfz) * p->LHX; /* (4.E17) */
-    const double kappax = kappa + SHx;                     /* (4.E10) */
-    return (p->PEX1 + p->PEX2 * dfz + p->PEX3 * dfz * dfz) * (1 - p->PEX4 * sign_m(kappax)) *
-           p->LEX; /* (4.E14) */
+    return mf_Ex(p, dfz, kappa + mf_SHx(p, dfz)); /* kappa_x (4.E10) */
 }
 
 static double muy_of(const mft_params *p, double dfz, double dpi, double gamma)
 {
-    return (p->PDY1 + p->PDY2 * dfz) * (1 + p->PPY3 * dpi + p->PPY4 * dpi * dpi) *
-           (1 - p->PDY3 * gamma * gamma) * p->LMUY; /* (4.E23), LMUV = 0 */
+    return mf_muy(p, dfz, dpi, gamma, p->LMUY);
 }
 
 static double Ey_of(const mft_params *p, double dfz, double gamma, double sign_alphay)
 {
-    return (p->PEY1 + p->PEY2 * dfz) *
-           (1 + p->PEY5 * gamma * gamma - (p->PEY3 + p->PEY4 * gamma) * sign_alphay) *
-           p->LEY; /* (4.E24) */
+    return mf_Ey(p, dfz, gamma, sign_alphay);
 }
 
-/* (A58), which MFeval uses in place of (4.E40): the book's QBZ6 is in no .tir file. */
 static double Bt_of(const mft_params *p, double dfz, double gamma)
 {
-    return (p->QBZ1 + p->QBZ2 * dfz + p->QBZ3 * dfz * dfz) *
-           (1 + p->QBZ4 * gamma + p->QBZ5 * fabs(gamma)) * p->LKY / p->LMUY;
+    return mf_Bt(p, dfz, gamma, p->LMUY);
 }
 
 static double Et_of(const mft_params *p, double dfz, double gamma, double alpha)
 {
-    const double Bt = Bt_of(p, dfz, gamma);
-    const double Ct = p->QCZ1;                                                      /* (4.E41) */
-    const double SHt = p->QHZ1 + p->QHZ2 * dfz + (p->QHZ3 + p->QHZ4 * dfz) * gamma; /* (4.E35) */
-    const double alphat = alpha + SHt;                                              /* (4.E34) */
-    return (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
-           (1 + (p->QEZ4 + p->QEZ5 * gamma) * (2 / M_PI) * atan(Bt * Ct * alphat)); /* (4.E44) */
+    const double alphat = alpha + mf_SHt(p, dfz, gamma); /* (4.E34) */
+    return mf_Et(p, dfz, gamma, Bt_of(p, dfz, gamma) * p->QCZ1 * alphat);
 }
 
-/* The weighting function of (4.E51)/(4.E59): cos(C atan(B x - E (B x - atan(B x)))). */
 static double weighting(double B, double C, double E, double x)
 {
-    const double Bx = B * x;
-    return cos(C * atan(Bx - E * (Bx - atan(Bx))));
+    return mf_weighting(B, C, E, x);
 }
 
 static double Bxa_of(const mft_params *p, double kappa, double gamma)
 {
-    return (p->RBX1 + p->RBX3 * gamma * gamma) * cos(atan(p->RBX2 * kappa)) * p->LXAL; /* (4.E54) */
+    return mf_Bxa(p, kappa, gamma);
 }
 
 static double Exa_of(const mft_params *p, double dfz)
 {
-    return p->REX1 + p->REX2 * dfz; /* (4.E56) */
+    return mf_Exa(p, dfz);
 }
 
 static double Byk_of(const mft_params *p, double alpha, double gamma)
 {
-    return (p->RBY1 + p->RBY4 * gamma * gamma) * cos(atan(p->RBY2 * (alpha - p->RBY3))) *
-           p->LYKA; /* (4.E62) */
+    return mf_Byk(p, alpha, gamma);
 }
 
 static double Eyk_of(const mft_params *p, double dfz)
 {
-    return p->REY1 + p->REY2 * dfz; /* (4.E64) */
+    return mf_Eyk(p, dfz);
 }
 
 /* --- worst value over the grid ----------------------------------------------------------- */
@@ -725,7 +697,7 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
         /* Q_FZ1 = sqrt((Cz0 R0 / Fz0)^2 - 4 Q_FZ2), Besselink et al. (2010) eq. (4). (With
          * Cz0 or R0 not positive it is already reported above.) */
         const double disc =
-            sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2;
+            mf_sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2;
         if (disc < 0)
             ADD_KEY(r, MFT_P_Q_FZ2,
                     "(Cz0*R0/Fz0)^2 - 4*Q_FZ2 = %.6g < 0: Q_FZ1 = sqrt of it is imaginary "

@@ -19,11 +19,7 @@
 
 #include "mftyre/mftyre.h"
 #include "core_internal.h"
-#include "fastmath.h"
-
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
+#include "mf_factors.h"
 
 /* (4.E6a): small numbers that keep the low-speed and zero-load singularities away. */
 #define MF_EPSILON 1e-6
@@ -46,37 +42,10 @@
 /* Step of the central difference that gives iKya = dFy/dalpha (rad). */
 #define IKYA_STEP 1e-6
 
-static double sign_m(double x) /* MATLAB sign: -1, 0, +1 */
-{
-    return (double)((x > 0) - (x < 0));
-}
-
-static double sign_p(double x) /* sign with sign(0) = +1, as MFeval patches it */
-{
-    return x < 0 ? -1.0 : 1.0;
-}
-
-static double sq(double x)
-{
-    return x * x;
-}
-
-/* cos(fm_atan(x)) without the two transcendental calls (the same value to rounding). */
-static double cos_atan(double x)
-{
-    return 1 / sqrt(1 + x * x);
-}
-
-/* c * fm_atan(x) when c may be zero: skips the call (the same value, exactly). */
+/* c * atan(x) when c may be zero: skips the call (the same value, exactly). */
 static double c_atan(double c, double x)
 {
     return c == 0 ? 0 : c * fm_atan(x);
-}
-
-/* The Magic Formula's inner argument fm_atan(Bx - E (Bx - fm_atan(Bx))) (4.E9 and its kin). */
-static double mf_atan(double Bx, double E)
-{
-    return E == 0 ? fm_atan(Bx) : fm_atan(Bx - E * (Bx - fm_atan(Bx)));
 }
 
 /* The operating point after MFeval's input processing (parseInputs) and the basic
@@ -115,17 +84,17 @@ static void effective_radius(const mft_params *p, double Vcx, double uFz, double
                                       p->FREFF * (uFz / Fz0)); /* (7), load part */
     if (omega_given) {
         double w = omega_in + MATLAB_EPS;
-        double Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq((w * R0) / V0)); /* (1) */
+        double Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq((w * R0) / V0)); /* (1) */
         *omega = w;
         *Romega = Rw;
         *Re = Rw - defl; /* (7) */
         return;
     }
-    double re = R0 * 0.965, re_old = R0, w = 0, Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq(0.0));
+    double re = R0 * 0.965, re_old = R0, w = 0, Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq(0.0));
     for (int i = 0; i < RE_MAX_ITER && fabs(re_old - re) > RE_TOL; ++i) {
         re_old = re;
         w = (ukappa * Vcx + Vcx) / re;                   /* (2.5) */
-        Rw = R0 * (p->Q_RE0 + p->Q_V1 * sq((w * R0) / V0)); /* (1) */
+        Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq((w * R0) / V0)); /* (1) */
         re = Rw - defl;                                  /* (7) */
     }
     *omega = w;
@@ -220,7 +189,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->dpi = (P - p->NOMPRES) / p->NOMPRES;             /* (4.E2b) */
     c->tan_alpha = tan(alpha);
     if (mode.alpha_star) {
-        c->alpha_star = c->tan_alpha * sign_m(Vcx); /* (4.E3) */
+        c->alpha_star = c->tan_alpha * mf_sign_m(Vcx); /* (4.E3) */
         c->gamma_star = sin(gamma);               /* (4.E4) */
     } else {
         c->alpha_star = alpha;
@@ -230,7 +199,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     const double Vsy = c->tan_alpha * fabs(Vcx);        /* (2.12), ISO sign */
     const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);      /* (3.39) */
     const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);      /* Vcy = Vsy (p. 67) */
-    const double Vc_prime = Vc + MF_EPSILON * sign_p(Vc); /* (4.E6a) */
+    const double Vc_prime = Vc + MF_EPSILON * mf_sign_p(Vc); /* (4.E6a) */
     /* (4.E6) alpha' = acos(Vcx / Vc'); only cos(alpha') is ever used */
     c->cos_alpha_prime = Vcx / Vc_prime;
     c->LMUX_star = p->LMUX / (1 + LMUV * Vs / p->LONGVL); /* (4.E7) */
@@ -249,7 +218,7 @@ static void turn_slip_spin(mf_point *c)
     const double Vsy = -c->tan_alpha * fabs(c->Vcx);
     double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);
     if (fabs(c->Vcx) < p->VXLOW)
-        Vc_prime = p->VXLOW * sign_p(c->Vcx);
+        Vc_prime = p->VXLOW * mf_sign_p(c->Vcx);
     const double psi_dot = -c->phit * Vc_prime;                                     /* (4.75) */
     c->phi = (1 / Vc_prime) * (psi_dot - (1 - c->epsilong) * c->omega * sin(c->gamma)); /* (4.76) */
 }
@@ -263,27 +232,25 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
     const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, kappa = c->kappa, gamma = c->gamma;
     double zeta1 = 1;
     if (c->turn_slip) {
-        double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * cos_atan(p->PDXP3 * kappa); /* (4.106) */
-        zeta1 = cos_atan(Bxp * p->UNLOADED_RADIUS * c->phi);                     /* (4.105) */
+        double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * mf_cos_atan(p->PDXP3 * kappa); /* (4.106) */
+        zeta1 = mf_cos_atan(Bxp * p->UNLOADED_RADIUS * c->phi);                     /* (4.105) */
     }
     const double Cx = p->PCX1 * p->LCX; /* (4.E11) */
-    double mux = (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
-                 (1 - p->PDX3 * gamma * gamma) * c->LMUX_star; /* (4.E13) */
+    double mux = mf_mux(p, dfz, dpi, gamma, c->LMUX_star); /* (4.E13) */
     if (Fz == 0)
         mux = 0;
     const double Dx = mux * Fz * zeta1; /* (4.E12) */
     const double Kxk = Fz * (p->PKX1 + p->PKX2 * dfz) * exp(p->PKX3 * dfz) *
                        (1 + p->PPX1 * dpi + p->PPX2 * dpi * dpi) * p->LKX; /* (4.E15) */
-    const double Bx = Kxk / (Cx * Dx + MF_EPSILON * sign_p(Dx));         /* (4.E16) */
-    double SHx = (p->PHX1 + p->PHX2 * dfz) * p->LHX;                     /* (4.E17) */
+    const double Bx = Kxk / (Cx * Dx + MF_EPSILON * mf_sign_p(Dx));         /* (4.E16) */
+    double SHx = mf_SHx(p, dfz);                                         /* (4.E17) */
     double SVx = Fz * (p->PVX1 + p->PVX2 * dfz) * p->LVX * c->LMUX_prime * zeta1; /* (4.E18) */
     if (c->low_speed) {
         SVx *= c->reduction_smooth;
         SHx *= c->reduction_smooth;
     }
     const double kappax = kappa + SHx; /* (4.E10) */
-    double Ex = (p->PEX1 + p->PEX2 * dfz + p->PEX3 * dfz * dfz) * (1 - p->PEX4 * sign_m(kappax)) *
-                p->LEX; /* (4.E14) */
+    double Ex = mf_Ex(p, dfz, kappax); /* (4.E14) */
     if (c->limits && Ex > 1) {
         Ex = 1;
         c->flags |= MFT_LIM_COEFF;
@@ -306,9 +273,9 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     double zeta2 = 1, zeta3 = 1, zeta0 = 1, zeta4 = 1;
     if (c->turn_slip) {
         const double phi = c->phi;
-        zeta3 = cos_atan(p->PKYP1 * R0 * R0 * phi * phi);                              /* (4.79) */
-        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * cos_atan(p->PDYP3 * c->tan_alpha); /* (4.78) */
-        zeta2 = cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi))));   /* (4.77) */
+        zeta3 = mf_cos_atan(p->PKYP1 * R0 * R0 * phi * phi);                              /* (4.79) */
+        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * mf_cos_atan(p->PDYP3 * c->tan_alpha); /* (4.78) */
+        zeta2 = mf_cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi))));   /* (4.77) */
     }
     const double Kya_arg = (Fz / Fz0_prime) /
                            ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) * (1 + p->PPY2 * dpi));
@@ -332,10 +299,10 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
             p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
             sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
             p->LKY;
-        const double Kya_prime = Kya + MF_EPSILON * sign_p(Kya);    /* (4.E39) */
-        const double Kyao_prime = Kya0 + MF_EPSILON * sign_p(Kya0);
+        const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya);    /* (4.E39) */
+        const double Kyao_prime = Kya0 + MF_EPSILON * mf_sign_p(Kya0);
         const double CHyp = p->PHYP1;                                     /* (4.85) */
-        const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * sign_m(c->Vcx); /* (4.86) */
+        const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * mf_sign_m(c->Vcx); /* (4.86) */
         double EHyp = p->PHYP4;                                           /* (4.87) */
         if (c->limits && EHyp > 1) {
             EHyp = 1;
@@ -345,7 +312,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
         double SHyp = 0; /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
         if (DHyp != 0) {
-            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * sign_m(c->Vcx); /* (4.80) */
+            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * mf_sign_m(c->Vcx); /* (4.80) */
         }
         zeta0 = 0;                          /* (4.83) */
         zeta4 = 1 + SHyp - SVyg / Kya_prime; /* (4.84) */
@@ -355,7 +322,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         SHy = (p->PHY1 + p->PHY2 * dfz) * p->LHY + p->PHY3 * gamma_star * p->LKYC;
     else
         SHy = (p->PHY1 + p->PHY2 * dfz) * p->LHY +
-              ((Kyg0 * gamma_star - SVyg) / (Kya + MF_EPSILON * sign_p(Kya))) * zeta0 + zeta4 -
+              ((Kyg0 * gamma_star - SVyg) / (Kya + MF_EPSILON * mf_sign_p(Kya))) * zeta0 + zeta4 -
               1; /* (4.E27) */
     double SVy = Fz * (p->PVY1 + p->PVY2 * dfz) * p->LVY * c->LMUY_prime * zeta2 + SVyg; /* (4.E29) */
     if (c->low_speed) {
@@ -364,18 +331,14 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     }
     const double alphay = c->alpha_star + SHy; /* (4.E20) */
     const double Cy = p->PCY1 * p->LCY;        /* (4.E21) */
-    double muy = (p->PDY1 + p->PDY2 * dfz) * (1 + p->PPY3 * dpi + p->PPY4 * dpi * dpi) *
-                 (1 - p->PDY3 * gamma_star * gamma_star) * c->LMUY_star; /* (4.E23) */
+    double muy = mf_muy(p, dfz, dpi, gamma_star, c->LMUY_star); /* (4.E23) */
     const double Dy = muy * Fz * zeta2;                                  /* (4.E22) */
-    double Ey = (p->PEY1 + p->PEY2 * dfz) *
-                (1 + p->PEY5 * gamma_star * gamma_star -
-                 (p->PEY3 + p->PEY4 * gamma_star) * sign_p(alphay)) *
-                p->LEY; /* (4.E24) */
+    double Ey = mf_Ey(p, dfz, gamma_star, mf_sign_p(alphay)); /* (4.E24) */
     if (c->limits && Ey > 1) {
         Ey = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    const double By = Kya / (Cy * Dy + MF_EPSILON * sign_p(Dy)); /* (4.E26) */
+    const double By = Kya / (Cy * Dy + MF_EPSILON * mf_sign_p(Dy)); /* (4.E26) */
     double Fy0 = Dy * sin(Cy * mf_atan(By * alphay, Ey)) + SVy; /* (4.E19) */
     if (c->alpha_star_mode && c->Vcx < 0)
         Fy0 = -Fy0;
@@ -397,18 +360,17 @@ static double gxa(mf_point *c)
 {
     const mft_params *p = c->p;
     const double Cxa = p->RCX1;                  /* (4.E55) */
-    double Exa = p->REX1 + p->REX2 * c->dfz;     /* (4.E56) */
+    double Exa = mf_Exa(p, c->dfz);              /* (4.E56) */
     if (c->limits && Exa > 1) {
         Exa = 1;
         c->flags |= MFT_LIM_COEFF;
     }
     const double SHxa = p->RHX1; /* (4.E57) */
-    const double Bxa = (p->RBX1 + p->RBX3 * c->gamma_star * c->gamma_star) *
-                       cos_atan(p->RBX2 * c->kappa) * p->LXAL; /* (4.E54) */
+    const double Bxa = mf_Bxa(p, c->kappa, c->gamma_star);    /* (4.E54) */
     const double alphas = c->alpha_star + SHxa;                /* (4.E53) */
     const double b0 = Bxa * SHxa;
-    const double Gxa0 = b0 == 0 ? 1 : cos(Cxa * mf_atan(b0, Exa)); /* (4.E52) */
-    return cos(Cxa * mf_atan(Bxa * alphas, Exa)) / Gxa0;          /* (4.E51) */
+    const double Gxa0 = b0 == 0 ? 1 : mf_weighting(Bxa, Cxa, Exa, SHxa); /* (4.E52) */
+    return mf_weighting(Bxa, Cxa, Exa, alphas) / Gxa0;                  /* (4.E51) */
 }
 
 /* Weighting of Fy under longitudinal slip (4.E59)-(4.E65) and the kappa-induced side force
@@ -418,21 +380,20 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
     const mft_params *p = c->p;
     const double dfz = c->dfz, gs = c->gamma_star, as = c->alpha_star, kappa = c->kappa;
     const double DVyk = muy * c->Fz * (p->RVY1 + p->RVY2 * dfz + p->RVY3 * gs) *
-                        cos_atan(p->RVY4 * as) * zeta2; /* (4.E67) */
+                        mf_cos_atan(p->RVY4 * as) * zeta2; /* (4.E67) */
     double SVyk = DVyk == 0 ? 0 : DVyk * sin(p->RVY5 * fm_atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
     const double SHyk = p->RHY1 + p->RHY2 * dfz;                          /* (4.E65) */
-    double Eyk = p->REY1 + p->REY2 * dfz;                                 /* (4.E64) */
+    double Eyk = mf_Eyk(p, dfz);                                          /* (4.E64) */
     if (c->limits && Eyk > 1) {
         Eyk = 1;
         c->flags |= MFT_LIM_COEFF;
     }
     const double Cyk = p->RCY1;                                                     /* (4.E63) */
-    const double Byk = (p->RBY1 + p->RBY4 * gs * gs) * cos_atan(p->RBY2 * (as - p->RBY3)) *
-                       p->LYKA;                                                    /* (4.E62) */
+    const double Byk = mf_Byk(p, as, gs);                                          /* (4.E62) */
     const double kappas = kappa + SHyk;                                            /* (4.E61) */
     const double b0 = Byk * SHyk;
-    const double Gyk0 = b0 == 0 ? 1 : cos(Cyk * mf_atan(b0, Eyk));  /* (4.E60) */
-    const double Gyk = cos(Cyk * mf_atan(Byk * kappas, Eyk)) / Gyk0; /* (4.E59) */
+    const double Gyk0 = b0 == 0 ? 1 : mf_weighting(Byk, Cyk, Eyk, SHyk); /* (4.E60) */
+    const double Gyk = mf_weighting(Byk, Cyk, Eyk, kappas) / Gyk0;       /* (4.E59) */
     if (c->low_speed)
         SVyk *= c->reduction_smooth;
     *SVyk_out = SVyk;
@@ -459,13 +420,13 @@ static double overturning_moment(const mf_point *c, double Fy)
     const mft_params *p = c->p;
     double Fz = c->Fz;
     if (Fz < p->FZMIN)
-        Fz = Fz * sq(Fz / p->FZMIN);
+        Fz = Fz * mf_sq(Fz / p->FZMIN);
     const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, gamma = c->gamma;
     return R0 * Fz * p->LMX *
                (p->QSX1 * p->LVMX - p->QSX2 * gamma * (1 + p->PPMX1 * c->dpi) -
                 p->QSX12 * gamma * fabs(gamma) + p->QSX3 * Fy / Fz0 +
                 (p->QSX4 == 0 ? 0
-                              : p->QSX4 * cos(c_atan(p->QSX5, sq(p->QSX6 * Fz / Fz0))) *
+                              : p->QSX4 * cos(c_atan(p->QSX5, mf_sq(p->QSX6 * Fz / Fz0))) *
                                     sin(p->QSX7 * gamma + c_atan(p->QSX8, p->QSX9 * Fy / Fz0))) +
                 c_atan(p->QSX10, p->QSX11 * Fz / Fz0) * gamma) +
            R0 * Fy * p->LMX * (p->QSX13 + p->QSX14 * fabs(gamma)); /* (49) */
@@ -485,10 +446,10 @@ static double rolling_moment(const mf_point *c, double Fx)
     double My;
     if (c->mf52)
         My = -R0 * Fz * p->LMY *
-             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * sq(sq(v)));
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * mf_sq(mf_sq(v)));
     else
         My = -R0 * Fz0 * p->LMY *
-             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * sq(sq(v)) +
+             (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * mf_sq(mf_sq(v)) +
               (p->QSY5 + p->QSY6 * (Fz / Fz0)) * gamma * gamma) *
              (pow(Fz / Fz0, p->QSY7) * (p->QSY8 == 0 ? 1 : pow(c->P / p->NOMPRES, p->QSY8))); /* (A48) */
     if (Vcx < 0)
@@ -512,7 +473,7 @@ static double rolling_moment(const mf_point *c, double Fx)
 
 static double q_fz1(const mft_params *p) /* Besselink (4) solved for Q_FZ1 */
 {
-    return sqrt(sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2);
+    return sqrt(mf_sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2);
 }
 
 /* MF 5.2 / 6.1 deflection: (A3.3) solved for rho (a quadratic in rho/R0). MFeval gets 0/0
@@ -524,7 +485,7 @@ static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega
     const mft_params *p = c->p;
     const double Fz = c->Fz_low, R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
     const double speed = p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega);
-    const double fx = sq(p->Q_FCX * Fx / Fz0), fy = sq(p->Q_FCY * Fy / Fz0);
+    const double fx = mf_sq(p->Q_FCX * Fx / Fz0), fy = mf_sq(p->Q_FCY * Fy / Fz0);
     const double external = (1 + speed - fx - fy) * (1 + p->PFZ1 * c->dpi) * Fz0;
     const double A = p->Q_FZ2, B = q_fz1(p), C = -(Fz / external);
     double x;
@@ -558,11 +519,11 @@ static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, doub
     z->gamma = gamma;
     z->abs_gamma = fabs(gamma);
     z->Fy = Fy;
-    z->fcorr0 = 1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - sq((p->Q_FCX * Fx) / Fz0);
+    z->fcorr0 = 1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - mf_sq((p->Q_FCX * Fx) / Fz0);
     z->pressure = 1 + p->PFZ1 * c->dpi;
     const double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
     z->cam_k = (rtw / 8) * fabs(tan(gamma));
-    z->cam_den = sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma);
+    z->cam_den = mf_sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma);
     z->q_fz1 = q_fz1(p);
 }
 
@@ -576,7 +537,7 @@ static double fz62(const fz62_ctx *z, double Rl, double *rho_out)
     /* deflection caused by camber; 0/0 at gamma = 0 means none */
     double rho_zg = 0;
     if (z->cam_den != 0)
-        rho_zg = sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma) * z->cam_k / z->cam_den;
+        rho_zg = mf_sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma) * z->cam_k / z->cam_den;
     rho_zg -= p->Q_CAM3 * rho_zfr * z->abs_gamma;
     double rho_z = rho_zfr + rho_zg;
     if (!(rho_z > 1e-12))
@@ -586,7 +547,7 @@ static double fz62(const fz62_ctx *z, double Rl, double *rho_out)
                                  (p->Q_FCY * (z->Fy - Sfyg) / Fz0);
     const double fcorr = (z->fcorr0 - fy_term * fy_term) * z->pressure;
     *rho_out = rho_z;
-    return fcorr * (z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * sq(rho_z / R0)) * Fz0;
+    return fcorr * (z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * mf_sq(rho_z / R0)) * Fz0;
 }
 
 /* MF 6.2: solve fz62(Rl) = Fz for Rl below R_omega, where Fz falls as Rl grows. A bracket
@@ -741,23 +702,20 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
      * below it when limits apply (but 0 at zero load). */
     const double Fz = c->limits ? (c->Fz <= 0 ? 0 : c->Fz_low) : c->Fz;
     const double dfz = c->dfz, gamma = c->gamma, gs = c->gamma_star, as = c->alpha_star;
-    const double SHt = p->QHZ1 + p->QHZ2 * dfz + (p->QHZ3 + p->QHZ4 * dfz) * gs; /* (4.E35) */
-    const double Kya_prime = f.Kya + MF_EPSILON * sign_p(f.Kya);                /* (4.E39) */
+    const double SHt = mf_SHt(p, dfz, gs);                                      /* (4.E35) */
+    const double Kya_prime = f.Kya + MF_EPSILON * mf_sign_p(f.Kya);                /* (4.E39) */
     const double SHf = f.SHy + f.SVy / Kya_prime;                               /* (4.E38) */
     const double alphar = as + SHf;                                             /* (4.E37) */
     const double alphat = as + SHt;                                             /* (4.E34) */
-    const double zeta5 = c->turn_slip ? cos_atan(p->QDTP1 * R0 * c->phi) : 1;   /* (4.91) */
+    const double zeta5 = c->turn_slip ? mf_cos_atan(p->QDTP1 * R0 * c->phi) : 1;   /* (4.91) */
     /* (A60) instead of (4.E43): gamma, not |gamma*|, on QDZ3 (matches TNO); zeta5 added */
     const double Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
                       (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) *
                       p->LTR * zeta5;
     /* (A58) instead of (4.E40), which needs a QBZ6 no file has */
-    const double Bt = (p->QBZ1 + p->QBZ2 * dfz + p->QBZ3 * dfz * dfz) *
-                      (1 + p->QBZ4 * gamma + p->QBZ5 * fabs(gamma)) * p->LKY / c->LMUY_star;
+    const double Bt = mf_Bt(p, dfz, gamma, c->LMUY_star);
     const double Ct = p->QCZ1; /* (4.E41) */
-    const double Et_slope = p->QEZ4 + p->QEZ5 * gs;
-    double Et = (p->QEZ1 + p->QEZ2 * dfz + p->QEZ3 * dfz * dfz) *
-                (1 + (Et_slope == 0 ? 0 : Et_slope * (2 / M_PI) * fm_atan(Bt * Ct * alphat))); /* (4.E44) */
+    double Et = mf_Et(p, dfz, gs, Bt * Ct * alphat); /* (4.E44) */
     if (c->limits && Et > 1) {
         Et = 1;
         c->flags |= MFT_LIM_COEFF;
@@ -766,7 +724,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     int Cr_is_one = 1;
     if (c->turn_slip) {
         zeta0 = 0;
-        zeta6 = cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
+        zeta6 = mf_cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
         double Mzp_inf = p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
         if (Mzp_inf < 0)
             Mzp_inf = 1e-6; /* MFeval: must stay > 0 */
@@ -790,7 +748,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
         Cr_is_one = 0;
         zeta8 = 1 + Drp;
     }
-    const double sVx = sign_m(c->Vcx);
+    const double sVx = mf_sign_m(c->Vcx);
     const double Dr = Fz * R0 *
                           ((p->QDZ6 + p->QDZ7 * dfz) * p->LRES * zeta2 +
                            ((p->QDZ8 + p->QDZ9 * dfz) * (1 + p->PPZ2 * c->dpi) +
@@ -802,11 +760,11 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
 
     /* Combined-slip aligning moment (calculateMz) with (A54)-(A56) for (4.E76)-(4.E78). */
     const double kr = (Kxk / Kya_prime) * (Kxk / Kya_prime) * c->kappa * c->kappa;
-    const double alphar_eq = fm_atan(sqrt(sq(tan(alphar)) + kr)) * sign_m(alphar); /* (A54) */
-    const double alphat_eq = fm_atan(sqrt(sq(tan(alphat)) + kr)) * sign_m(alphat); /* (A55) */
+    const double alphar_eq = fm_atan(sqrt(mf_sq(tan(alphar)) + kr)) * mf_sign_m(alphar); /* (A54) */
+    const double alphat_eq = fm_atan(sqrt(mf_sq(tan(alphat)) + kr)) * mf_sign_m(alphat); /* (A55) */
     const double s = R0 * (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
                      p->LS; /* (A56) */
-    double Mzr = Dr * (Cr_is_one ? cos_atan(Br * alphar_eq)
+    double Mzr = Dr * (Cr_is_one ? mf_cos_atan(Br * alphar_eq)
                                  : cos_cr(Cr_arg, fm_atan(Br * alphar_eq))); /* (4.E75) */
     /* Fy at gamma = 0 (but turn slip kept) weighted by Gyk at the actual camber (MFeval) */
     mf_fy0 f0 = f;
