@@ -93,8 +93,8 @@ static int same_params(const mft_params *a, const mft_params *b, int units_too, 
         const char *sa = mft_param_str_ptr((mft_params *)a, i);
         const char *sb = mft_param_str_ptr((mft_params *)b, i);
         if (strcmp(sa, sb) != 0) {
-            fprintf(stderr, "%s: %s differs: '%s' vs '%s'\n", what,
-                    mft_param_str_info_get(i)->name, sa, sb);
+            fprintf(stderr, "%s: %s differs: '%s' vs '%s'\n", what, mft_param_str_info_get(i)->name,
+                    sa, sb);
             return 0;
         }
     }
@@ -183,11 +183,11 @@ static void test_features(void)
     CHECK(strcmp(p.MASS, "kg") == 0); /* MASS of [UNITS]: the unit */
     CHECK(p.MASS1 == 12.5);           /* MASS of [INERTIA]: the tyre mass */
     CHECK(p.given[MFT_P_MASS1] && p.given_str[MFT_S_MASS]);
-    CHECK(p.LONGVL == 16.6);        /* a comment glued to the number */
+    CHECK(p.LONGVL == 16.6);                 /* a comment glued to the number */
     CHECK(p.VERTICAL_STIFFNESS == 406520.0); /* 4.0652e+005 */
-    CHECK(p.FNOMIN == 1000.0);      /* Fortran exponent 1.0D+03 */
-    CHECK(p.PCX1 == 1.65);          /* duplicate: the last one wins, key case-insensitive */
-    CHECK(p.PKY1 == -21.92);        /* last line, no newline, leading TAB and blanks */
+    CHECK(p.FNOMIN == 1000.0);               /* Fortran exponent 1.0D+03 */
+    CHECK(p.PCX1 == 1.65);   /* duplicate: the last one wins, key case-insensitive */
+    CHECK(p.PKY1 == -21.92); /* last line, no newline, leading TAB and blanks */
     CHECK(p.given[MFT_P_FNOMIN] && p.given[MFT_P_PCX1]);
     CHECK(!p.given[MFT_P_UNLOADED_RADIUS] && p.UNLOADED_RADIUS == 0.3135);
     CHECK(!p.given[MFT_P_PDX1]); /* "!PCX1 = 99" is a comment; nothing else set */
@@ -368,8 +368,8 @@ static void test_units_files(void)
         }
         exact += same_double(a, b);
     }
-    printf("units: %d keys compared, %d bit-identical (the rest are angles in degrees)\n",
-           compared, exact);
+    printf("units: %d keys compared, %d bit-identical (the rest are angles in degrees)\n", compared,
+           exact);
     CHECK(compared >= 30);
     CHECK(si.UNLOADED_RADIUS == 0.3135 && mm.UNLOADED_RADIUS == 0.3135);
     CHECK(mm.INFLPRES == 220000 && mm.VERTICAL_STIFFNESS == 209651);
@@ -399,10 +399,10 @@ struct test_unit {
     double length, force, angle, mass, time, pressure; /* powers */
 };
 static const struct test_unit test_units[] = {
-    {"-", 0, 0, 0, 0, 0, 0},      {"m", 1, 0, 0, 0, 0, 0},     {"N", 0, 1, 0, 0, 0, 0},
-    {"rad", 0, 0, 1, 0, 0, 0},    {"Pa", 0, 0, 0, 0, 0, 1},    {"N/m", -1, 1, 0, 0, 0, 0},
-    {"N.s/m", -1, 1, 0, 0, 1, 0}, {"kg", 0, 0, 0, 1, 0, 0},    {"kg.m2", 2, 0, 0, 1, 0, 0},
-    {"m/s", 1, 0, 0, 0, -1, 0},   {"m/s2", 1, 0, 0, 0, -2, 0}, {"Hz", 0, 0, 0, 0, -1, 0},
+    {"-", 0, 0, 0, 0, 0, 0},        {"m", 1, 0, 0, 0, 0, 0},     {"N", 0, 1, 0, 0, 0, 0},
+    {"rad", 0, 0, 1, 0, 0, 0},      {"Pa", 0, 0, 0, 0, 0, 1},    {"N/m", -1, 1, 0, 0, 0, 0},
+    {"N.s/m", -1, 1, 0, 0, 1, 0},   {"kg", 0, 0, 0, 1, 0, 0},    {"kg.m2", 2, 0, 0, 1, 0, 0},
+    {"m/s", 1, 0, 0, 0, -1, 0},     {"m/s2", 1, 0, 0, 0, -2, 0}, {"Hz", 0, 0, 0, 0, -1, 0},
     {"N.m/rad", 1, 1, -1, 0, 0, 0}, {"s", 0, 0, 0, 0, 1, 0},
 };
 
@@ -468,14 +468,13 @@ static void test_units_every_key(void)
                 continue;
             int known = 0;
             double f = expected_factor(mft_param_info_get(i)->unit, systems[s].base, &known);
-            CHECK_MSG(known, "unit '%s' of %s not in the test's table",
-                      mft_param_info_get(i)->unit, mft_param_info_get(i)->name);
+            CHECK_MSG(known, "unit '%s' of %s not in the test's table", mft_param_info_get(i)->unit,
+                      mft_param_info_get(i)->name);
             double got = *mft_param_cptr(&p, i);
             if (fabs(got - value * f) > TOL_UNIT_REL * fabs(value * f)) {
                 ++bad;
                 fprintf(stderr, "system %zu: %s = %.17g, expected %.17g (unit %s)\n", s,
-                        mft_param_info_get(i)->name, got, value * f,
-                        mft_param_info_get(i)->unit);
+                        mft_param_info_get(i)->name, got, value * f, mft_param_info_get(i)->unit);
             }
             CHECK(p.given[i]);
         }
@@ -496,8 +495,8 @@ static void expect_error(const char *text, mft_status code, int line, const char
     CHECK_MSG(st == code, "status %s, expected %s for:\n%s", mft_status_str(st),
               mft_status_str(code), text);
     CHECK_INT(err.code, code);
-    CHECK_MSG(err.line == line, "line %d, expected %d (%s) for:\n%s", err.line, line,
-              err.message, text);
+    CHECK_MSG(err.line == line, "line %d, expected %d (%s) for:\n%s", err.line, line, err.message,
+              text);
     CHECK_STR_CONTAINS(err.message, needle);
     CHECK(strcmp(err.file, "mem.tir") == 0);
     CHECK_MSG(is_default(&p), "p not reset to defaults after %s", err.message);
@@ -602,8 +601,7 @@ static void test_bad_unused(void)
     /* a later good value replaces a bad one (last wins), and vice versa */
     CHECK_INT(parse_str("FITTYP = 61\nFNOMIN = abc\nFNOMIN = 3000\n", &w, &p, &err), MFT_OK);
     CHECK(p.FNOMIN == 3000 && find_warning(&w, 3, "lines 2 and 3") >= 0);
-    CHECK_INT(parse_str("FITTYP = 61\nFNOMIN = 3000\nFNOMIN = abc\n", &w, &p, &err),
-              MFT_ERR_VALUE);
+    CHECK_INT(parse_str("FITTYP = 61\nFNOMIN = 3000\nFNOMIN = abc\n", &w, &p, &err), MFT_ERR_VALUE);
     CHECK_INT(err.line, 3);
 }
 

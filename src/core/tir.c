@@ -93,7 +93,7 @@ typedef struct unit_factor {
     int p10, exact10;
 } unit_factor;
 
-/* Largest power of ten a double holds exactly (10^22 < 2^53 * 2^22). */
+/* Largest power of ten a double holds exactly (10^22 = 2^22 * 5^22 and 5^22 < 2^53). */
 #define TIR_EXACT_POW10_MAX 22
 
 /* k when x is exactly 10^k with 0 <= k <= TIR_EXACT_POW10_MAX, else -1. */
@@ -112,46 +112,86 @@ static const struct unit_name {
     int dim;
     double mul, div;
 } unit_names[] = {
-    {"meter", DIM_LENGTH, 1, 1},           {"meters", DIM_LENGTH, 1, 1},
-    {"metre", DIM_LENGTH, 1, 1},           {"metres", DIM_LENGTH, 1, 1},
-    {"m", DIM_LENGTH, 1, 1},               {"millimeter", DIM_LENGTH, 1, 1000},
-    {"millimeters", DIM_LENGTH, 1, 1000},  {"millimetre", DIM_LENGTH, 1, 1000},
-    {"millimetres", DIM_LENGTH, 1, 1000},  {"mm", DIM_LENGTH, 1, 1000},
-    {"centimeter", DIM_LENGTH, 1, 100},    {"centimeters", DIM_LENGTH, 1, 100},
-    {"centimetre", DIM_LENGTH, 1, 100},    {"centimetres", DIM_LENGTH, 1, 100},
-    {"cm", DIM_LENGTH, 1, 100},            {"kilometer", DIM_LENGTH, 1000, 1},
-    {"kilometers", DIM_LENGTH, 1000, 1},   {"kilometre", DIM_LENGTH, 1000, 1},
-    {"kilometres", DIM_LENGTH, 1000, 1},   {"km", DIM_LENGTH, 1000, 1},
-    {"inch", DIM_LENGTH, TIR_INCH, 1},     {"inches", DIM_LENGTH, TIR_INCH, 1},
-    {"in", DIM_LENGTH, TIR_INCH, 1},       {"foot", DIM_LENGTH, TIR_FOOT, 1},
-    {"feet", DIM_LENGTH, TIR_FOOT, 1},     {"ft", DIM_LENGTH, TIR_FOOT, 1},
-    {"newton", DIM_FORCE, 1, 1},           {"newtons", DIM_FORCE, 1, 1},
-    {"n", DIM_FORCE, 1, 1},                {"kilonewton", DIM_FORCE, 1000, 1},
-    {"kilonewtons", DIM_FORCE, 1000, 1},   {"kn", DIM_FORCE, 1000, 1},
-    {"pound_force", DIM_FORCE, TIR_LBF, 1}, {"pound-force", DIM_FORCE, TIR_LBF, 1},
-    {"poundforce", DIM_FORCE, TIR_LBF, 1}, {"lbf", DIM_FORCE, TIR_LBF, 1},
-    {"kilogram_force", DIM_FORCE, TIR_G0, 1}, {"kgf", DIM_FORCE, TIR_G0, 1},
-    {"radian", DIM_ANGLE, 1, 1},           {"radians", DIM_ANGLE, 1, 1},
-    {"rad", DIM_ANGLE, 1, 1},              {"degree", DIM_ANGLE, tir_pi, 180},
-    {"degrees", DIM_ANGLE, tir_pi, 180},   {"deg", DIM_ANGLE, tir_pi, 180},
-    {"kg", DIM_MASS, 1, 1},                {"kilogram", DIM_MASS, 1, 1},
-    {"kilograms", DIM_MASS, 1, 1},         {"gram", DIM_MASS, 1, 1000},
-    {"grams", DIM_MASS, 1, 1000},          {"g", DIM_MASS, 1, 1000},
-    {"tonne", DIM_MASS, 1000, 1},          {"tonnes", DIM_MASS, 1000, 1},
-    {"pound_mass", DIM_MASS, TIR_LBM, 1},  {"pound-mass", DIM_MASS, TIR_LBM, 1},
-    {"lbm", DIM_MASS, TIR_LBM, 1},         {"second", DIM_TIME, 1, 1},
-    {"seconds", DIM_TIME, 1, 1},           {"sec", DIM_TIME, 1, 1},
-    {"s", DIM_TIME, 1, 1},                 {"millisecond", DIM_TIME, 1, 1000},
-    {"milliseconds", DIM_TIME, 1, 1000},   {"ms", DIM_TIME, 1, 1000},
-    {"minute", DIM_TIME, 60, 1},           {"minutes", DIM_TIME, 60, 1},
-    {"min", DIM_TIME, 60, 1},              {"hour", DIM_TIME, 3600, 1},
-    {"hours", DIM_TIME, 3600, 1},          {"h", DIM_TIME, 3600, 1},
-    {"hr", DIM_TIME, 3600, 1},             {"pascal", DIM_PRESSURE, 1, 1},
-    {"pascals", DIM_PRESSURE, 1, 1},       {"pa", DIM_PRESSURE, 1, 1},
-    {"kilopascal", DIM_PRESSURE, 1000, 1}, {"kilopascals", DIM_PRESSURE, 1000, 1},
-    {"kpa", DIM_PRESSURE, 1000, 1},        {"megapascal", DIM_PRESSURE, 1e6, 1},
-    {"megapascals", DIM_PRESSURE, 1e6, 1}, {"mpa", DIM_PRESSURE, 1e6, 1},
-    {"bar", DIM_PRESSURE, 1e5, 1},         {"psi", DIM_PRESSURE, TIR_PSI, 1},
+    {"meter", DIM_LENGTH, 1, 1},
+    {"meters", DIM_LENGTH, 1, 1},
+    {"metre", DIM_LENGTH, 1, 1},
+    {"metres", DIM_LENGTH, 1, 1},
+    {"m", DIM_LENGTH, 1, 1},
+    {"millimeter", DIM_LENGTH, 1, 1000},
+    {"millimeters", DIM_LENGTH, 1, 1000},
+    {"millimetre", DIM_LENGTH, 1, 1000},
+    {"millimetres", DIM_LENGTH, 1, 1000},
+    {"mm", DIM_LENGTH, 1, 1000},
+    {"centimeter", DIM_LENGTH, 1, 100},
+    {"centimeters", DIM_LENGTH, 1, 100},
+    {"centimetre", DIM_LENGTH, 1, 100},
+    {"centimetres", DIM_LENGTH, 1, 100},
+    {"cm", DIM_LENGTH, 1, 100},
+    {"kilometer", DIM_LENGTH, 1000, 1},
+    {"kilometers", DIM_LENGTH, 1000, 1},
+    {"kilometre", DIM_LENGTH, 1000, 1},
+    {"kilometres", DIM_LENGTH, 1000, 1},
+    {"km", DIM_LENGTH, 1000, 1},
+    {"inch", DIM_LENGTH, TIR_INCH, 1},
+    {"inches", DIM_LENGTH, TIR_INCH, 1},
+    {"in", DIM_LENGTH, TIR_INCH, 1},
+    {"foot", DIM_LENGTH, TIR_FOOT, 1},
+    {"feet", DIM_LENGTH, TIR_FOOT, 1},
+    {"ft", DIM_LENGTH, TIR_FOOT, 1},
+    {"newton", DIM_FORCE, 1, 1},
+    {"newtons", DIM_FORCE, 1, 1},
+    {"n", DIM_FORCE, 1, 1},
+    {"kilonewton", DIM_FORCE, 1000, 1},
+    {"kilonewtons", DIM_FORCE, 1000, 1},
+    {"kn", DIM_FORCE, 1000, 1},
+    {"pound_force", DIM_FORCE, TIR_LBF, 1},
+    {"pound-force", DIM_FORCE, TIR_LBF, 1},
+    {"poundforce", DIM_FORCE, TIR_LBF, 1},
+    {"lbf", DIM_FORCE, TIR_LBF, 1},
+    {"kilogram_force", DIM_FORCE, TIR_G0, 1},
+    {"kgf", DIM_FORCE, TIR_G0, 1},
+    {"radian", DIM_ANGLE, 1, 1},
+    {"radians", DIM_ANGLE, 1, 1},
+    {"rad", DIM_ANGLE, 1, 1},
+    {"degree", DIM_ANGLE, tir_pi, 180},
+    {"degrees", DIM_ANGLE, tir_pi, 180},
+    {"deg", DIM_ANGLE, tir_pi, 180},
+    {"kg", DIM_MASS, 1, 1},
+    {"kilogram", DIM_MASS, 1, 1},
+    {"kilograms", DIM_MASS, 1, 1},
+    {"gram", DIM_MASS, 1, 1000},
+    {"grams", DIM_MASS, 1, 1000},
+    {"g", DIM_MASS, 1, 1000},
+    {"tonne", DIM_MASS, 1000, 1},
+    {"tonnes", DIM_MASS, 1000, 1},
+    {"pound_mass", DIM_MASS, TIR_LBM, 1},
+    {"pound-mass", DIM_MASS, TIR_LBM, 1},
+    {"lbm", DIM_MASS, TIR_LBM, 1},
+    {"second", DIM_TIME, 1, 1},
+    {"seconds", DIM_TIME, 1, 1},
+    {"sec", DIM_TIME, 1, 1},
+    {"s", DIM_TIME, 1, 1},
+    {"millisecond", DIM_TIME, 1, 1000},
+    {"milliseconds", DIM_TIME, 1, 1000},
+    {"ms", DIM_TIME, 1, 1000},
+    {"minute", DIM_TIME, 60, 1},
+    {"minutes", DIM_TIME, 60, 1},
+    {"min", DIM_TIME, 60, 1},
+    {"hour", DIM_TIME, 3600, 1},
+    {"hours", DIM_TIME, 3600, 1},
+    {"h", DIM_TIME, 3600, 1},
+    {"hr", DIM_TIME, 3600, 1},
+    {"pascal", DIM_PRESSURE, 1, 1},
+    {"pascals", DIM_PRESSURE, 1, 1},
+    {"pa", DIM_PRESSURE, 1, 1},
+    {"kilopascal", DIM_PRESSURE, 1000, 1},
+    {"kilopascals", DIM_PRESSURE, 1000, 1},
+    {"kpa", DIM_PRESSURE, 1000, 1},
+    {"megapascal", DIM_PRESSURE, 1e6, 1},
+    {"megapascals", DIM_PRESSURE, 1e6, 1},
+    {"mpa", DIM_PRESSURE, 1e6, 1},
+    {"bar", DIM_PRESSURE, 1e5, 1},
+    {"psi", DIM_PRESSURE, TIR_PSI, 1},
 };
 
 /* Per dimension: the [UNITS] key, the name the writer uses, and what a message lists. */
@@ -173,10 +213,10 @@ static const struct si_unit {
     const char *unit;
     signed char e[DIM_COUNT];
 } si_units[] = {
-    {"-", {0, 0, 0, 0, 0, 0}},       {"m", {1, 0, 0, 0, 0, 0}},       {"N", {0, 1, 0, 0, 0, 0}},
-    {"rad", {0, 0, 1, 0, 0, 0}},     {"Pa", {0, 0, 0, 0, 0, 1}},      {"N/m", {-1, 1, 0, 0, 0, 0}},
-    {"N.s/m", {-1, 1, 0, 0, 1, 0}},  {"kg", {0, 0, 0, 1, 0, 0}},      {"kg.m2", {2, 0, 0, 1, 0, 0}},
-    {"m/s", {1, 0, 0, 0, -1, 0}},    {"m/s2", {1, 0, 0, 0, -2, 0}},   {"Hz", {0, 0, 0, 0, -1, 0}},
+    {"-", {0, 0, 0, 0, 0, 0}},        {"m", {1, 0, 0, 0, 0, 0}},     {"N", {0, 1, 0, 0, 0, 0}},
+    {"rad", {0, 0, 1, 0, 0, 0}},      {"Pa", {0, 0, 0, 0, 0, 1}},    {"N/m", {-1, 1, 0, 0, 0, 0}},
+    {"N.s/m", {-1, 1, 0, 0, 1, 0}},   {"kg", {0, 0, 0, 1, 0, 0}},    {"kg.m2", {2, 0, 0, 1, 0, 0}},
+    {"m/s", {1, 0, 0, 0, -1, 0}},     {"m/s2", {1, 0, 0, 0, -2, 0}}, {"Hz", {0, 0, 0, 0, -1, 0}},
     {"N.m/rad", {1, 1, -1, 0, 0, 0}}, {"s", {0, 0, 0, 0, 1, 0}},
 };
 
@@ -596,8 +636,10 @@ static mft_status parse_section(tir_parser *ps, span l)
     ps->section_known = is_known_section(name);
     ps->section_row_warned = 0;
     if (!ps->section_known)
-        warnf(ps, ps->line, "unknown section [%.*s%s]: its keys are ignored unless they are "
-              "Magic Formula keys", quote_len(name), name.s, quote_more(name));
+        warnf(ps, ps->line,
+              "unknown section [%.*s%s]: its keys are ignored unless they are "
+              "Magic Formula keys",
+              quote_len(name), name.s, quote_more(name));
     return MFT_OK;
 }
 
@@ -615,8 +657,10 @@ static mft_status parse_assignment(tir_parser *ps, span l, size_t eq)
     for (size_t i = 0; key_ok && i < key.n; ++i)
         key_ok = is_key_char(key.s[i]);
     if (!key_ok)
-        return fail(ps, MFT_ERR_SYNTAX, ps->line, "'%.*s%s' is not a key name (a letter or '_', then "
-                    "letters, digits, '_', '-', '.')", quote_len(key), key.s, quote_more(key));
+        return fail(ps, MFT_ERR_SYNTAX, ps->line,
+                    "'%.*s%s' is not a key name (a letter or '_', then "
+                    "letters, digits, '_', '-', '.')",
+                    quote_len(key), key.s, quote_more(key));
 
     /* The value: a quoted string, or everything up to a comment. */
     span rest = trim((span){l.s + eq + 1, l.n - eq - 1});
@@ -759,16 +803,16 @@ static void bad_message(const tir_parser *ps, int id, char *out, size_t size)
         snprintf(out, size, "%s has no value (a number is expected)", kname);
         break;
     case BAD_TEXT:
-        snprintf(out, size, "%s = '%.*s%s' is text, a number is expected", kname, quote_len(v),
-                 v.s, quote_more(v));
+        snprintf(out, size, "%s = '%.*s%s' is text, a number is expected", kname, quote_len(v), v.s,
+                 quote_more(v));
         break;
     case BAD_LONG:
         snprintf(out, size, "%s: a value of %zu characters is too long for a number (limit %d)",
                  kname, v.n, TIR_NUMBER_MAX - 1);
         break;
     case BAD_RANGE:
-        snprintf(out, size, "%s = %.*s%s is out of the range of a double", kname, quote_len(v),
-                 v.s, quote_more(v));
+        snprintf(out, size, "%s = %.*s%s is out of the range of a double", kname, quote_len(v), v.s,
+                 quote_more(v));
         break;
     case BAD_CONVERTED:
         snprintf(out, size, "%s = %.*s%s is out of the range of a double once converted to %s",
@@ -777,8 +821,7 @@ static void bad_message(const tir_parser *ps, int id, char *out, size_t size)
     case BAD_NOT_NUMBER:
     case BAD_NONE:
     default:
-        snprintf(out, size, "%s = %.*s%s is not a number", kname, quote_len(v), v.s,
-                 quote_more(v));
+        snprintf(out, size, "%s = %.*s%s is not a number", kname, quote_len(v), v.s, quote_more(v));
         break;
     }
 }
@@ -802,7 +845,8 @@ static mft_status finish(tir_parser *ps)
     mft_status st = mft_params_finalize(p, &e);
     if (st != MFT_OK) {
         int line = st == MFT_ERR_MODEL ? ps->seen[MFT_P_FITTYP] : 0;
-        if (st == MFT_ERR_MODEL && !p->given[MFT_P_FITTYP] && p->given_str[MFT_S_PROPERTY_FILE_FORMAT])
+        if (st == MFT_ERR_MODEL && !p->given[MFT_P_FITTYP] &&
+            p->given_str[MFT_S_PROPERTY_FILE_FORMAT])
             return fail(ps, st, line, "%s; the file says PROPERTY_FILE_FORMAT = '%s'", e.message,
                         p->PROPERTY_FILE_FORMAT);
         return fail(ps, st, line, "%s", e.message);
@@ -938,8 +982,7 @@ mft_status mft_tir_load(const char *path, const mft_tir_options *opts, mft_param
                 ncap = TIR_MAX_FILE_BYTES;
             char *nb = realloc(buf, ncap);
             if (!nb) {
-                mft_set_error(err, MFT_ERR_NOMEM, path, 0, "out of memory reading %zu bytes",
-                              ncap);
+                mft_set_error(err, MFT_ERR_NOMEM, path, 0, "out of memory reading %zu bytes", ncap);
                 st = MFT_ERR_NOMEM;
                 break;
             }
@@ -1016,7 +1059,8 @@ static const char *si_unit_name(const mft_params *p, int d, size_t *n)
 
 static mft_status format_all(const mft_params *p, emitter *em, mft_error *err)
 {
-    emit(em, "$ Tyre property file written by mftyre %d.%d.%d: all values in SI units, every "
+    emit(em,
+         "$ Tyre property file written by mftyre %d.%d.%d: all values in SI units, every "
          "key of the table\n",
          MFT_VERSION_MAJOR, MFT_VERSION_MINOR, MFT_VERSION_PATCH);
     /* Sections in the order the table first names them (text rows come first in params.def). */
@@ -1032,8 +1076,8 @@ static mft_status format_all(const mft_params *p, emitter *em, mft_error *err)
         if (seen)
             continue;
         done[ndone++] = sec;
-        emit(em, "$---------------------------------------------------------------%s\n[%s]\n",
-             sec, sec);
+        emit(em, "$---------------------------------------------------------------%s\n[%s]\n", sec,
+             sec);
         for (int i = 0; i < MFT_PARAM_STR_COUNT; ++i) {
             const mft_param_str_info *info = mft_param_str_info_get(i);
             if (strcmp(info->section, sec) != 0)
@@ -1080,8 +1124,8 @@ mft_status mft_tir_format(const mft_params *p, char *buf, size_t size, size_t *l
     if (st != MFT_OK)
         return st;
     if (size && em.len >= size) {
-        mft_set_error(err, MFT_ERR_NOMEM, "", 0, "buffer of %zu bytes too small: %zu needed",
-                      size, em.len + 1);
+        mft_set_error(err, MFT_ERR_NOMEM, "", 0, "buffer of %zu bytes too small: %zu needed", size,
+                      em.len + 1);
         return MFT_ERR_NOMEM;
     }
     return MFT_OK;
