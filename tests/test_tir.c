@@ -34,12 +34,14 @@ typedef struct warnings {
     int count;
     int line[MAX_WARN];
     char msg[MAX_WARN][400];
+    char file[1024]; /* file name of the first warning */
 } warnings;
 
 static void collect(void *user, const char *file, int line, const char *message)
 {
     warnings *w = user;
-    (void)file;
+    if (w->count == 0)
+        snprintf(w->file, sizeof w->file, "%s", file);
     if (w->count < MAX_WARN) {
         w->line[w->count] = line;
         snprintf(w->msg[w->count], sizeof w->msg[0], "%s", message);
@@ -193,6 +195,7 @@ static void test_features(void)
     CHECK(!p.given[MFT_P_PDX1]); /* "!PCX1 = 99" is a comment; nothing else set */
     /* warnings: exactly these four */
     CHECK_INT(w.count, 4);
+    CHECK(strcmp(w.file, path) == 0); /* warnings name the file */
     CHECK(find_warning(&w, 8, "unknown section [GOODYEAR]") >= 0);
     CHECK(find_warning(&w, 42, "unknown key UNKNOWN_KEY_XYZ") >= 0);
     CHECK(find_warning(&w, 43, "PCX1 given twice (lines 41 and 43)") >= 0);
