@@ -364,19 +364,51 @@ static void test_mirror(void)
            100 * worst);
 }
 
-int main(void)
+static int load(const char *name, mft_params *p)
 {
     char path[512];
     mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
-    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
+    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
+    if (mft_tir_load(path, NULL, p, &err) != MFT_OK) {
         CHECK_MSG(0, "load %s: %s", path, err.message);
-        return check_report("test_ode_rig");
+        return 0;
     }
+    return 1;
+}
+
+/* MF 5.2 and MF 6.2 tyres on the same rig (MF 6.2: the vertical model with camber). */
+static void test_other_models(void)
+{
+    const char *files[] = {"MagicFormula52_Paramerters.tir", "MagicFormula62_Paramerters.tir"};
+    const char *names[] = {"MF 5.2 combined sweep", "MF 6.2 combined sweep"};
+    mft_params keep = tyre;
+    for (int f = 0; f < 2; ++f) {
+        if (!load(files[f], &tyre))
+            continue;
+        rig_case c[8];
+        int n = 0;
+        const double kappas[] = {-0.1, 0.0, 0.05, 0.2};
+        const double alphas[] = {-6.0, 1.0, 4.0, 10.0};
+        for (int i = 0; i < 4; ++i)
+            c[n++] = (rig_case){kappas[i], alphas[i] * DEG, (i - 1.5) * DEG, 0.0, 18.0,
+                                0.8 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0};
+        for (int i = 0; i < 4; ++i)
+            c[n++] = (rig_case){0.5 * kappas[i], -alphas[i] * DEG, 1.0 * DEG, 10.0 * DEG, 12.0,
+                                1.2 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_NONLINEAR, 0};
+        sweep(names[f], c, n);
+    }
+    tyre = keep;
+}
+
+int main(void)
+{
+    if (!load("MagicFormula61_Paramerters.tir", &tyre))
+        return check_report("test_ode_rig");
     dInitODE2(0);
     CHECK(dCheckConfiguration("ODE_double_precision"));
     test_sweeps();
     test_mirror();
+    test_other_models();
     dCloseODE();
     return check_report("test_ode_rig");
 }

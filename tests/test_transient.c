@@ -446,6 +446,10 @@ static void test_vertical(const mft_params *p, const char *name)
                 CHECK_NEAR(Fz_back, Fz, RHO62_ABS_TOL_PER_FZ0 * p->FNOMIN, 0.0);
             else
                 CHECK_NEAR(Fz_back, Fz, 0.0, RHO61_REL_TOL);
+            /* The ratio form solves the same equation for the load the forces scale with. */
+            double Fz_ratio = mft_vertical_force_ratio(p, rho_geo, 0.0, omegas[j], in.gamma,
+                                                       o.Fx / Fz, o.Fy / Fz, 0.0, NULL);
+            CHECK_NEAR(Fz_ratio, Fz_back, 1e-9, 1e-11);
             double Re;
             mft_effective_radius(p, Fz, omegas[j], 0.0, NULL, &Re);
             CHECK_NEAR(Re, o.Re, 1e-12, 1e-12);

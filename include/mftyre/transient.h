@@ -132,6 +132,15 @@ MFT_API double mft_vertical_force(const mft_params *p, double rho, double rho_do
                                   double gamma, double Fx, double Fy, double P,
                                   double *dFz_drho);
 
+/// Same model with the force corrections given as ratios rx = Fx/Fz, ry = Fy/Fz (e.g. of the
+/// previous step): the load they depend on is the one solved for (a quadratic in Fz, closed
+/// form). A time-stepping host should use this one: feeding the previous step's Fx, Fy into
+/// mft_vertical_force closes a loop Fz -> Fy -> Fz with a one-step lag that oscillates at the
+/// step frequency when Q_FCY*Fy/Fz0 is large (MF 6.2 file at full lateral force: loop gain -2.5).
+MFT_API double mft_vertical_force_ratio(const mft_params *p, double rho, double rho_dot,
+                                        double omega, double gamma, double rx, double ry,
+                                        double P, double *dFz_drho);
+
 #ifdef __cplusplus
 }
 #endif

@@ -68,13 +68,25 @@ void mft_effective_radius(const mft_params *p, double Fz, double omega, double P
         *Re = Rw - (Fz0 / Cz) * (p->DREFF * atan(p->BREFF * fz) + p->FREFF * fz); /* paper (7) */
 }
 
-double mft_vertical_force(const mft_params *p, double rho, double rho_dot, double omega,
-                          double gamma, double Fx, double Fy, double P, double *dFz_drho)
+/* Positive root of a x^2 + b x - c = 0 (a >= 0, c >= 0), in the form that does not cancel. */
+static double positive_root(double a, double b, double c)
 {
-    if (dFz_drho)
-        *dFz_drho = 0.0;
-    if (!(rho > 0.0))
+    if (!(c > 0.0))
         return 0.0;
+    if (!(a > 0.0))
+        return b > 0.0 ? c / b : 0.0;
+    double disc = b * b + 4.0 * a * c;
+    double sq = sqrt(disc);
+    return b >= 0.0 ? 2.0 * c / (b + sq) : (-b + sq) / (2.0 * a);
+}
+
+/* The spring part of the vertical model (no damping, no bottoming). Fx, Fy enter the stiffness
+ * corrections either as given (scaled = 0) or as ratios rx = Fx/Fz, ry = Fy/Fz of the load
+ * being solved for (scaled = 1): then Fz(1 + ... - (c rx Fz)^2 - ...) is a quadratic in Fz,
+ * solved in closed form. */
+static double vertical_spring(const mft_params *p, double rho, double omega, double gamma,
+                              double fxv, double fyv, int scaled, double P, double *k)
+{
     double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
     double Cz0 = p->VERTICAL_STIFFNESS;
     double pres = P != 0.0 ? P : p->INFLPRES;
@@ -83,15 +95,15 @@ double mft_vertical_force(const mft_params *p, double rho, double rho_dot, doubl
     double Q_FZ1_sq = q * q - 4.0 * p->Q_FZ2;
     double Q_FZ1 = Q_FZ1_sq > 0.0 ? sqrt(Q_FZ1_sq) : 0.0; /* paper (4) rearranged */
     double speed = p->Q_V2 * (R0 / V0) * fabs(omega);
-    double fx = p->Q_FCX * Fx / Fz0;
-    double rho_z = rho, fy;
+    double X = p->Q_FCX / Fz0, Y = p->Q_FCY / Fz0, Sfyg = 0.0;
+    double rho_z = rho;
     if (p->model == MFT_MODEL_MF62) {
         /* MF-Tyre/MF-Swift 6.2 equation manual: Fz from the loaded radius, with camber. */
         double Romega;
         mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
         double Rl = Romega - rho;
         double r = Rl / Romega;
-        double Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * gamma;
+        Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * gamma;
         double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
         double num = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma;
         double den = (p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma;
@@ -101,14 +113,37 @@ double mft_vertical_force(const mft_params *p, double rho, double rho_dot, doubl
         rho_z = rho + rho_zg;
         if (rho_z < 1e-12)
             rho_z = 1e-12;
-        fy = pow(rho_z / R0, p->Q_FCY2) * p->Q_FCY * (Fy - Sfyg) / Fz0;
-    } else {
-        fy = p->Q_FCY * Fy / Fz0;
+        if (p->Q_FCY2 != 0.0)
+            Y *= pow(rho_z / R0, p->Q_FCY2);
     }
-    double fcorr = (1.0 + speed - fx * fx - fy * fy) * (1.0 + p->PFZ1 * dpi); /* (A3.3) */
     double x = rho_z / R0;
-    double Fz = fcorr * (Q_FZ1 * x + p->Q_FZ2 * x * x) * Fz0;                 /* (A3.3) */
-    double k = fcorr * (Q_FZ1 + 2.0 * p->Q_FZ2 * x) * Fz0 / R0;
+    double G = (1.0 + p->PFZ1 * dpi) * (Q_FZ1 * x + p->Q_FZ2 * x * x) * Fz0; /* (A3.3) */
+    double Fz;
+    if (scaled) {
+        /* Fz = G (1 + speed - (X rx Fz)^2 - (Y (ry Fz - Sfyg))^2) */
+        double A = X * X * fxv * fxv + Y * Y * fyv * fyv;
+        double B = -2.0 * Y * Y * fyv * Sfyg;
+        double C0 = 1.0 + speed - Y * Y * Sfyg * Sfyg;
+        Fz = positive_root(G * A, 1.0 + G * B, G * C0);
+    } else {
+        double fx = X * fxv, fy = Y * (fyv - Sfyg);
+        Fz = G * (1.0 + speed - fx * fx - fy * fy);
+    }
+    double fcorr = G > 0.0 ? Fz / G : 0.0;
+    *k = fcorr * (1.0 + p->PFZ1 * dpi) * (Q_FZ1 + 2.0 * p->Q_FZ2 * x) * Fz0 / R0;
+    return Fz;
+}
+
+static double vertical_total(const mft_params *p, double rho, double rho_dot, double omega,
+                             double gamma, double fxv, double fyv, int scaled, double P,
+                             double *dFz_drho)
+{
+    if (dFz_drho)
+        *dFz_drho = 0.0;
+    if (!(rho > 0.0))
+        return 0.0;
+    double k;
+    double Fz = vertical_spring(p, rho, omega, gamma, fxv, fyv, scaled, P, &k);
     /* Bottoming: the rim (plus BOTTOM_OFFST) reaches the road; a linear spring takes over. */
     if (p->BOTTOM_STIFF > 0.0 && p->RIM_RADIUS > 0.0) {
         double Romega;
@@ -125,6 +160,18 @@ double mft_vertical_force(const mft_params *p, double rho, double rho_dot, doubl
     if (dFz_drho)
         *dFz_drho = k;
     return Fz;
+}
+
+double mft_vertical_force(const mft_params *p, double rho, double rho_dot, double omega,
+                          double gamma, double Fx, double Fy, double P, double *dFz_drho)
+{
+    return vertical_total(p, rho, rho_dot, omega, gamma, Fx, Fy, 0, P, dFz_drho);
+}
+
+double mft_vertical_force_ratio(const mft_params *p, double rho, double rho_dot, double omega,
+                                double gamma, double rx, double ry, double P, double *dFz_drho)
+{
+    return vertical_total(p, rho, rho_dot, omega, gamma, rx, ry, 1, P, dFz_drho);
 }
 
 static int finite_input(const mft_transient_input *in)

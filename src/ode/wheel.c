@@ -449,9 +449,15 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double rho_dot = -dot3(vC, ez);
     double psidot = dot3(w_plane, ez); /* yaw rate of the wheel plane */
 
-    /* Vertical model; Fx, Fy of the previous step enter its small corrections (Q_FCX, Q_FCY). */
-    double Fz = mft_vertical_force(p, rho, rho_dot, omega, gamma, st->out.Fx, st->out.Fy,
-                                   w->pressure, NULL);
+    /* Vertical model; Fx/Fz, Fy/Fz of the previous step enter its corrections (Q_FCX, Q_FCY)
+     * as ratios, so that the load they scale with is this step's (no lagged loop). */
+    double rx = 0.0, ry = 0.0;
+    if (st->in_contact && st->out.Fz > 0.0) {
+        rx = st->out.Fx / st->out.Fz;
+        ry = st->out.Fy / st->out.Fz;
+    }
+    double Fz = mft_vertical_force_ratio(p, rho, rho_dot, omega, gamma, rx, ry, w->pressure,
+                                         NULL);
     double Re;
     mft_effective_radius(p, Fz, omega, w->pressure, NULL, &Re);
     double Vsx = Vx - omega * Re; /* (2.3) */
