@@ -16,6 +16,8 @@
 #include <time.h>
 
 #include "mftyre/mftyre.h"
+/* The core's private arctangent, so that the floor calls what mf.c calls (in-tree tool). */
+#include "../src/core/fastmath.h"
 
 #ifdef MFT_BENCH_WHEEL
 /// Times the ODE wheel step (demos/bench_wheel.c) and reports it as (name, ns per step).
@@ -27,13 +29,13 @@ void mft_bench_wheel(void (*report)(const char *name, double ns));
 #define RUN_NS 50000000.0       /* each run lasts at least 50 ms */
 #define CALIBRATE_NS 10000000.0 /* passes are calibrated on a 10 ms run */
 
-/* libm calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, want_iKya 0, on this
- * benchmark's points (the same with omega given or estimated), counted on mf.c of commit
- * 9ccecb8 with docs/tools/libm-count.sh (the library compiled -fno-builtin so sqrt is a call
- * too, linked with -Wl,--wrap=sin,... and a counter in each wrapper): every point makes exactly
- * these calls. Re-run the script after mf.c changes. (MF 6.2: 5 tan, 10.9 pow, 12 sqrt on
- * average, its loaded-radius solve; MF 5.2: 10 sin, 27 atan, 2 exp, no pow or cbrt; want_iKya
- * triples every count.) */
+/* Transcendental calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, want_iKya
+ * 0, on this benchmark's points (the same with omega given or estimated), counted on mf.c of
+ * commit cc1225f (atan = its fm_atan) with docs/tools/libm-count.sh (the library compiled
+ * -fno-builtin so sqrt is a call too, linked with -Wl,--wrap=sin,... and a counter in each
+ * wrapper): every point makes exactly these calls. Re-run the script after mf.c changes. (MF 6.2: 5
+ * tan, 10.9 pow, 12 sqrt on average, its loaded-radius solve; MF 5.2: 10 sin, 27 atan, 2 exp, no
+ * pow or cbrt; want_iKya triples every count.) */
 #define FLOOR_SIN 7
 #define FLOOR_COS 8
 #define FLOOR_TAN 4
@@ -113,35 +115,40 @@ static void pass_eval(bench_ctx *c)
     c->sink += acc;
 }
 
-/* The libm calls of NPOINTS evaluations, with arguments that depend on the points (so none
- * is folded) and in the ranges the model uses them. */
-static void pass_floor(bench_ctx *c)
-{
-    double acc = 0;
-    for (int i = 0; i < NPOINTS; ++i) {
-        const mft_input *x = &c->in[i];
-        double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4;
-        for (int j = 0; j < FLOOR_SIN; ++j)
-            acc += sin(a + j * 0.01);
-        for (int j = 0; j < FLOOR_COS; ++j)
-            acc += cos(k + j * 0.01);
-        for (int j = 0; j < FLOOR_TAN; ++j)
-            acc += tan(a + j * 0.01);
-        for (int j = 0; j < FLOOR_ATAN; ++j)
-            acc += atan(a * (10 + j));
-        for (int j = 0; j < FLOOR_EXP; ++j)
-            acc += exp(-f * (1 + j));
-        for (int j = 0; j < FLOOR_POW; ++j)
-            acc += pow(f + 0.5, g + 0.5 + j * 0.1);
-        for (int j = 0; j < FLOOR_SQRT; ++j)
-            acc += sqrt(f + k * k + j);
-        for (int j = 0; j < FLOOR_ACOS; ++j)
-            acc += acos(0.5 * g + j * 1e-3);
-        for (int j = 0; j < FLOOR_CBRT; ++j)
-            acc += cbrt(f + j);
+/* The transcendental calls of NPOINTS evaluations, with arguments that depend on the points
+ * (so none is folded) and in the ranges the model uses them. ATAN is the arctangent used. */
+#define FLOOR_PASS(name, ATAN)                                                                     \
+    static void name(bench_ctx *c)                                                                 \
+    {                                                                                              \
+        double acc = 0;                                                                            \
+        for (int i = 0; i < NPOINTS; ++i) {                                                        \
+            const mft_input *x = &c->in[i];                                                        \
+            double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4;                     \
+            for (int j = 0; j < FLOOR_SIN; ++j)                                                    \
+                acc += sin(a + j * 0.01);                                                          \
+            for (int j = 0; j < FLOOR_COS; ++j)                                                    \
+                acc += cos(k + j * 0.01);                                                          \
+            for (int j = 0; j < FLOOR_TAN; ++j)                                                    \
+                acc += tan(a + j * 0.01);                                                          \
+            for (int j = 0; j < FLOOR_ATAN; ++j)                                                   \
+                acc += ATAN(a * (10 + j));                                                         \
+            for (int j = 0; j < FLOOR_EXP; ++j)                                                    \
+                acc += exp(-f * (1 + j));                                                          \
+            for (int j = 0; j < FLOOR_POW; ++j)                                                    \
+                acc += pow(f + 0.5, g + 0.5 + j * 0.1);                                            \
+            for (int j = 0; j < FLOOR_SQRT; ++j)                                                   \
+                acc += sqrt(f + k * k + j);                                                        \
+            for (int j = 0; j < FLOOR_ACOS; ++j)                                                   \
+                acc += acos(0.5 * g + j * 1e-3);                                                   \
+            for (int j = 0; j < FLOOR_CBRT; ++j)                                                   \
+                acc += cbrt(f + j);                                                                \
+        }                                                                                          \
+        c->sink += acc;                                                                            \
     }
-    c->sink += acc;
-}
+/* As mf.c calls them: its arctangents are the core's fm_atan (src/core/fastmath.h). */
+FLOOR_PASS(pass_floor, fm_atan)
+/* Everything from libm, for comparison. */
+FLOOR_PASS(pass_floor_libm, atan)
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -233,6 +240,8 @@ int main(int argc, char **argv)
     printf("full-61: %.1f ns/eval\n", full61);
     printf("floor-61: %.1f ns\n", floor61);
     printf("floor-ratio: %.2f\n", floor61 > 0 ? full61 / floor61 : 0.0);
+    printf("floor-61-libm: %.1f ns (every call from libm, atan too)\n",
+           measure(pass_floor_libm, &c));
 
     c.in = pts_est;
     printf("full-61-omega-estimated: %.1f ns/eval\n", measure(pass_eval, &c));
