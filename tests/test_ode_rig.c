@@ -28,6 +28,8 @@
 /* Moments within 0.5 % of the peak of that moment over the sweep (Mx, My and Mz are
  * 1..30 % of the peak force times R0, so a bound in force units would say little). */
 #define MOMENT_TOL_OF_PEAK 0.005
+/* The bound on the time constant of the slip lag. */
+#define TAU_REL_TOL 0.02
 /* The measured normal force equals the imposed load (slider equilibrium) to this fraction. */
 #define FZ_REL_TOL 1e-3
 /* Rig: ODE step, run time and averaging window (relaxation sigma/V < 0.05 s; the vertical mode
@@ -49,7 +51,13 @@ typedef struct rig_case {
     mft_side side;              /* mounting side */
     mft_dynamics dynamics;
     int explicit_coupling;      /* 1: def.implicit = 0 */
+    double alpha_step;          /* rad: the carrier turns by this at RIG_SWITCH_STEP (the
+                                   reference is at alpha + alpha_step) */
 } rig_case;
+
+/* Slip-angle step: when the carrier turns, and the lateral slip the wheel gives mft_eval. */
+#define RIG_SWITCH_STEP 300
+static double trace_tan_alpha[1024], trace_sigmay[1024], trace_Vx[1024];
 
 typedef struct rig_result {
     double F[6];    /* measured Fx Fy Fz Mx My Mz (ISO-W at the contact point) */
@@ -185,7 +193,20 @@ static void run_rig(const rig_case *rc, rig_result *res)
     res->finite = 1;
     double acc[6] = {0}, accw[6] = {0};
     for (int step = 0; step < RIG_STEPS; ++step) {
+        if (rc->alpha_step != 0.0 && step == RIG_SWITCH_STEP) {
+            /* The carrier's velocity turns by alpha_step about n: Vy/Vx grows, alpha with it. */
+            double vt[3];
+            for (int k = 0; k < 3; ++k)
+                vt[k] = rc->V * (cos(rc->alpha_step) * t[k] + sin(rc->alpha_step) * nt[k]);
+            dBodySetLinearVel(carrier, vt[0], vt[1], vt[2]);
+        }
         CHECK_INT(mft_ode_wheel_step(w, RIG_DT, &err), MFT_OK);
+        {
+            const mft_ode_wheel_state *q = mft_ode_wheel_get_state(w);
+            trace_tan_alpha[step] = tan(q->input.alpha);
+            trace_sigmay[step] = mft_ode_wheel_get_transient(w)->sigmay;
+            trace_Vx[step] = q->Vx;
+        }
         dBodyAddForce(hub, -rc->load * n[0], -rc->load * n[1], -rc->load * n[2]);
         dWorldStep(world, RIG_DT);
         if (step < RIG_STEPS - RIG_AVG_STEPS)
@@ -225,7 +246,12 @@ static void run_rig(const rig_case *rc, rig_result *res)
     }
     mft_mode mode = mft_mode_default();
     mode.side = rc->side;
-    mft_input in = {Fz, kappa, rc->alpha, rc->gamma, 0.0, Vx, 0.0, omega};
+    /* After a slip-angle step the carrier moves at alpha + alpha_step to the (unturned) wheel. */
+    const double alpha_end = rc->alpha + rc->alpha_step;
+    const double Vx_end = rc->V * cos(alpha_end);
+    const double kappa_end = (omega * Re - Vx_end) / Vx_end;
+    mft_input in = {Fz, rc->alpha_step != 0.0 ? kappa_end : kappa, alpha_end, rc->gamma, 0.0,
+                    rc->alpha_step != 0.0 ? Vx_end : Vx, 0.0, omega};
     mft_output o;
     CHECK_INT(mft_eval(&tyre, &in, mode, &o, NULL), MFT_OK);
     double ref[6] = {o.Fx, o.Fy, o.Fz, o.Mx, o.My, o.Mz};
@@ -300,7 +326,7 @@ static void test_sweeps(void)
     int n = 0;
     const double kappas[] = {-0.5, -0.15, -0.05, -0.01, 0.0, 0.01, 0.05, 0.15, 0.5};
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; ++i)
-        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0};
+        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
     sweep("kappa sweep (flat, linear transients)", c, n);
     for (int i = 0; i < n; ++i)
         c[i].explicit_coupling = 1;
@@ -310,24 +336,24 @@ static void test_sweeps(void)
     const double alphas[] = {-12, -6, -2, -0.5, 0.5, 2, 6, 12};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; ++i)
         c[n++] = (rig_case){0.0, alphas[i] * DEG, 0.0, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0};
+                            MFT_DYN_LINEAR, 0, 0.0};
     sweep("alpha sweep (flat, linear transients)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
         c[n++] = (rig_case){0.05, alphas[i] * DEG, 3.0 * DEG, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_NONLINEAR, 0};
+                            MFT_DYN_NONLINEAR, 0, 0.0};
     c[n++] = (rig_case){-0.1, 4.0 * DEG, -2.0 * DEG, 0.0, 25.0, 6000.0, MFT_SIDE_ASIS,
-                        MFT_DYN_STEADY, 0};
+                        MFT_DYN_STEADY, 0, 0.0};
     sweep("combined slip and camber (flat, nonlinear/steady)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; i += 2)
         c[n++] = (rig_case){kappas[i], 0.0, 0.0, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0};
+                            MFT_DYN_LINEAR, 0, 0.0};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
         c[n++] = (rig_case){0.0, alphas[i] * DEG, 2.0 * DEG, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0};
+                            MFT_DYN_LINEAR, 0, 0.0};
     sweep("10 deg banked plane", c, n);
 }
 
@@ -338,7 +364,7 @@ static void test_mirror(void)
     double worst = 0.0;
     for (int i = 0; i < 3; ++i) {
         rig_case a = {0.04, alphas[i] * DEG, 2.0 * DEG, 0.0, 15.0, 4000.0, MFT_SIDE_RIGHT,
-                      MFT_DYN_LINEAR, 0};
+                      MFT_DYN_LINEAR, 0, 0.0};
         rig_case b = a;
         b.alpha = -a.alpha;
         b.gamma = -a.gamma;
@@ -391,13 +417,60 @@ static void test_other_models(void)
         const double alphas[] = {-6.0, 1.0, 4.0, 10.0};
         for (int i = 0; i < 4; ++i)
             c[n++] = (rig_case){kappas[i], alphas[i] * DEG, (i - 1.5) * DEG, 0.0, 18.0,
-                                0.8 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0};
+                                0.8 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
         for (int i = 0; i < 4; ++i)
             c[n++] = (rig_case){0.5 * kappas[i], -alphas[i] * DEG, 1.0 * DEG, 10.0 * DEG, 12.0,
-                                1.2 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_NONLINEAR, 0};
+                                1.2 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_NONLINEAR, 0, 0.0};
         sweep(names[f], c, n);
     }
     tyre = keep;
+}
+
+/* A step in slip angle through ODE: the carrier turns by 2 deg at t = 0.3 s. The lateral slip
+ * the wheel hands to mft_eval rises as a first-order lag with time constant sigma_y/Vx (the
+ * rig holds the wheel laterally, so the slip velocity steps at once), then settles on
+ * mft_eval's steady state (checked by the sweep). */
+static void test_relaxation(void)
+{
+    double t63[2] = {0.0, 0.0};
+    const mft_dynamics dyns[] = {MFT_DYN_LINEAR, MFT_DYN_NONLINEAR};
+    for (int d = 0; d < 2; ++d) {
+        rig_case c[1] = {{0.0, 0.5 * DEG, 0.0, 0.0, 15.0, 4000.0, MFT_SIDE_ASIS, dyns[d], 0,
+                          2.0 * DEG}};
+        sweep(d ? "slip-angle step, nonlinear (end state)" : "slip-angle step, linear (end state)",
+              c, 1);
+        /* The new slip velocity reaches the wheel with dWorldStep, one step after the turn;
+         * the wheel's first step on it ends at t = dt after that. */
+        const int first = RIG_SWITCH_STEP + 1;
+        double ta0 = trace_tan_alpha[first - 1];
+        double ta1 = trace_tan_alpha[RIG_STEPS - 1];
+        double tau_ref = trace_sigmay[RIG_STEPS - 1] / trace_Vx[RIG_STEPS - 1];
+        double worst = 0.0;
+        int used = 0;
+        for (int k = first; k < RIG_STEPS; ++k) {
+            double r = (trace_tan_alpha[k] - ta0) / (ta1 - ta0);
+            double t = (k - first + 1) * RIG_DT;
+            if (t63[d] == 0.0 && r >= 1.0 - exp(-1.0))
+                t63[d] = t;
+            if (r > 0.05 && r < 0.95) {
+                double e = fabs(-t / log(1.0 - r) - tau_ref) / tau_ref;
+                if (e > worst)
+                    worst = e;
+                ++used;
+            }
+        }
+        if (d == 0) {
+            printf("slip-angle step in ODE (linear): tau = sigma_y/Vx = %.4f s, worst error of "
+                   "the measured time constant %.2e over %d samples\n",
+                   tau_ref, worst, used);
+            CHECK(used > 20);
+            CHECK_MSG(worst < TAU_REL_TOL, "time constant error %.3g", worst);
+        }
+    }
+    /* The nonlinear lag is shorter (its sigma falls with the slip). */
+    printf("slip-angle step in ODE: 63 %% rise after %.3f s (linear), %.3f s (nonlinear)\n",
+           t63[0], t63[1]);
+    CHECK(t63[1] > 0.0 && t63[1] < t63[0]);
 }
 
 int main(void)
@@ -409,6 +482,7 @@ int main(void)
     test_sweeps();
     test_mirror();
     test_other_models();
+    test_relaxation();
     dCloseODE();
     return check_report("test_ode_rig");
 }
