@@ -214,6 +214,7 @@ static void test_kinematics(void)
         CHECK_NEAR(st->input.alpha, atan(Vy / fabs(Vx)), GEOM_TOL, 0);
         CHECK_NEAR(st->input.gamma, gamma, GEOM_TOL, 0);
         CHECK(Fz > 1000.0 && fabs(st->input.alpha) > 0.01 && fabs(st->input.kappa) > 0.01);
+        CHECK(st->input.phit == 0.0); /* no turn slip in mode 111 */
         /* The output is mft_eval of exactly that input. */
         mft_output o;
         CHECK_INT(mft_eval(&tyre, &st->input, mft_mode_default(), &o, NULL), MFT_OK);
@@ -234,6 +235,23 @@ static void test_kinematics(void)
             CHECK_NEAR(f[k], F[k], 1e-6, 1e-12);
             CHECK_NEAR(t[k], Mp[k] + rF[k], 1e-6, 1e-12);
             CHECK_NEAR(st->torque_centre[k], Mp[k] + rF[k], 1e-6, 1e-12);
+        }
+        /* Turn-slip modes (xx2): phit = -psidot / max(|V|, VXLOW) (MFeval's psidot = -phit Vc). */
+        mft_ode_wheel_def def2 = def;
+        def2.mode.turn_slip = 1;
+        mft_ode_wheel *w2 = mft_ode_wheel_create(&def2, &err);
+        CHECK(w2 != NULL);
+        if (w2) {
+            CHECK_INT(mft_ode_wheel_update(w2, 1e-3, &err), MFT_OK);
+            const mft_ode_wheel_state *s2 = mft_ode_wheel_get_state(w2);
+            CHECK_NEAR(s2->input.phit, -s2->psidot / sqrt(Vx * Vx + Vy * Vy), 1e-12, 1e-9);
+            CHECK(s2->input.phit != 0.0);
+            mft_output o2;
+            mft_mode m2 = mft_mode_default();
+            m2.turn_slip = 1;
+            CHECK_INT(mft_eval(&tyre, &s2->input, m2, &o2, NULL), MFT_OK);
+            CHECK_NEAR(s2->out.Mz, o2.Mz, 0, 0);
+            mft_ode_wheel_destroy(w2);
         }
         printf("kinematics (%s): contact, frame, camber, velocities, slips, Fz and the applied "
                "wrench match (Fz %.1f N, kappa %.4f, alpha %.4f, psidot %.4f)\n",
