@@ -247,11 +247,16 @@ static void run_rig(const rig_case *rc, rig_result *res)
     mft_mode mode = mft_mode_default();
     mode.side = rc->side;
     /* After a slip-angle step the carrier moves at alpha + alpha_step to the (unturned) wheel. */
-    const double alpha_end = rc->alpha + rc->alpha_step;
-    const double Vx_end = rc->V * cos(alpha_end);
-    const double kappa_end = (omega * Re - Vx_end) / Vx_end;
-    mft_input in = {Fz, rc->alpha_step != 0.0 ? kappa_end : kappa, alpha_end, rc->gamma, 0.0,
-                    rc->alpha_step != 0.0 ? Vx_end : Vx, 0.0, omega};
+    /* The operating point: the carrier's velocity (turned by alpha_step at the switch) in the
+     * wheel's ISO frame; tan(alpha) = Vy/|Vx| (reversing: the carrier's angle seen from
+     * behind), kappa = (omega Re - Vx)/Vx as MFeval takes it for either direction. */
+    double v_end[3];
+    for (int k = 0; k < 3; ++k)
+        v_end[k] = rc->V * (cos(rc->alpha_step) * t[k] + sin(rc->alpha_step) * nt[k]);
+    const double Vx_end = dot(v_end, ex), Vy_end = dot(v_end, ey);
+    const double alpha_end = atan(Vy_end / fabs(Vx_end));
+    const double kappa_end = rc->alpha_step != 0.0 ? (omega * Re - Vx_end) / Vx_end : kappa;
+    mft_input in = {Fz, kappa_end, alpha_end, rc->gamma, 0.0, Vx_end, 0.0, omega};
     mft_output o;
     CHECK_INT(mft_eval(&tyre, &in, mode, &o, NULL), MFT_OK);
     double ref[6] = {o.Fx, o.Fy, o.Fz, o.Mx, o.My, o.Mz};
@@ -355,6 +360,18 @@ static void test_sweeps(void)
         c[n++] = (rig_case){0.0, alphas[i] * DEG, 2.0 * DEG, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
                             MFT_DYN_LINEAR, 0, 0.0};
     sweep("10 deg banked plane", c, n);
+
+    /* Reversing at 6 m/s: MFeval's backward-speed rules (Fx0 negated for Vx < 0). */
+    n = 0;
+    const double rev_kappas[] = {-0.2, -0.05, 0.03, 0.1};
+    const double rev_alphas[] = {-5.0, -1.0, 2.0, 8.0};
+    for (size_t i = 0; i < 4; ++i)
+        c[n++] = (rig_case){rev_kappas[i], 0.0, 0.0, 0.0, -6.0, load, MFT_SIDE_ASIS,
+                            MFT_DYN_LINEAR, 0, 0.0};
+    for (size_t i = 0; i < 4; ++i)
+        c[n++] = (rig_case){0.0, rev_alphas[i] * DEG, 0.0, 0.0, -6.0, load, MFT_SIDE_ASIS,
+                            i % 2 ? MFT_DYN_NONLINEAR : MFT_DYN_STEADY, 0, 0.0};
+    sweep("reversing at 6 m/s", c, n);
 }
 
 /* The tyre mounted on the other side with slip angle and camber negated: mirrored forces. */
