@@ -50,9 +50,9 @@ typedef struct rig_case {
     double load;                /* force pushing the hub onto the road, N */
     mft_side side;              /* mounting side */
     mft_dynamics dynamics;
-    int explicit_coupling;      /* 1: def.implicit = 0 */
-    double alpha_step;          /* rad: the carrier turns by this at RIG_SWITCH_STEP (the
-                                   reference is at alpha + alpha_step) */
+    int explicit_coupling; /* 1: def.implicit = 0 */
+    double alpha_step;     /* rad: the carrier turns by this at RIG_SWITCH_STEP (the
+                              reference is at alpha + alpha_step) */
 } rig_case;
 
 /* Slip-angle step: when the carrier turns, and the lateral slip the wheel gives mft_eval. */
@@ -60,8 +60,8 @@ typedef struct rig_case {
 static double trace_tan_alpha[1024], trace_sigmay[1024], trace_Vx[1024];
 
 typedef struct rig_result {
-    double F[6];    /* measured Fx Fy Fz Mx My Mz (ISO-W at the contact point) */
-    double ref[6];  /* mft_eval */
+    double F[6];     /* measured Fx Fy Fz Mx My Mz (ISO-W at the contact point) */
+    double ref[6];   /* mft_eval */
     double wheel[6]; /* what the wheel reports */
     int finite;
 } rig_result;
@@ -234,8 +234,8 @@ static void run_rig(const rig_case *rc, rig_result *res)
         unit(exw);
         double eyw[3];
         cross(n, exw, eyw);
-        double meas[6] = {dot(F, exw), dot(F, eyw), dot(F, n), dot(Mp, exw), dot(Mp, eyw),
-                          dot(Mp, n)};
+        double meas[6] = {dot(F, exw),  dot(F, eyw),  dot(F, n),
+                          dot(Mp, exw), dot(Mp, eyw), dot(Mp, n)};
         double rep[6] = {st->out.Fx, st->out.Fy, st->out.Fz, st->out.Mx, st->out.My, st->out.Mz};
         for (int k = 0; k < 6; ++k) {
             acc[k] += meas[k] / RIG_AVG_STEPS;
@@ -289,8 +289,8 @@ static void sweep(const char *name, const rig_case *cases, int n)
     }
     if (getenv("RIG_VERBOSE"))
         for (int i = 0; i < n; ++i)
-            printf("  %d: meas %.3f %.3f %.3f %.4f %.4f %.4f | ref %.3f %.3f %.3f %.4f %.4f %.4f\n", i,
-                   res[i].F[0], res[i].F[1], res[i].F[2], res[i].F[3], res[i].F[4], res[i].F[5],
+            printf("  %d: meas %.3f %.3f %.3f %.4f %.4f %.4f | ref %.3f %.3f %.3f %.4f %.4f %.4f\n",
+                   i, res[i].F[0], res[i].F[1], res[i].F[2], res[i].F[3], res[i].F[4], res[i].F[5],
                    res[i].ref[0], res[i].ref[1], res[i].ref[2], res[i].ref[3], res[i].ref[4],
                    res[i].ref[5]);
     double worstF = 0.0, worstM[3] = {0.0, 0.0, 0.0}, worstFz = 0.0;
@@ -312,10 +312,11 @@ static void sweep(const char *name, const rig_case *cases, int n)
                 if (peakM[k - 3] > 0 && e / peakM[k - 3] > worstM[k - 3])
                     worstM[k - 3] = e / peakM[k - 3];
             }
-            CHECK_MSG(e <= tol, "%s point %d (kappa %g alpha %g gamma %g): %s measured %.4f, "
-                                "mft_eval %.4f, wheel reports %.4f (tol %.3g)",
-                      name, i, cases[i].kappa, cases[i].alpha / DEG, cases[i].gamma / DEG,
-                      label[k], res[i].F[k], res[i].ref[k], res[i].wheel[k], tol);
+            CHECK_MSG(e <= tol,
+                      "%s point %d (kappa %g alpha %g gamma %g): %s measured %.4f, "
+                      "mft_eval %.4f, wheel reports %.4f (tol %.3g)",
+                      name, i, cases[i].kappa, cases[i].alpha / DEG, cases[i].gamma / DEG, label[k],
+                      res[i].F[k], res[i].ref[k], res[i].wheel[k], tol);
         }
     }
     printf("%s: %d points, peak force %.0f N; worst error of Fx/Fy %.3f %% of peak, Fz %.4f %%, "
@@ -331,7 +332,8 @@ static void test_sweeps(void)
     int n = 0;
     const double kappas[] = {-0.5, -0.15, -0.05, -0.01, 0.0, 0.01, 0.05, 0.15, 0.5};
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; ++i)
-        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
+        c[n++] =
+            (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
     sweep("kappa sweep (flat, linear transients)", c, n);
     for (int i = 0; i < n; ++i)
         c[i].explicit_coupling = 1;
@@ -340,25 +342,25 @@ static void test_sweeps(void)
     n = 0;
     const double alphas[] = {-12, -6, -2, -0.5, 0.5, 2, 6, 12};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; ++i)
-        c[n++] = (rig_case){0.0, alphas[i] * DEG, 0.0, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0, 0.0};
+        c[n++] = (rig_case){0.0,           alphas[i] * DEG, 0.0, 0.0, V, load,
+                            MFT_SIDE_ASIS, MFT_DYN_LINEAR,  0,   0.0};
     sweep("alpha sweep (flat, linear transients)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
-        c[n++] = (rig_case){0.05, alphas[i] * DEG, 3.0 * DEG, 0.0, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_NONLINEAR, 0, 0.0};
-    c[n++] = (rig_case){-0.1, 4.0 * DEG, -2.0 * DEG, 0.0, 25.0, 6000.0, MFT_SIDE_ASIS,
-                        MFT_DYN_STEADY, 0, 0.0};
+        c[n++] = (rig_case){0.05, alphas[i] * DEG, 3.0 * DEG,         0.0, V,
+                            load, MFT_SIDE_ASIS,   MFT_DYN_NONLINEAR, 0,   0.0};
+    c[n++] = (rig_case){-0.1,   4.0 * DEG,     -2.0 * DEG,     0.0, 25.0,
+                        6000.0, MFT_SIDE_ASIS, MFT_DYN_STEADY, 0,   0.0};
     sweep("combined slip and camber (flat, nonlinear/steady)", c, n);
 
     n = 0;
     for (size_t i = 0; i < sizeof kappas / sizeof kappas[0]; i += 2)
-        c[n++] = (rig_case){kappas[i], 0.0, 0.0, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0, 0.0};
+        c[n++] = (rig_case){kappas[i],      0.0, 0.0, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
+                            MFT_DYN_LINEAR, 0,   0.0};
     for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i += 2)
-        c[n++] = (rig_case){0.0, alphas[i] * DEG, 2.0 * DEG, 10.0 * DEG, V, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0, 0.0};
+        c[n++] = (rig_case){0.0,  alphas[i] * DEG, 2.0 * DEG,      10.0 * DEG, V,
+                            load, MFT_SIDE_ASIS,   MFT_DYN_LINEAR, 0,          0.0};
     sweep("10 deg banked plane", c, n);
 
     /* Reversing at 6 m/s: MFeval's backward-speed rules (Fx0 negated for Vx < 0). */
@@ -366,11 +368,19 @@ static void test_sweeps(void)
     const double rev_kappas[] = {-0.2, -0.05, 0.03, 0.1};
     const double rev_alphas[] = {-5.0, -1.0, 2.0, 8.0};
     for (size_t i = 0; i < 4; ++i)
-        c[n++] = (rig_case){rev_kappas[i], 0.0, 0.0, 0.0, -6.0, load, MFT_SIDE_ASIS,
-                            MFT_DYN_LINEAR, 0, 0.0};
+        c[n++] = (rig_case){rev_kappas[i],  0.0, 0.0, 0.0, -6.0, load, MFT_SIDE_ASIS,
+                            MFT_DYN_LINEAR, 0,   0.0};
     for (size_t i = 0; i < 4; ++i)
-        c[n++] = (rig_case){0.0, rev_alphas[i] * DEG, 0.0, 0.0, -6.0, load, MFT_SIDE_ASIS,
-                            i % 2 ? MFT_DYN_NONLINEAR : MFT_DYN_STEADY, 0, 0.0};
+        c[n++] = (rig_case){0.0,
+                            rev_alphas[i] * DEG,
+                            0.0,
+                            0.0,
+                            -6.0,
+                            load,
+                            MFT_SIDE_ASIS,
+                            i % 2 ? MFT_DYN_NONLINEAR : MFT_DYN_STEADY,
+                            0,
+                            0.0};
     sweep("reversing at 6 m/s", c, n);
 }
 
@@ -380,8 +390,8 @@ static void test_mirror(void)
     const double alphas[] = {-5.0, 3.0, 8.0};
     double worst = 0.0;
     for (int i = 0; i < 3; ++i) {
-        rig_case a = {0.04, alphas[i] * DEG, 2.0 * DEG, 0.0, 15.0, 4000.0, MFT_SIDE_RIGHT,
-                      MFT_DYN_LINEAR, 0, 0.0};
+        rig_case a = {0.04,   alphas[i] * DEG, 2.0 * DEG,      0.0, 15.0,
+                      4000.0, MFT_SIDE_RIGHT,  MFT_DYN_LINEAR, 0,   0.0};
         rig_case b = a;
         b.alpha = -a.alpha;
         b.gamma = -a.gamma;
@@ -397,8 +407,8 @@ static void test_mirror(void)
             if (e / scale > worst)
                 worst = e / scale;
             CHECK_MSG(e <= FORCE_TOL_OF_PEAK * scale,
-                      "mirror alpha %g: component %d right %.4f left %.4f", alphas[i], k,
-                      ra.F[k], rb.F[k]);
+                      "mirror alpha %g: component %d right %.4f left %.4f", alphas[i], k, ra.F[k],
+                      rb.F[k]);
         }
         /* The mirrored side is not the same tyre: left and right differ unless symmetric. */
         CHECK(fabs(ra.F[1]) > 100.0);
@@ -433,11 +443,12 @@ static void test_other_models(void)
         const double kappas[] = {-0.1, 0.0, 0.05, 0.2};
         const double alphas[] = {-6.0, 1.0, 4.0, 10.0};
         for (int i = 0; i < 4; ++i)
-            c[n++] = (rig_case){kappas[i], alphas[i] * DEG, (i - 1.5) * DEG, 0.0, 18.0,
-                                0.8 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
+            c[n++] = (rig_case){kappas[i],         alphas[i] * DEG, (i - 1.5) * DEG, 0.0, 18.0,
+                                0.8 * tyre.FNOMIN, MFT_SIDE_ASIS,   MFT_DYN_LINEAR,  0,   0.0};
         for (int i = 0; i < 4; ++i)
-            c[n++] = (rig_case){0.5 * kappas[i], -alphas[i] * DEG, 1.0 * DEG, 10.0 * DEG, 12.0,
-                                1.2 * tyre.FNOMIN, MFT_SIDE_ASIS, MFT_DYN_NONLINEAR, 0, 0.0};
+            c[n++] =
+                (rig_case){0.5 * kappas[i],   -alphas[i] * DEG, 1.0 * DEG,         10.0 * DEG, 12.0,
+                           1.2 * tyre.FNOMIN, MFT_SIDE_ASIS,    MFT_DYN_NONLINEAR, 0,          0.0};
         sweep(names[f], c, n);
     }
     tyre = keep;
@@ -452,8 +463,8 @@ static void test_relaxation(void)
     double t63[2] = {0.0, 0.0};
     const mft_dynamics dyns[] = {MFT_DYN_LINEAR, MFT_DYN_NONLINEAR};
     for (int d = 0; d < 2; ++d) {
-        rig_case c[1] = {{0.0, 0.5 * DEG, 0.0, 0.0, 15.0, 4000.0, MFT_SIDE_ASIS, dyns[d], 0,
-                          2.0 * DEG}};
+        rig_case c[1] = {
+            {0.0, 0.5 * DEG, 0.0, 0.0, 15.0, 4000.0, MFT_SIDE_ASIS, dyns[d], 0, 2.0 * DEG}};
         sweep(d ? "slip-angle step, nonlinear (end state)" : "slip-angle step, linear (end state)",
               c, 1);
         /* The new slip velocity reaches the wheel with dWorldStep, one step after the turn;
@@ -485,8 +496,8 @@ static void test_relaxation(void)
         }
     }
     /* The nonlinear lag is shorter (its sigma falls with the slip). */
-    printf("slip-angle step in ODE: 63 %% rise after %.3f s (linear), %.3f s (nonlinear)\n",
-           t63[0], t63[1]);
+    printf("slip-angle step in ODE: 63 %% rise after %.3f s (linear), %.3f s (nonlinear)\n", t63[0],
+           t63[1]);
     CHECK(t63[1] > 0.0 && t63[1] < t63[0]);
 }
 

@@ -37,8 +37,8 @@
  * vertical motion; 2 % of the speed lost. */
 #define ROLL_DECAY_REL_TOL 0.02
 /* The standstill bounds. */
-#define SLOPE_DRIFT_MAX 1e-3    /* m in 20 s */
-#define REST_SPEED_MAX 1e-3     /* m/s */
+#define SLOPE_DRIFT_MAX 1e-3 /* m in 20 s */
+#define REST_SPEED_MAX 1e-3  /* m/s */
 /* Landing: ODE's step is 1 ms against a ~20 ms contact; peak within 5 % of a 1-DOF RK4
  * reference of the same vertical model. */
 #define LANDING_PEAK_REL_TOL 0.05
@@ -73,8 +73,7 @@ static double wheel_mass(void)
 }
 
 /* A wheel body at c with heading ex (in the road plane) and spin axis s: body y = s. */
-static dBodyID make_wheel(dWorldID world, const double c[3], const double ex[3],
-                          const double s[3])
+static dBodyID make_wheel(dWorldID world, const double c[3], const double ex[3], const double s[3])
 {
     dBodyID b = dBodyCreate(world);
     dMass m;
@@ -204,8 +203,8 @@ static void test_kinematics(void)
             CHECK_NEAR(st->psidot, yaw, GEOM_TOL, 0);
         double Romega;
         mft_effective_radius(&tyre, 0, omega, 0, &Romega, NULL);
-        double Fz = mft_vertical_force(&tyre, Romega - Rl, -dot(vC, n), omega, gamma, 0, 0, 0,
-                                       NULL);
+        double Fz =
+            mft_vertical_force(&tyre, Romega - Rl, -dot(vC, n), omega, gamma, 0, 0, 0, NULL);
         double Re;
         mft_effective_radius(&tyre, Fz, omega, 0, NULL, &Re);
         CHECK_NEAR(st->out.Fz, Fz, 1e-6, 0);
@@ -594,8 +593,8 @@ static void test_airborne_landing(void)
         const mft_ode_wheel_state *st = mft_ode_wheel_get_state(r.w);
         if (!st->in_contact) {
             ++air_steps;
-            air_Fz += fabs(st->out.Fz) + fabs(st->force[0]) + fabs(st->force[1]) +
-                      fabs(st->force[2]);
+            air_Fz +=
+                fabs(st->out.Fz) + fabs(st->force[0]) + fabs(st->force[1]) + fabs(st->force[2]);
         }
         if (st->out.Fz > peak)
             peak = st->out.Fz;
@@ -762,8 +761,8 @@ static void test_slope_standstill(double dt)
         double Fw[3] = {0, 0, 0};
         for (int i = 0; i < 4; ++i) {
             const mft_ode_wheel_state *q = mft_ode_wheel_get_state(ct.w[i]);
-            printf("  wheel %d: Fx %.3f Fy %.3f Fz %.3f kappa %.3e Vsx %.3e force %.3f %.3f %.3f\n", i,
-                   q->out.Fx, q->out.Fy, q->out.Fz, q->input.kappa, q->Vsx, q->force[0],
+            printf("  wheel %d: Fx %.3f Fy %.3f Fz %.3f kappa %.3e Vsx %.3e force %.3f %.3f %.3f\n",
+                   i, q->out.Fx, q->out.Fy, q->out.Fz, q->input.kappa, q->Vsx, q->force[0],
                    q->force[1], q->force[2]);
             for (int k = 0; k < 3; ++k)
                 Fw[k] += q->force[k];
@@ -773,8 +772,8 @@ static void test_slope_standstill(double dt)
     }
     printf("10 %% slope, locked wheels, dt %g ms: drift downhill in 20 s %.2e m (lateral "
            "%.1e m), max speed %.1e m/s, sum Fx %.1f N (slope force %.1f N)\n",
-           dt * 1e3, drift, lateral, max_v, Fx, (CART_MASS + 4 * wheel_mass()) * GRAVITY *
-           sin(theta));
+           dt * 1e3, drift, lateral, max_v, Fx,
+           (CART_MASS + 4 * wheel_mass()) * GRAVITY * sin(theta));
     CHECK(ok);
     CHECK_MSG(fabs(drift) < SLOPE_DRIFT_MAX, "drift %.3g m", drift);
     CHECK(lateral < SLOPE_DRIFT_MAX);

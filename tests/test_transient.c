@@ -49,8 +49,7 @@ static int load(const char *name, mft_params *p)
 }
 
 /* Relaxation lengths of the model at this point. */
-static void sigmas(const mft_params *p, double Fz, double Vx, double omega, double *sx,
-                   double *sy)
+static void sigmas(const mft_params *p, double Fz, double Vx, double omega, double *sx, double *sy)
 {
     mft_input in = {Fz, 0.0, 0.0, 0.0, 0.0, Vx, 0.0, omega};
     mft_output o;
@@ -61,8 +60,8 @@ static void sigmas(const mft_params *p, double Fz, double Vx, double omega, doub
 
 /* Worst relative error of the time constant seen in the response x(t) = xs (1 - e^(-t/tau)),
  * from each sample between 5 % and 95 % of the final value. */
-static double tau_error(const mft_params *p, mft_dynamics dyn, int lateral, double Vx,
-                        double slip, double dt, double *tau_ref)
+static double tau_error(const mft_params *p, mft_dynamics dyn, int lateral, double Vx, double slip,
+                        double dt, double *tau_ref)
 {
     const double Fz = p->FNOMIN;
     double Re;
@@ -120,7 +119,8 @@ static void test_time_constant(void)
                 CHECK_MSG(e < TAU_REL_TOL, "linear %s V=%g dt=%g: tau error %.3g",
                           lat ? "lateral" : "longitudinal", speeds[j], dts[i], e);
                 /* The nonlinear model equals the linear one in the linear range. */
-                double enl = tau_error(&p61, MFT_DYN_NONLINEAR, lat, speeds[j], slip_nl, dts[i], &tau);
+                double enl =
+                    tau_error(&p61, MFT_DYN_NONLINEAR, lat, speeds[j], slip_nl, dts[i], &tau);
                 CHECK_MSG(enl < TAU_REL_TOL, "nonlinear small step %s: tau error %.3g",
                           lat ? "lateral" : "longitudinal", enl);
             }
@@ -141,7 +141,8 @@ static void test_nonlinear_faster(void)
         mft_transient s;
         mft_transient_init(&s, nl ? MFT_DYN_NONLINEAR : MFT_DYN_LINEAR);
         double alpha = 12.0 * M_PI / 180.0; /* well past the Fy peak of this tyre */
-        mft_transient_input ti = {dt, Vx, 0.0, tan(alpha) * Vx, Vx / Re, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
+        mft_transient_input ti = {dt,  Vx,  0.0, tan(alpha) * Vx, Vx / Re, Fz, 0.0, 0.0,
+                                  0.0, 0.0, 0.0};
         for (int k = 1; k < 5000; ++k) {
             mft_input in;
             CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
@@ -175,8 +176,9 @@ static void test_steady_limit(void)
                 CHECK_INT(mft_eval(&p61, &ref_in, mft_mode_default(), &ref, NULL), MFT_OK);
                 mft_transient s;
                 mft_transient_init(&s, dyns[d]);
-                mft_transient_input ti = {1e-3, Vx, Vx - omega * Re, tan(alphas[j]) * Vx, omega,
-                                          Fz, gamma, 0.0, 0.0, 0.0, 0.0};
+                mft_transient_input ti = {
+                    1e-3, Vx, Vx - omega * Re, tan(alphas[j]) * Vx, omega, Fz, gamma, 0.0, 0.0,
+                    0.0,  0.0};
                 mft_input in;
                 for (int k = 0; k < 3000; ++k)
                     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL),
@@ -281,8 +283,9 @@ static void test_stability(void)
                     seed = seed * 1103515245u + 12345u;
                     double r2 = (double)(seed >> 8) / 16777216.0 - 0.5;
                     double Fz = (k % 50 == 0) ? 0.0 : p61.FNOMIN * (1.0 + r1);
-                    mft_transient_input ti = {dts[i], speeds[j], 10.0 * r1, 10.0 * r2,
-                                              speeds[j] / 0.37, Fz, 0.05 * r2, 3.0 * r1, 0.0, 0.0, 0.0};
+                    mft_transient_input ti = {
+                        dts[i],   speeds[j], 10.0 * r1, 10.0 * r2, speeds[j] / 0.37, Fz, 0.05 * r2,
+                        3.0 * r1, 0.0,       0.0,       0.0};
                     mft_input in;
                     mft_output o;
                     mft_mode m = mft_mode_default();
@@ -294,11 +297,10 @@ static void test_stability(void)
                             fprintf(stderr, "dyn %d dt %g V %g: %s\n", (int)dyns[d], dts[i],
                                     speeds[j], e1.message);
                         ++bad;
-                    }
-                    else if (!isfinite(in.kappa + in.alpha + in.phit + o.Fx + o.Fy + o.Mz) ||
-                             (dyns[d] != MFT_DYN_STEADY && /* steady: mft_eval saturates */
-                              (in.kappa < p61.KPUMIN - 1e-12 || in.kappa > p61.KPUMAX + 1e-12 ||
-                               fabs(in.alpha) > 1.5 + 1e-12))) {
+                    } else if (!isfinite(in.kappa + in.alpha + in.phit + o.Fx + o.Fy + o.Mz) ||
+                               (dyns[d] != MFT_DYN_STEADY && /* steady: mft_eval saturates */
+                                (in.kappa < p61.KPUMIN - 1e-12 || in.kappa > p61.KPUMAX + 1e-12 ||
+                                 fabs(in.alpha) > 1.5 + 1e-12))) {
                         if (bad < 5)
                             fprintf(stderr, "dyn %d dt %g V %g: kappa %g alpha %g Fx %g\n",
                                     (int)dyns[d], dts[i], speeds[j], in.kappa, in.alpha, o.Fx);
@@ -365,8 +367,8 @@ static void test_implicit_coupling(void)
     mft_transient a, b;
     mft_transient_init(&a, MFT_DYN_LINEAR);
     mft_transient_init(&b, MFT_DYN_LINEAR);
-    mft_transient_input ti = {1e-2, Vx, Vx - omega * Re, tan(alpha) * Vx, omega, Fz, 0.0, 0.0,
-                              0.0, 0.0, 0.0};
+    mft_transient_input ti = {1e-2, Vx, Vx - omega * Re, tan(alpha) * Vx, omega, Fz, 0.0, 0.0, 0.0,
+                              0.0,  0.0};
     mft_input ia, ib;
     for (int k = 0; k < 3000; ++k) {
         ti.mobility_x = ti.mobility_y = 0.0;
@@ -414,8 +416,7 @@ static void test_bad_input(void)
     ti.mobility_x = 0.0;
     CHECK_INT(mft_transient_step_with(&s, &p61, mft_mode_default(), &ti, NULL, &in, &err),
               MFT_ERR_ARGUMENT);
-    CHECK_INT(mft_transient_step(NULL, &p61, mft_mode_default(), &ti, &in, &err),
-              MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_transient_step(NULL, &p61, mft_mode_default(), &ti, &in, &err), MFT_ERR_ARGUMENT);
     CHECK_INT(mft_transient_step(&s, NULL, mft_mode_default(), &ti, &in, NULL), MFT_ERR_ARGUMENT);
     CHECK(s.kappa == 0.01);
     /* Leaving the ground resets the deflection. */
@@ -440,8 +441,8 @@ static void test_vertical(const mft_params *p, const char *name)
             double Romega;
             mft_effective_radius(p, Fz, omegas[j], 0.0, &Romega, NULL);
             double rho_geo = p->model == MFT_MODEL_MF62 ? Romega - o.Rl : o.rho;
-            double Fz_back = mft_vertical_force(p, rho_geo, 0.0, omegas[j], in.gamma, o.Fx, o.Fy,
-                                                0.0, NULL);
+            double Fz_back =
+                mft_vertical_force(p, rho_geo, 0.0, omegas[j], in.gamma, o.Fx, o.Fy, 0.0, NULL);
             if (p->model == MFT_MODEL_MF62)
                 CHECK_NEAR(Fz_back, Fz, RHO62_ABS_TOL_PER_FZ0 * p->FNOMIN, 0.0);
             else

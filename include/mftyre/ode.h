@@ -55,59 +55,60 @@ typedef int (*mft_ground_fn)(void *user, double x, double y, double *z, double n
 
 /// Everything needed to create a wheel. Start from mft_ode_wheel_def_default().
 typedef struct mft_ode_wheel_def {
-    dBodyID body;               /* the wheel body; required */
-    double axis[3];             /* spin axis in the body frame (normalised here), default +y */
-    const mft_params *params;   /* finalized tyre parameters; required; copied */
-    mft_side side;              /* mounting side, default MFT_SIDE_ASIS (as the file) */
-    mft_mode mode;              /* evaluator use mode, default 111 (limits, low-speed model) */
-    mft_dynamics dynamics;      /* slip dynamics, default MFT_DYN_LINEAR */
-    double damping;             /* s, low-speed carcass damping time constant, default
-                                   MFT_TRANSIENT_DAMPING_DEFAULT */
-    double mu_road;             /* road friction scale of this wheel, default 1 */
-    double pressure;            /* inflation pressure, Pa, 0 = the file's INFLPRES */
+    dBodyID body;             /* the wheel body; required */
+    double axis[3];           /* spin axis in the body frame (normalised here), default +y */
+    const mft_params *params; /* finalized tyre parameters; required; copied */
+    mft_side side;            /* mounting side, default MFT_SIDE_ASIS (as the file) */
+    mft_mode mode;            /* evaluator use mode, default 111 (limits, low-speed model) */
+    mft_dynamics dynamics;    /* slip dynamics, default MFT_DYN_LINEAR */
+    double damping;           /* s, low-speed carcass damping time constant, default
+                                 MFT_TRANSIENT_DAMPING_DEFAULT */
+    double mu_road;           /* road friction scale of this wheel, default 1 */
+    double pressure;          /* inflation pressure, Pa, 0 = the file's INFLPRES */
     /* The ground: one of ground_geom, ground_space (the nearest ray hit wins; geoms on the wheel
      * body are skipped) or ground_fn. */
-    dGeomID ground_geom;        /* a single geom (plane, box, trimesh, heightfield, ...) */
-    dSpaceID ground_space;      /* a space of ground geoms */
+    dGeomID ground_geom;            /* a single geom (plane, box, trimesh, heightfield, ...) */
+    dSpaceID ground_space;          /* a space of ground geoms */
     unsigned long ray_collide_bits; /* collide bits of the query ray against the space (~0) */
-    mft_ground_fn ground_fn;    /* user height callback (world z up) */
-    void *ground_user;          /* passed to ground_fn */
-    int finite_rotation;        /* 1 (default): dBodySetFiniteRotationMode(body, 1) with the
-                                   spin axis, for accurate fast spin */
-    int implicit;               /* 1 (default): couple the slip states to the wheel body's
-                                   mobility (its mass and spin inertia) so that a step of any
-                                   size stays stable; 0: explicit (exact for small steps) */
-    dBodyID carrier;            /* optional: the body the wheel spins on (upright, axle). When
-                                   set, spin = angular velocity relative to it about the axis
-                                   and the wheel plane turns with it; when 0, the part of the
-                                   wheel's angular velocity along the axis is the spin */
+    mft_ground_fn ground_fn;        /* user height callback (world z up) */
+    void *ground_user;              /* passed to ground_fn */
+    int finite_rotation;            /* 1 (default): dBodySetFiniteRotationMode(body, 1) with the
+                                       spin axis, for accurate fast spin */
+    int implicit;                   /* 1 (default): couple the longitudinal slip state to the
+                                       wheel's spin inertia (linearly implicit, docs/wheel.md) so
+                                       that steps up to 10 ms stay stable; 0: explicit coupling
+                                       (stable below ~4 ms for a car wheel) */
+    dBodyID carrier;                /* optional: the body the wheel spins on (upright, axle). When
+                                       set, spin = angular velocity relative to it about the axis
+                                       and the wheel plane turns with it; when 0, the part of the
+                                       wheel's angular velocity along the axis is the spin */
 } mft_ode_wheel_def;
 
 /// What the wheel computed in its last step (for logging), all in SI and world axes unless said.
 typedef struct mft_ode_wheel_state {
-    int in_contact;        /* 1 when the tyre touches the ground */
-    double centre[3];      /* wheel centre (body position), m */
-    double contact[3];     /* contact point C on the road, m */
+    int in_contact;             /* 1 when the tyre touches the ground */
+    double centre[3];           /* wheel centre (body position), m */
+    double contact[3];          /* contact point C on the road, m */
     double ex[3], ey[3], ez[3]; /* ISO-W contact frame: heading, left, road normal */
-    double gamma;          /* inclination angle, rad */
-    double Romega;         /* free radius with centrifugal growth, m */
-    double Rl;             /* loaded radius |C - centre| in the wheel plane, m */
-    double rho;            /* radial deflection Romega - Rl, m */
-    double rho_dot;        /* deflection rate, m/s */
-    double Re;             /* effective rolling radius, m */
-    double Vx;             /* contact-centre longitudinal speed, m/s */
-    double Vsx;            /* longitudinal slip velocity Vx - omega*Re, m/s */
-    double Vsy;            /* lateral slip velocity, m/s */
-    double omega;          /* spin speed about the spin axis (relative to the ground), rad/s */
-    double psidot;         /* yaw rate of the wheel plane about the normal, rad/s */
-    double kappa;          /* longitudinal slip given to the evaluator (lagged, damped) */
-    double alpha;          /* slip angle given to the evaluator, rad */
-    double mu_road;        /* friction scale in use */
-    mft_input input;       /* exactly what was passed to mft_eval */
-    mft_output out;        /* mft_eval's result in the contact frame; Fz = the vertical model's,
-                              My and Mz with the low-speed weights of the transient dynamics */
-    double force[3];       /* force applied at C, world, N */
-    double torque_patch[3]; /* moment applied at C (Mx ex + My ey + Mz ez), world, N.m */
+    double gamma;               /* inclination angle, rad */
+    double Romega;              /* free radius with centrifugal growth, m */
+    double Rl;                  /* loaded radius |C - centre| in the wheel plane, m */
+    double rho;                 /* radial deflection Romega - Rl, m */
+    double rho_dot;             /* deflection rate, m/s */
+    double Re;                  /* effective rolling radius, m */
+    double Vx;                  /* contact-centre longitudinal speed, m/s */
+    double Vsx;                 /* longitudinal slip velocity Vx - omega*Re, m/s */
+    double Vsy;                 /* lateral slip velocity, m/s */
+    double omega;               /* spin speed about the spin axis (relative to the ground), rad/s */
+    double psidot;              /* yaw rate of the wheel plane about the normal, rad/s */
+    double kappa;               /* longitudinal slip given to the evaluator (lagged, damped) */
+    double alpha;               /* slip angle given to the evaluator, rad */
+    double mu_road;             /* friction scale in use */
+    mft_input input;            /* exactly what was passed to mft_eval */
+    mft_output out;          /* mft_eval's result in the contact frame; Fz = the vertical model's,
+                                My and Mz with the low-speed weights of the transient dynamics */
+    double force[3];         /* force applied at C, world, N */
+    double torque_patch[3];  /* moment applied at C (Mx ex + My ey + Mz ez), world, N.m */
     double torque_centre[3]; /* equivalent moment about the wheel centre, world, N.m:
                                 torque_patch + (C - centre) x force */
 } mft_ode_wheel_state;

@@ -109,9 +109,8 @@ MFT_API mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft
 /// at (nearly) this load, e.g. the previous step's: sigmax, sigmay, Kxk and Kya are read. No
 /// evaluation in the linear and steady dynamics (the nonlinear one still makes two).
 MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p, mft_mode mode,
-                                           const mft_transient_input *in,
-                                           const mft_output *model, mft_input *out,
-                                           mft_error *err);
+                                           const mft_transient_input *in, const mft_output *model,
+                                           mft_input *out, mft_error *err);
 
 /// MFeval's smooth low-speed weight of the residual moments: 1 - 0.5*(1 + cos(pi*Vx/VXLOW)) for
 /// |Vx| <= VXLOW, else 1 (Pacejka 2012 (9.126)). 0 at standstill.
@@ -129,8 +128,7 @@ MFT_API void mft_effective_radius(const mft_params *p, double Fz, double omega, 
 /// VERTICAL_DAMPING and bottoming (BOTTOM_OFFST, BOTTOM_STIFF). Fz = 0 for rho <= 0 (no contact).
 /// dFz_drho (N/m, may be NULL) is the local stiffness. P = 0 means INFLPRES.
 MFT_API double mft_vertical_force(const mft_params *p, double rho, double rho_dot, double omega,
-                                  double gamma, double Fx, double Fy, double P,
-                                  double *dFz_drho);
+                                  double gamma, double Fx, double Fy, double P, double *dFz_drho);
 
 /// Same model with the force corrections given as ratios rx = Fx/Fz, ry = Fy/Fz (e.g. of the
 /// previous step): the load they depend on is the one solved for (a quadratic in Fz, closed
@@ -138,8 +136,8 @@ MFT_API double mft_vertical_force(const mft_params *p, double rho, double rho_do
 /// mft_vertical_force closes a loop Fz -> Fy -> Fz with a one-step lag that oscillates at the
 /// step frequency when Q_FCY*Fy/Fz0 is large (MF 6.2 file at full lateral force: loop gain -2.5).
 MFT_API double mft_vertical_force_ratio(const mft_params *p, double rho, double rho_dot,
-                                        double omega, double gamma, double rx, double ry,
-                                        double P, double *dFz_drho);
+                                        double omega, double gamma, double rx, double ry, double P,
+                                        double *dFz_drho);
 
 #ifdef __cplusplus
 }

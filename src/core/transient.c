@@ -57,10 +57,10 @@ void mft_effective_radius(const mft_params *p, double Fz, double omega, double P
 {
     double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
     double pres = P != 0.0 ? P : p->INFLPRES;
-    double dpi = (pres - p->NOMPRES) / p->NOMPRES;                       /* (4.E2b) */
+    double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
     double wR0V0 = omega * R0 / V0;
-    double Rw = R0 * (p->Q_RE0 + p->Q_V1 * wR0V0 * wR0V0);                /* paper (1) */
-    double Cz = p->VERTICAL_STIFFNESS * (1.0 + p->PFZ1 * dpi);           /* paper (5) */
+    double Rw = R0 * (p->Q_RE0 + p->Q_V1 * wR0V0 * wR0V0);     /* paper (1) */
+    double Cz = p->VERTICAL_STIFFNESS * (1.0 + p->PFZ1 * dpi); /* paper (5) */
     double fz = (Fz > 0.0 ? Fz : 0.0) / Fz0;
     if (Romega)
         *Romega = Rw;
@@ -177,10 +177,9 @@ double mft_vertical_force_ratio(const mft_params *p, double rho, double rho_dot,
 static int finite_input(const mft_transient_input *in)
 {
     return isfinite(in->dt) && isfinite(in->Vx) && isfinite(in->Vsx) && isfinite(in->Vsy) &&
-           isfinite(in->omega) && isfinite(in->Fz) && isfinite(in->gamma) &&
-           isfinite(in->psidot) && isfinite(in->P) && isfinite(in->mobility_x) &&
-           isfinite(in->mobility_y) && in->dt >= 0.0 && in->mobility_x >= 0.0 &&
-           in->mobility_y >= 0.0;
+           isfinite(in->omega) && isfinite(in->Fz) && isfinite(in->gamma) && isfinite(in->psidot) &&
+           isfinite(in->P) && isfinite(in->mobility_x) && isfinite(in->mobility_y) &&
+           in->dt >= 0.0 && in->mobility_x >= 0.0 && in->mobility_y >= 0.0;
 }
 
 static double clamp(double x, double lo, double hi)
@@ -241,8 +240,7 @@ static double predicted_speed(double V, double x, double fed_prev, double e, dou
 }
 
 static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
-                            const mft_transient_input *in, const mft_output *model,
-                            mft_input *out)
+                            const mft_transient_input *in, const mft_output *model, mft_input *out)
 {
     base_input(p, mode, in, out);
     if (s->dynamics == MFT_DYN_STEADY) {
@@ -286,8 +284,8 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
     /* Longitudinal in kappa: Fx grows with kappa and accelerates Vsx, which drives kappa down.
      * Lateral in -tan(alpha): Fy ~ -|Kya| tan(alpha) accelerates Vsy, which drives -tan(alpha)
      * down. Vpx, Vpy: the slip velocities predicted for the end of the step. */
-    double Vpx = predicted_speed(in->Vsx, s->kappa, s->fed_kappa, ex, gx, dx, Kx, in->mobility_x,
-                                 in->dt);
+    double Vpx =
+        predicted_speed(in->Vsx, s->kappa, s->fed_kappa, ex, gx, dx, Kx, in->mobility_x, in->dt);
     double Vpy = predicted_speed(in->Vsy, -s->tan_alpha, -s->fed_tan_alpha, ey, gy, dy, Ky,
                                  in->mobility_y, in->dt);
     s->kappa = ex * s->kappa - gx * Vpx;         /* (7.9) */

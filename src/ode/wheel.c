@@ -1,11 +1,11 @@
 /* wheel.c: the ODE wheel: ground query, ISO-W contact kinematics, vertical model, transient
  * slip, mft_eval and the wrench on the body. Design notes: docs/wheel.md. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mftyre/ode.h"
-#include "core_internal.h"
 
 /* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
  * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
@@ -40,6 +40,18 @@ struct mft_ode_wheel {
     mft_ode_wheel_state st;
 };
 
+/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): the binding
+ * fills the caller's mft_error itself. */
+static void set_error(mft_error *err, mft_status code, const char *message)
+{
+    if (!err)
+        return;
+    err->code = code;
+    err->line = 0;
+    err->file[0] = '\0';
+    snprintf(err->message, sizeof err->message, "%s", message);
+}
+
 /* ---- small vector helpers ---------------------------------------------------------------- */
 
 static double dot3(const double a[3], const double b[3])
@@ -73,7 +85,7 @@ static void scale3(double a[3], double k)
 
 typedef struct hit {
     int found;
-    double depth;     /* distance from the ray origin, m */
+    double depth; /* distance from the ray origin, m */
     double pos[3];
     double normal[3]; /* unit, toward the ray origin */
     dBodyID ground_body;
@@ -237,35 +249,35 @@ static void set_mu(mft_ode_wheel *w, double mu)
 mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err)
 {
     if (!def || !def->body || !def->params) {
-        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
-                      "mft_ode_wheel_create: def, def->body and def->params are required");
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_ode_wheel_create: def, def->body and def->params are required");
         return NULL;
     }
     if (!def->ground_geom && !def->ground_space && !def->ground_fn) {
-        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
-                      "mft_ode_wheel_create: no ground (ground_geom, ground_space or ground_fn)");
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_ode_wheel_create: no ground (ground_geom, ground_space or ground_fn)");
         return NULL;
     }
     double alen = norm3(def->axis);
     if (!(alen > 0.0) || !isfinite(alen)) {
-        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_ode_wheel_create: zero spin axis");
+        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_create: zero spin axis");
         return NULL;
     }
     if (def->params->model == MFT_MODEL_NONE) {
-        mft_set_error(err, MFT_ERR_MODEL, "", 0,
-                      "mft_ode_wheel_create: parameters have no model (load a .tir or call "
-                      "mft_params_finalize)");
+        set_error(err, MFT_ERR_MODEL,
+                  "mft_ode_wheel_create: parameters have no model (load a .tir or call "
+                  "mft_params_finalize)");
         return NULL;
     }
     if (!(def->mu_road >= 0.0) || !isfinite(def->damping) || def->damping < 0.0 ||
         !isfinite(def->pressure) || def->pressure < 0.0) {
-        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0,
-                      "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
         return NULL;
     }
     mft_ode_wheel *w = calloc(1, sizeof *w);
     if (!w) {
-        mft_set_error(err, MFT_ERR_NOMEM, "", 0, "mft_ode_wheel_create: out of memory");
+        set_error(err, MFT_ERR_NOMEM, "mft_ode_wheel_create: out of memory");
         return NULL;
     }
     w->body = def->body;
@@ -306,13 +318,13 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
         w->ray = dCreateRay(0, w->ray_length);
         if (!w->ray) {
             free(w);
-            mft_set_error(err, MFT_ERR_NOMEM, "", 0, "mft_ode_wheel_create: dCreateRay failed");
+            set_error(err, MFT_ERR_NOMEM, "mft_ode_wheel_create: dCreateRay failed");
             return NULL;
         }
         dGeomRaySetFirstContact(w->ray, 0); /* all contacts, the nearest is kept */
         dGeomRaySetBackfaceCull(w->ray, 1); /* trimesh: only faces seen from above */
-        dGeomRaySetClosestHit(w->ray, 1);  /* trimesh: the nearest face */
-        dGeomSetCategoryBits(w->ray, 0);   /* nothing collides with the ray on its own */
+        dGeomRaySetClosestHit(w->ray, 1);   /* trimesh: the nearest face */
+        dGeomSetCategoryBits(w->ray, 0);    /* nothing collides with the ray on its own */
         dGeomSetCollideBits(w->ray, def->ray_collide_bits);
     }
     if (w->finite_rotation)
@@ -357,7 +369,7 @@ static void airborne(mft_ode_wheel *w)
 mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 {
     if (!w || !isfinite(dt) || dt < 0.0) {
-        mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "mft_ode_wheel_update: bad wheel or dt");
+        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: bad wheel or dt");
         return MFT_ERR_ARGUMENT;
     }
     mft_ode_wheel_state *st = &w->st;
@@ -371,7 +383,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
         st->centre[k] = c[k];
     if (!isfinite(c[0] + c[1] + c[2] + s[0] + s[1] + s[2])) {
         airborne(w);
-        mft_set_error(err, MFT_ERR_INPUT, "", 0, "mft_ode_wheel_update: body state is not finite");
+        set_error(err, MFT_ERR_INPUT, "mft_ode_wheel_update: body state is not finite");
         return MFT_ERR_INPUT;
     }
     if (w->finite_rotation)
@@ -386,8 +398,8 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double omega_abs;
     if (w->carrier) {
         const dReal *cw = dBodyGetAngularVel(w->carrier);
-        double wc[3] = {cw[0], cw[1], cw[2]}, rel[3] = {wb[0] - cw[0], wb[1] - cw[1],
-                                                        wb[2] - cw[2]};
+        double wc[3] = {cw[0], cw[1], cw[2]},
+               rel[3] = {wb[0] - cw[0], wb[1] - cw[1], wb[2] - cw[2]};
         omega_abs = dot3(rel, s);
         for (int k = 0; k < 3; ++k)
             w_plane[k] = wc[k];
@@ -456,8 +468,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
         rx = st->out.Fx / st->out.Fz;
         ry = st->out.Fy / st->out.Fz;
     }
-    double Fz = mft_vertical_force_ratio(p, rho, rho_dot, omega, gamma, rx, ry, w->pressure,
-                                         NULL);
+    double Fz = mft_vertical_force_ratio(p, rho, rho_dot, omega, gamma, rx, ry, w->pressure, NULL);
     double Re;
     mft_effective_radius(p, Fz, omega, w->pressure, NULL, &Re);
     double Vsx = Vx - omega * Re; /* (2.3) */
