@@ -393,6 +393,30 @@ static void test_ground_types(void)
         CHECK(ground_state(NULL, NULL, slope_ground, &sl, tilt, &st));
         compare_states("callback", &ref, &st);
     }
+    /* A centre pushed below the surface (hard landing) still finds the road and is pushed
+     * back up, by every kind of ground. */
+    {
+        dWorldID world = dWorldCreate();
+        dSpaceID space = dSimpleSpaceCreate(0);
+        dCreatePlane(space, 0, 0, 1, 0);
+        double c[3] = {0, 0, -0.02}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+        dBodyID b = make_wheel(world, c, ex, s);
+        slope flat = {0.0, 1.0, 1.0};
+        for (int kind = 0; kind < 2; ++kind) {
+            mft_ode_wheel *w = kind ? make_tyre(b, NULL, NULL, slope_ground, &flat, MFT_DYN_LINEAR)
+                                    : make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_LINEAR);
+            if (!w)
+                continue;
+            CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+            const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
+            CHECK(st->in_contact);
+            CHECK_NEAR(st->Rl, -0.02, 1e-12, 0);
+            CHECK(st->out.Fz > 1e5 && isfinite(st->out.Fz)); /* rho = R_omega + 2 cm */
+            mft_ode_wheel_destroy(w);
+        }
+        dSpaceDestroy(space);
+        dWorldDestroy(world);
+    }
     /* A hole: no contact, no force, no NaN. */
     mft_ode_wheel_state st;
     CHECK(ground_state(NULL, NULL, no_ground, NULL, 0.0, &st));

@@ -10,6 +10,11 @@
 /* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
  * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
 #define RAY_LENGTH_FACTOR 1.25
+/* The ray starts this many unloaded radii above the centre (back along the wheel plane), so
+ * that a centre pushed below the road surface (a hard landing, a step in a trimesh) still finds
+ * it and the tyre pushes back instead of falling through. Inside the wheel's own volume, where
+ * no vehicle part is. */
+#define RAY_START_ABOVE 0.25
 /* |s x n| below this means the spin axis is along the road normal (a wheel lying flat): no
  * rolling contact is defined. */
 #define AXIS_NORMAL_EPS 1e-6
@@ -126,18 +131,21 @@ static void near_callback(void *data, dGeomID o1, dGeomID o2)
     take_contacts(q, o1, o2);
 }
 
-/* Casts the wheel's ray from c along d. */
+/* Casts the wheel's ray along d from RAY_START_ABOVE above c; depth is returned from c
+ * (negative when the centre is below the surface). */
 static hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
 {
     ray_query q;
     memset(&q, 0, sizeof q);
     q.wheel_body = w->body;
-    dGeomRaySet(w->ray, c[0], c[1], c[2], d[0], d[1], d[2]);
+    const double off = RAY_START_ABOVE * w->p.UNLOADED_RADIUS;
+    dGeomRaySet(w->ray, c[0] - off * d[0], c[1] - off * d[1], c[2] - off * d[2], d[0], d[1], d[2]);
     if (w->ground_geom)
         take_contacts(&q, w->ray, w->ground_geom);
     if (w->ground_space)
         dSpaceCollide2(w->ray, (dGeomID)w->ground_space, &q, near_callback);
     if (q.best.found) {
+        q.best.depth -= off;
         double nn = norm3(q.best.normal);
         if (nn > 0.0)
             scale3(q.best.normal, 1.0 / nn);
@@ -168,7 +176,7 @@ static hit query_fn(mft_ode_wheel *w, const double c[3], const double d[3], doub
         if (!(nd < 0.0))
             return h; /* the ray runs parallel to or away from the road */
         double t = dot3(n, diff) / nd;
-        h.found = t >= 0.0;
+        h.found = t >= -RAY_START_ABOVE * w->p.UNLOADED_RADIUS;
         h.depth = t;
         for (int k = 0; k < 3; ++k) {
             h.pos[k] = c[k] + t * d[k];
@@ -314,7 +322,7 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
         w->n_prev[2] = 1.0;
     }
     if (!w->ground_fn) {
-        w->ray_length = RAY_LENGTH_FACTOR * w->p.UNLOADED_RADIUS;
+        w->ray_length = (RAY_LENGTH_FACTOR + RAY_START_ABOVE) * w->p.UNLOADED_RADIUS;
         w->ray = dCreateRay(0, w->ray_length);
         if (!w->ray) {
             free(w);
@@ -488,7 +496,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
             for (int j = 0; j < 3; ++j)
                 Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
         if (Is > 0.0)
-            ti.mobility_x = h.depth * Re / Is;
+            ti.mobility_x = (h.depth > 0.0 ? h.depth : 0.0) * Re / Is;
     }
     mft_input in;
     mft_status status;
