@@ -489,6 +489,26 @@ static void test_bottoming(void)
     CHECK(Fa == mft_vertical_force(&p61, rho_b - 0.002, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, NULL));
 }
 
+/* A model without relaxation lengths (MF 5.2 with PTX1 = PTY1 = 0) relaxes with K/C. */
+static void test_no_sigma(void)
+{
+    mft_params p = p52;
+    p.PTX1 = p.PTY1 = 0.0;
+    const double Fz = p.FNOMIN, Vx = 10.0;
+    mft_input probe = {Fz, 0.0, 0.0, 0.0, 0.0, Vx, 0.0, Vx / 0.4};
+    mft_output o;
+    CHECK_INT(mft_eval(&p, &probe, mft_mode_default(), &o, NULL), MFT_OK);
+    CHECK(o.sigmax == 0.0 && o.sigmay == 0.0);
+    mft_transient s;
+    mft_transient_init(&s, MFT_DYN_LINEAR);
+    mft_transient_input ti = {1e-3, Vx, -0.01 * Vx, 0.0, Vx / 0.4, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
+    mft_input in;
+    CHECK_INT(mft_transient_step(&s, &p, mft_mode_default(), &ti, &in, NULL), MFT_OK);
+    CHECK_NEAR(s.sigmax, fabs(o.Kxk) / o.Cx, 1e-12, 1e-12);
+    CHECK_NEAR(s.sigmay, fabs(o.Kya) / o.Cy, 1e-12, 1e-12);
+    CHECK(s.sigmax > 0.1);
+}
+
 int main(void)
 {
     if (!load("MagicFormula61_Paramerters.tir", &p61) ||
@@ -507,5 +527,6 @@ int main(void)
     test_vertical(&p52, "MF 5.2");
     test_vertical(&p62, "MF 6.2");
     test_bottoming();
+    test_no_sigma();
     return check_report("test_transient");
 }

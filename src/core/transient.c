@@ -239,6 +239,16 @@ static double predicted_speed(double V, double x, double fed_prev, double e, dou
     return (V + b * (e * x - fed_prev)) / (1.0 + b * (g + d));
 }
 
+/* The model's relaxation length; when it has none (an MF 5.2 file with PTX1 or PTY1 = 0 gives
+ * sigma = 0 at every load) the MF 6 definition K/C with the file's carcass stiffness is used,
+ * (paper eq. 19), then the floor. */
+static double relaxation_length(double sigma, double K, double C)
+{
+    if (!(sigma > 0.0) && C > 0.0)
+        sigma = fabs(K) / C;
+    return sigma > MFT_TRANSIENT_SIGMA_MIN ? sigma : MFT_TRANSIENT_SIGMA_MIN;
+}
+
 static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
                             const mft_transient_input *in, const mft_output *model, mft_input *out)
 {
@@ -262,8 +272,8 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
         out->Vx = eval_speed(p, in->Vx, &s->direction);
         return MFT_OK;
     }
-    double sx0 = model->sigmax > MFT_TRANSIENT_SIGMA_MIN ? model->sigmax : MFT_TRANSIENT_SIGMA_MIN;
-    double sy0 = model->sigmay > MFT_TRANSIENT_SIGMA_MIN ? model->sigmay : MFT_TRANSIENT_SIGMA_MIN;
+    double sx0 = relaxation_length(model->sigmax, model->Kxk, model->Cx);
+    double sy0 = relaxation_length(model->sigmay, model->Kya, model->Cy);
     double sx = sx0, sy = sy0, Kx = fabs(model->Kxk), Ky = fabs(model->Kya);
     if (s->dynamics == MFT_DYN_NONLINEAR) {
         sx = sx0 * s->ratio_x;
