@@ -15,6 +15,7 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "mftyre/mftyre.h"
@@ -41,6 +42,12 @@
 #define RL62_MAX_ITER 100
 /* Step of the central difference that gives iKya = dFy/dalpha (rad). */
 #define IKYA_STEP 1e-6
+
+/* pow(x, y) without the call where it is exactly 1 (y = 0 or x = 1: pressure at nominal). */
+static double pow_or_one(double x, double y)
+{
+    return (y == 0 || x == 1) ? 1 : pow(x, y);
+}
 
 /* c * atan(x) when c may be zero: skips the call (the same value, exactly). */
 static double c_atan(double c, double x)
@@ -451,7 +458,7 @@ static double rolling_moment(const mf_point *c, double Fx)
         My = -R0 * Fz0 * p->LMY *
              (p->QSY1 + p->QSY2 * (Fx / Fz0) + p->QSY3 * fabs(v) + p->QSY4 * mf_sq(mf_sq(v)) +
               (p->QSY5 + p->QSY6 * (Fz / Fz0)) * gamma * gamma) *
-             (pow(Fz / Fz0, p->QSY7) * (p->QSY8 == 0 ? 1 : pow(c->P / p->NOMPRES, p->QSY8))); /* (A48) */
+             (pow(Fz / Fz0, p->QSY7) * pow_or_one(c->P / p->NOMPRES, p->QSY8)); /* (A48) */
     if (Vcx < 0)
         My = -My;
     if (Vcx == 0)
@@ -822,26 +829,29 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
 
 /* Replaces what is not finite by 0 and says so: MFeval returns NaN/Inf for some degenerate
  * parameter sets (zero stiffness, zero width); a simulation must never see those. */
-static const size_t output_offset[MFT_OUTPUT_COUNT] = {
-#define MFT_OUTPUT_OFFSET_(field, csv, unit, doc) offsetof(mft_output, field),
-    MFT_OUTPUT_LIST(MFT_OUTPUT_OFFSET_)
-#undef MFT_OUTPUT_OFFSET_
-};
-
-static double *output_ptr(mft_output *o, int i)
-{
-    return (double *)((char *)o + output_offset[i]);
-}
+/* mft_output is MFT_OUTPUT_COUNT doubles in list order, then the flags: checked here once so
+ * that the outputs can be read as an array (a copy, no aliasing tricks). */
+_Static_assert(offsetof(mft_output, Kxk) == (MFT_OUTPUT_COUNT - 1) * sizeof(double),
+               "mft_output must be its outputs in order, without padding");
 
 static void sanitize(mft_output *o)
 {
+    double v[MFT_OUTPUT_COUNT];
+    memcpy(v, o, sizeof v);
+    /* A double is finite unless all its exponent bits are set. */
+    unsigned bad = 0;
     for (int i = 0; i < MFT_OUTPUT_COUNT; ++i) {
-        double *v = output_ptr(o, i);
-        if (!isfinite(*v)) {
-            *v = 0;
-            o->limits |= MFT_LIM_NONFINITE;
-        }
+        uint64_t u;
+        memcpy(&u, &v[i], sizeof u);
+        bad |= ((u >> 52) & 0x7ff) == 0x7ff;
     }
+    if (!bad)
+        return;
+    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
+        if (!isfinite(v[i]))
+            v[i] = 0;
+    memcpy(o, v, sizeof v);
+    o->limits |= MFT_LIM_NONFINITE;
 }
 
 /* Mirror for a tyre mounted on the other side than the file's: lateral inputs flip, and so
@@ -934,7 +944,9 @@ double mft_output_get(const mft_output *o, int i)
 {
     if (!o || i < 0 || i >= MFT_OUTPUT_COUNT)
         return 0;
-    return *output_ptr((mft_output *)o, i);
+    double v[MFT_OUTPUT_COUNT];
+    memcpy(v, o, sizeof v);
+    return v[i];
 }
 
 const char *mft_output_name(int i)
