@@ -95,7 +95,7 @@ static void help(void)
          "\n"
          "Exit status: 0 success; 1 unreadable tyre file, bad input line (its line number and\n"
          "what is wrong are printed) or evaluation error; 2 bad command line; 3 --check found\n"
-         "issues (errors or warnings).");
+         "errors (warnings alone exit 0).");
 }
 
 static void print_warning(void *user, const char *file, int line, const char *message)
@@ -290,13 +290,18 @@ static int run_check(const mft_params *p)
         puts("no issues");
         return EXIT_OK;
     }
-    int shown = n < MAX_CHECK_ISSUES ? n : MAX_CHECK_ISSUES;
-    for (int i = 0; i < shown; ++i)
+    int shown = n < MAX_CHECK_ISSUES ? n : MAX_CHECK_ISSUES, errors = 0;
+    for (int i = 0; i < shown; ++i) {
+        errors += issues[i].severity == MFT_CHECK_ERROR;
         printf("%s: %s: %s\n", issues[i].key,
                issues[i].severity == MFT_CHECK_ERROR ? "error" : "warning", issues[i].reason);
+    }
     if (n > shown)
         printf("(%d more issues not shown)\n", n - shown);
-    return EXIT_ISSUES;
+    printf("%d error%s, %d warning%s%s\n", errors, errors == 1 ? "" : "s", shown - errors,
+           shown - errors == 1 ? "" : "s", n > shown ? " (of those shown)" : "");
+    /* Only errors fail: a warning (E > 1 clipped, an edge of the ranges) is for reading. */
+    return errors ? EXIT_ISSUES : EXIT_OK;
 }
 
 static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode)

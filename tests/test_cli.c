@@ -316,6 +316,12 @@ static void test_check_and_help(void)
     if (!issues)
         CHECK_STR_CONTAINS(result.out, "no issues");
 
+    /* Warnings alone exit 0 (MagicFormula52 has curvature factors E > 1, no errors). */
+    CHECK_INT(run("--check \"" MFT_SOURCE_DIR "/tyres/MagicFormula52_Paramerters.tir\"", NULL),
+              EXIT_OK);
+    CHECK_STR_CONTAINS(result.out, ": warning: ");
+    CHECK_STR_CONTAINS(result.out, "0 errors");
+
     CHECK_INT(run("--help", NULL), EXIT_OK);
     for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
         CHECK_STR_CONTAINS(result.out, mft_output_name(i));
