@@ -40,6 +40,7 @@
 #define RL62_FZ_TOL 1e-9
 #define RL62_STEP_TOL 1e-14
 #define RL62_MAX_ITER 100
+#define RL62_NEWTON_ITER 8
 /* Step of the central difference that gives iKya = dFy/dalpha (rad). */
 #define IKYA_STEP 1e-6
 
@@ -534,32 +535,54 @@ static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, doub
     z->q_fz1 = q_fz1(p);
 }
 
-static double fz62(const fz62_ctx *z, double Rl, double *rho_out)
+/* Fz(Rl) and, when dFz is not NULL, dFz/dRl (for Newton's method; the chain rule through the
+ * same terms). */
+static double fz62(const fz62_ctx *z, double Rl, double *rho_out, double *dFz)
 {
     const mft_params *p = z->p;
     const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
     const double r = Rl / z->Romega;
     const double Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * z->gamma;
-    const double rho_zfr = z->Romega - Rl > 0 ? z->Romega - Rl : 0;
+    const double free = z->Romega - Rl > 0; /* below the free radius */
+    const double rho_zfr = free ? z->Romega - Rl : 0;
     /* deflection caused by camber; 0/0 at gamma = 0 means none */
-    double rho_zg = 0;
-    if (z->cam_den != 0)
-        rho_zg = mf_sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma) * z->cam_k / z->cam_den;
+    double rho_zg = 0, cam = 0;
+    if (z->cam_den != 0) {
+        cam = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma;
+        rho_zg = mf_sq(cam) * z->cam_k / z->cam_den;
+    }
     rho_zg -= p->Q_CAM3 * rho_zfr * z->abs_gamma;
     double rho_z = rho_zfr + rho_zg;
-    if (!(rho_z > 1e-12))
+    const int floored = !(rho_z > 1e-12);
+    if (floored)
         rho_z = 1e-12;
-    const double fy_term = p->Q_FCY == 0 ? 0
-                           : (p->Q_FCY2 == 0 ? 1 : pow(rho_z / R0, p->Q_FCY2)) *
-                                 (p->Q_FCY * (z->Fy - Sfyg) / Fz0);
+    const double pw = p->Q_FCY2 == 0 ? 1 : pow(rho_z / R0, p->Q_FCY2);
+    const double y = p->Q_FCY * (z->Fy - Sfyg) / Fz0;
+    const double fy_term = p->Q_FCY == 0 ? 0 : pw * y;
     const double fcorr = (z->fcorr0 - fy_term * fy_term) * z->pressure;
+    const double g = z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * mf_sq(rho_z / R0);
     *rho_out = rho_z;
-    return fcorr * (z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * mf_sq(rho_z / R0)) * Fz0;
+    if (dFz) {
+        const double d_zfr = free ? -1 : 0;
+        double d_rho = d_zfr - p->Q_CAM3 * z->abs_gamma * d_zfr;
+        if (z->cam_den != 0)
+            d_rho += 2 * cam * (p->Q_CAM1 + 2 * p->Q_CAM2 * Rl) * z->gamma * z->cam_k / z->cam_den;
+        if (floored)
+            d_rho = 0;
+        const double d_Sfyg = (p->Q_FYS2 + 2 * p->Q_FYS3 * r) * z->gamma / z->Romega;
+        const double d_pw = p->Q_FCY2 == 0 ? 0 : p->Q_FCY2 * pw / rho_z * d_rho;
+        const double d_fy = p->Q_FCY == 0 ? 0 : d_pw * y - pw * p->Q_FCY * d_Sfyg / Fz0;
+        const double d_fcorr = -2 * fy_term * d_fy * z->pressure;
+        const double d_g = (z->q_fz1 / R0 + 2 * p->Q_FZ2 * rho_z / (R0 * R0)) * d_rho;
+        *dFz = (d_fcorr * g + fcorr * d_g) * Fz0;
+    }
+    return fcorr * g * Fz0;
 }
 
 /* MF 6.2: solve fz62(Rl) = Fz for Rl below R_omega, where Fz falls as Rl grows. A bracket
- * [lo, hi] is found from the MF 6.1 deflection as first guess, then regula falsi with the
- * Illinois modification converges per point to RL62_FZ_TOL newtons or RL62_STEP_TOL metres.
+ * Newton's method from the MF 6.1 deflection converges in 2-4 steps where Fz falls with Rl; if
+ * it leaves that branch, a bracket [lo, hi] is found and regula falsi with the Illinois
+ * modification converges. Either stops at RL62_FZ_TOL newtons or RL62_STEP_TOL metres.
  * (MFeval runs an unbracketed secant capped at 20 calls to 1e-6 FNOMIN; it stops unconverged
  * in about 1 % of points and sometimes lands on a root above R_omega, where only the camber
  * term deflects the tyre: see docs/mfeval-choices.md.) When even Rl = R_omega gives more load
@@ -574,8 +597,26 @@ static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, doub
     deflection_61(c, Fx, Fy, Romega, &guess_rho, &guess_Rl, &guess_Cz);
     (void)guess_Rl;
     (void)guess_Cz;
-    double hi = Romega, lo, f_hi = fz62(&z, hi, &rho_z) - Fz, f_lo;
-    double x = hi;
+    /* Newton from the MF 6.1 guess: 2-4 steps on the falling branch, the usual case. */
+    double x = Romega - (guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0);
+    for (int i = 0; i < RL62_NEWTON_ITER; ++i) {
+        double dF;
+        const double f = fz62(&z, x, &rho_z, &dF) - Fz;
+        if (fabs(f) <= RL62_FZ_TOL)
+            goto solved; /* rho_z is that of x */
+        if (!(dF < 0))
+            break; /* not on the falling branch: bracket instead */
+        double next = x - f / dF;
+        if (next >= Romega)
+            next = 0.5 * (x + Romega);
+        if (fabs(next - x) <= RL62_STEP_TOL) {
+            x = next;
+            goto done;
+        }
+        x = next;
+    }
+    double hi = Romega, lo, f_hi = fz62(&z, hi, &rho_z, NULL) - Fz, f_lo;
+    x = hi;
     int ok = 1;
     if (f_hi >= 0) {
         x = hi; /* no deflection smaller than the camber's own */
@@ -583,14 +624,14 @@ static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, doub
         /* walk down from the guess until the load exceeds Fz */
         double step = guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0;
         lo = Romega - step;
-        f_lo = fz62(&z, lo, &rho_z) - Fz;
+        f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
         for (int i = 0; i < 60 && f_lo < 0; ++i) {
             hi = lo;
             f_hi = f_lo;
             step *= 0.25;
             lo -= step;
             step *= 8;
-            f_lo = fz62(&z, lo, &rho_z) - Fz;
+            f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
         }
         if (!(f_lo >= 0)) {
             ok = 0;
@@ -599,7 +640,7 @@ static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, doub
             ok = 0;
             for (int i = 0; i < RL62_MAX_ITER; ++i) {
                 x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-                const double fx_ = fz62(&z, x, &rho_z) - Fz;
+                const double fx_ = fz62(&z, x, &rho_z, NULL) - Fz;
                 if (fabs(fx_) <= RL62_FZ_TOL || hi - lo <= RL62_STEP_TOL) {
                     ok = 1;
                     break;
@@ -622,7 +663,9 @@ static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, doub
     }
     if (!ok)
         c->flags |= MFT_LIM_RL_UNCONVERGED;
-    fz62(&z, x, &rho_z);
+done:
+    fz62(&z, x, &rho_z, NULL);
+solved:
     *Rl = x;
     if (c->Fz == 0)
         rho_z = RHO_AT_ZERO_LOAD;
