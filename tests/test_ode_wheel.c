@@ -39,6 +39,13 @@
 /* The standstill bounds. */
 #define SLOPE_DRIFT_MAX 1e-3 /* m in 20 s */
 #define REST_SPEED_MAX 1e-3  /* m/s */
+/* After a skid to a stop the carcass gives back its deflection mu*Fz/C (a few mm): the cart
+ * rocks back. Bound: twice the undamped release speed (the step adds a little: 1 ms stays under
+ * 1x, 5 ms reaches 1.7x). Before the friction bound on the low-speed deflection it was 5x and
+ * the cart kept rolling back. */
+#define SPRING_BACK_FACTOR 2.0
+/* |Fx| <= mux*Fz: MF's pure-slip peak is Dx = mux*Fz, plus SVx (under 1 % here). */
+#define FRICTION_RATIO_MAX 1.02
 /* Landing: ODE's step is 1 ms against a ~20 ms contact; peak within 5 % of a 1-DOF RK4
  * reference of the same vertical model. */
 #define LANDING_PEAK_REL_TOL 0.05
@@ -851,6 +858,90 @@ static void test_flat_rest(double dt, double t_settle)
     cart_free(&ct);
 }
 
+/* From standstill to speed and back: the cart's rear wheels are driven with 600 N.m for 6 s,
+ * then all four are braked to a stop and held: the brake is each hinge's motor with target
+ * speed 0 and at most BRAKE_TORQUE (ODE solves it implicitly, like a brake disc's friction). No
+ * NaN, a plausible top speed and deceleration (within the tyres' friction), no reversal after
+ * the stop, at rest at the end. */
+#define BRAKE_TORQUE 1500.0 /* N.m per wheel: locks the wheels of this light cart */
+#define DRIVE_TORQUE 600.0  /* N.m per rear wheel */
+static void test_drive_brake(double dt)
+{
+    cart ct;
+    if (!cart_make(&ct, 0.0, 0, MFT_DYN_LINEAR))
+        return;
+    int n_drive = (int)(6.0 / dt + 0.5), n_total = (int)(20.0 / dt + 0.5);
+    double top = 0.0, min_v = 0.0, max_decel = 0.0, v_prev = 0.0, t_stop = -1.0, max_mu = 0.0;
+    double spring_back = 0.0;
+    int ok = 1, nan = 0;
+    for (int i = 0; i < n_total; ++i) {
+        for (int k = 0; k < 4; ++k) {
+            if (i < n_drive) {
+                double T = k >= 2 ? DRIVE_TORQUE : 0.0; /* rear wheels */
+                dBodyAddTorque(ct.wheel[k], 0, T, 0);
+                dBodyAddTorque(ct.chassis, 0, -T, 0);
+            } else if (i == n_drive) {
+                dJointSetHingeParam(ct.joint[k], dParamVel, 0.0);
+                dJointSetHingeParam(ct.joint[k], dParamFMax, BRAKE_TORQUE);
+            }
+        }
+        ok &= cart_step(&ct, dt);
+        double v = dBodyGetLinearVel(ct.chassis)[0];
+        if (!isfinite(v))
+            ++nan;
+        if (v > top)
+            top = v;
+        if (i > n_drive) {
+            double a = (v_prev - v) / dt;
+            if (a > max_decel)
+                max_decel = a;
+            for (int k = 0; k < 4; ++k) {
+                const mft_ode_wheel_state *q = mft_ode_wheel_get_state(ct.w[k]);
+                if (q->out.Fz > 100.0 && q->out.mux > 0.0) {
+                    double r = fabs(q->out.Fx) / (q->out.mux * q->out.Fz);
+                    if (r > max_mu)
+                        max_mu = r;
+                }
+            }
+            if (t_stop < 0.0 && v < 1e-2) {
+                t_stop = i * dt;
+                /* Undamped release of the friction-limited deflections mu*Fz/Cx of the four
+                 * tyres at the stop into the cart's mass: sum(mu Fz) / sqrt(sum(Cx) M). */
+                double sumF = 0.0, sumC = 0.0;
+                for (int k = 0; k < 4; ++k) {
+                    const mft_ode_wheel_state *q = mft_ode_wheel_get_state(ct.w[k]);
+                    sumF += q->out.mux * q->out.Fz;
+                    sumC += q->out.Cx;
+                }
+                if (sumC > 0.0)
+                    spring_back = sumF / sqrt(sumC * (CART_MASS + 4 * wheel_mass()));
+            }
+            if (t_stop >= 0.0 && v < min_v)
+                min_v = v;
+        }
+        v_prev = v;
+    }
+    double v_end = dBodyGetLinearVel(ct.chassis)[0];
+    printf("drive and brake, dt %g ms: top speed %.1f m/s, max deceleration %.2f m/s^2, highest "
+           "|Fx|/(mux Fz) %.3f, stopped at %.2f s, spring-back %.3f m/s (undamped bound %.3f), "
+           "final %.1e m/s\n",
+           dt * 1e3, top, max_decel, max_mu, t_stop, -min_v, spring_back, v_end);
+    CHECK(ok);
+    CHECK_INT(nan, 0);
+    CHECK(top > 15.0);
+    /* Every tyre stays within its friction (MF's peak is mux*Fz plus the small shift SVx). */
+    CHECK_MSG(max_mu < FRICTION_RATIO_MAX, "|Fx|/(mux Fz) %.3g", max_mu);
+    CHECK(max_decel > 0.5 * GRAVITY); /* the brakes bite */
+    CHECK(t_stop > 0.0 && t_stop < 17.0);
+    /* After the stop the carcass gives back its friction-limited deflection: the cart rocks
+     * back, but no faster than SPRING_BACK_FACTOR times the undamped estimate. */
+    CHECK_MSG(-min_v < SPRING_BACK_FACTOR * spring_back, "spring-back %.3g m/s", -min_v);
+    CHECK_MSG(fabs(v_end) < REST_SPEED_MAX, "final speed %.3g m/s", v_end);
+    cart_free(&ct);
+}
+
+/* ---- bad input ------------------------------------------------------------------------------- */
+
 static void test_bad_input(void)
 {
     dWorldID world = dWorldCreate();
@@ -924,6 +1015,8 @@ int main(void)
     test_flat_rest(5e-3, 0.5);
     test_flat_rest(1e-2, 3.0);
     test_slope_standstill(1e-2);
+    test_drive_brake(1e-3);
+    test_drive_brake(5e-3);
     test_bad_input();
     dCloseODE();
     return check_report("test_ode_wheel");

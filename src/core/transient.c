@@ -239,6 +239,14 @@ static double predicted_speed(double V, double x, double fed_prev, double e, dou
     return (V + b * (e * x - fed_prev)) / (1.0 + b * (g + d));
 }
 
+/* A slip bound that is `at_rest` at standstill and widens to `range` (the file's limit) as the
+ * low-speed weight w goes to 1; never wider than the range. */
+static double open_bound(double at_rest, double range, double w)
+{
+    double b = at_rest + (range - at_rest) * w;
+    return fabs(b) < fabs(range) ? b : range;
+}
+
 /* The model's relaxation length; when it has none (an MF 5.2 file with PTX1 or PTY1 = 0 gives
  * sigma = 0 at every load) the MF 6 definition K/C with the file's carcass stiffness is used,
  * (paper eq. 19), then the floor. */
@@ -300,14 +308,34 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
                                  in->mobility_y, in->dt);
     s->kappa = ex * s->kappa - gx * Vpx;         /* (7.9) */
     s->tan_alpha = ey * s->tan_alpha + gy * Vpy; /* (7.6), ISO signs */
-    /* Sliding bounds the deflection: the state stays inside the file's slip ranges. */
+    /* Sliding bounds the deflection. At speed the state stays inside the file's slip ranges.
+     * At standstill it is a real carcass deflection u = sigma*slip, which the patch cannot hold
+     * beyond the friction limit C*u = mu*Fz, i.e. |slip| <= mu*Fz/K: without this a wheel
+     * that skids to a stop would keep u = sigma*kappa' (7 cm at kappa' = -1) and spring the
+     * vehicle back at up to 1 m/s. The bound opens with MFeval's low-speed weight up to
+     * VXLOW. */
     double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
     double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
-    s->kappa = clamp(s->kappa, p->KPUMIN, p->KPUMAX);
+    double kmin = p->KPUMIN, kmax = p->KPUMAX;
+    double wl = mft_low_speed_weight(p, in->Vx);
+    if (wl < 1.0) {
+        double Kx0 = fabs(model->Kxk), Ky0 = fabs(model->Kya);
+        if (Kx0 > 0.0 && model->mux > 0.0) {
+            double ksat = model->mux * in->Fz / Kx0;
+            kmin = open_bound(-ksat, kmin, wl);
+            kmax = open_bound(ksat, kmax, wl);
+        }
+        if (Ky0 > 0.0 && model->muy > 0.0) {
+            double tsat = model->muy * in->Fz / Ky0;
+            amin = open_bound(-tsat, amin, wl);
+            amax = open_bound(tsat, amax, wl);
+        }
+    }
+    s->kappa = clamp(s->kappa, kmin, kmax);
     s->tan_alpha = clamp(s->tan_alpha, amin, amax);
     s->sigmax = sx;
     s->sigmay = sy;
-    s->fed_kappa = clamp(s->kappa - dx * Vpx, p->KPUMIN, p->KPUMAX);
+    s->fed_kappa = clamp(s->kappa - dx * Vpx, p->KPUMIN, p->KPUMAX); /* damping may add */
     s->fed_tan_alpha = clamp(s->tan_alpha + dy * Vpy, amin, amax);
     out->Vx = eval_speed(p, in->Vx, &s->direction);
     /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
