@@ -262,6 +262,19 @@ static void test_damping(void)
     CHECK_NEAR(mft_low_speed_weight(&p61, 0.5 * p61.VXLOW), 0.5, 1e-15, 0.0);
     CHECK_NEAR(mft_low_speed_weight(&p61, -p61.VXLOW), 1.0, 1e-15, 0.0);
     CHECK_NEAR(mft_low_speed_weight(&p61, 3.0), 1.0, 0.0, 0.0);
+    /* A file without a low-speed threshold still gets one (1 m/s): no 0/0. */
+    mft_params p0 = p61;
+    p0.VXLOW = 0.0;
+    CHECK_NEAR(mft_low_speed_weight(&p0, 0.5), 0.5, 1e-15, 0.0);
+    mft_transient s0;
+    mft_transient_init(&s0, MFT_DYN_LINEAR);
+    mft_transient_input t0 = {1e-3, 0.0, 0.01, 0.01, 0.0, 4000.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    mft_input i0;
+    mft_output o0;
+    CHECK_INT(mft_transient_step(&s0, &p0, mft_mode_default(), &t0, &i0, NULL), MFT_OK);
+    CHECK(i0.Vx == 1.0);
+    CHECK_INT(mft_eval(&p0, &i0, mft_mode_default(), &o0, NULL), MFT_OK);
+    CHECK(isfinite(o0.Fx) && isfinite(o0.Fy));
 }
 
 /* Any dt up to 10 ms at any speed including 0: finite, inside the slip ranges. */

@@ -113,7 +113,8 @@ MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p
                                            mft_input *out, mft_error *err);
 
 /// MFeval's smooth low-speed weight of the residual moments: 1 - 0.5*(1 + cos(pi*Vx/VXLOW)) for
-/// |Vx| <= VXLOW, else 1 (Pacejka 2012 (9.126)). 0 at standstill.
+/// |Vx| <= VXLOW, else 1 (Pacejka 2012 (9.126)). 0 at standstill. A file with VXLOW <= 0 gets
+/// MFeval's default 1 m/s here and in the transient dynamics.
 MFT_API double mft_low_speed_weight(const mft_params *p, double Vx);
 
 /// Free-spinning radius R_omega (m) and effective rolling radius Re (m) at load Fz (N), spin

@@ -43,10 +43,18 @@ void mft_transient_reset(mft_transient *s)
     s->ratio_y = 1.0;
 }
 
+/* The low-speed threshold: VXLOW, or MFeval's default 1 m/s when a file sets it <= 0 (the
+ * transient dynamics need a speed below which the carcass is a spring). */
+#define VXLOW_FALLBACK 1.0
+static double low_speed(const mft_params *p)
+{
+    return p->VXLOW > 0.0 ? p->VXLOW : VXLOW_FALLBACK;
+}
+
 double mft_low_speed_weight(const mft_params *p, double Vx)
 {
-    double VXLOW = p->VXLOW;
-    if (!(VXLOW > 0.0) || fabs(Vx) > VXLOW)
+    double VXLOW = low_speed(p);
+    if (fabs(Vx) > VXLOW)
         return 1.0;
     double Wvlow = 0.5 * (1.0 + cos(PI * Vx / VXLOW)); /* book (9.126) */
     return 1.0 - Wvlow;
@@ -193,7 +201,7 @@ static double clamp(double x, double lo, double hi)
  * rest would make the force chatter between two values. */
 static double eval_speed(const mft_params *p, double Vx, double *sign)
 {
-    double floor_v = p->VXLOW > 0.0 ? p->VXLOW : 0.0;
+    double floor_v = low_speed(p);
     if (fabs(Vx) >= floor_v && Vx != 0.0) {
         *sign = Vx < 0.0 ? -1.0 : 1.0;
         return Vx;
@@ -213,7 +221,7 @@ static void base_input(const mft_params *p, mft_mode mode, const mft_transient_i
     if (mode.turn_slip) {
         /* MFeval recovers psidot = -phit*Vc' (parseInputs), Vc' at least VXLOW. */
         double V = sqrt(in->Vx * in->Vx + in->Vsy * in->Vsy);
-        double Vmin = p->VXLOW > 0.0 ? p->VXLOW : 1.0;
+        double Vmin = low_speed(p);
         out->phit = -in->psidot / (V > Vmin ? V : Vmin);
     }
 }
