@@ -579,6 +579,44 @@ static void test_free_rolling(void)
     xz_rig_free(&r);
 }
 
+/* Slow reversing from rest (never above VXLOW backwards): the rolling resistance opposes the
+ * actual direction (the evaluation keeps the last direction seen above VXLOW). */
+static void test_slow_reverse(void)
+{
+    const double load = 3000.0, dt = 1e-3, push = 36.0; /* N backwards on the hub, 1.5 s */
+    xz_rig r;
+    const double Fz = load + (wheel_mass() + RIG_PART_MASS) * GRAVITY;
+    double Romega;
+    mft_effective_radius(&tyre, Fz, 0.0, 0, &Romega, NULL);
+    if (!xz_rig_make(&r, Romega - rho_for(Fz, 0.0), 0.0, 0.0, MFT_DYN_LINEAR))
+        return;
+    int wrong = 0, checked = 0;
+    double vmin = 0.0;
+    for (int i = 0; i < 3000; ++i) {
+        CHECK_INT(mft_ode_wheel_step(r.w, dt, NULL), MFT_OK);
+        dBodyAddForce(r.hub, i < 1500 ? -push : 0.0, 0, -load);
+        dWorldStep(r.world, dt);
+        const mft_ode_wheel_state *st = mft_ode_wheel_get_state(r.w);
+        if (st->Vx < vmin)
+            vmin = st->Vx;
+        if (st->Vx < -0.05 && st->omega < 0.0) {
+            ++checked;
+            if (st->out.My < 0.0) /* would spin the wheel further backwards */
+                ++wrong;
+        }
+    }
+    printf("slow reversing to %.2f m/s: rolling resistance against the motion in %d of %d "
+           "steps\n",
+           vmin, checked - wrong, checked);
+    double v_end = dBodyGetLinearVel(r.wheel)[0];
+    printf("  after the push: %.3f m/s (rolling resistance slows it)\n", v_end);
+    CHECK(vmin < -0.1 && vmin > -tyre.VXLOW);
+    CHECK(checked > 100);
+    CHECK_INT(wrong, 0);
+    CHECK(v_end > vmin); /* decelerates once the push ends */
+    xz_rig_free(&r);
+}
+
 /* ---- landing -------------------------------------------------------------------------------- */
 
 /* 1-DOF reference: M z'' = -M g + Fz(rho = R_omega - z, rho_dot = -z') by RK4 at 10 us. */
@@ -1008,6 +1046,7 @@ int main(void)
     test_ground_types();
     test_mu_road();
     test_free_rolling();
+    test_slow_reverse();
     test_airborne_landing();
     test_slope_standstill(1e-3);
     test_slope_standstill(5e-3);

@@ -517,6 +517,10 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
          * transient dynamics evaluate at |Vx| >= VXLOW, so the fade is applied here. */
         double wl = mft_low_speed_weight(p, Vx);
         o.My *= wl;
+        /* Below VXLOW the evaluation keeps the last travel direction (transient.c); rolling
+         * resistance opposes the actual one (slow reversing from rest). */
+        if ((Vx < 0.0) != (in.Vx < 0.0))
+            o.My = -o.My;
         o.Mz -= (1.0 - wl) * o.Mzr;
         o.Mzr *= wl;
     }
