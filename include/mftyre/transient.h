@@ -93,21 +93,24 @@ MFT_API void mft_transient_reset(mft_transient *s);
 
 /// Advances the state by in->dt and fills `out` with the inputs to pass to mft_eval (same p and
 /// mode): lagged slips plus damping, Fz, gamma, turn slip phit = -psidot/max(|V|, VXLOW), P,
-/// omega. In the transient dynamics out->Vx is |Vx| raised to VXLOW (below VXLOW with the
-/// direction last seen above it), so that
-/// mft_eval's steady-state low-speed reductions of kappa and alpha (made for slips computed from
-/// velocities) do not cancel the lagged slips at standstill; the host should then scale My and
-/// Mzr by mft_low_speed_weight() as MFeval's low-speed model does (the ODE wheel does).
-/// Relaxation lengths come from mft_eval at the current Fz (one evaluation; the nonlinear model
-/// makes two more for the tangent stiffnesses). Non-finite inputs give MFT_ERR_INPUT and leave
-/// the state unchanged. err may be NULL.
+/// omega. The state stays inside the file's slip ranges and, at standstill, inside the friction
+/// limit of the carcass deflection (|kappa'| <= mux*Fz/|Kxk|, opening up to VXLOW).
+/// In the transient dynamics out->Vx is |Vx| raised to VXLOW (below VXLOW with the direction
+/// last seen above it), so that mft_eval's steady-state low-speed reductions of kappa and alpha
+/// (made for slips computed from velocities) do not cancel the lagged slips at standstill; the
+/// host should then scale My and Mzr by mft_low_speed_weight() as MFeval's low-speed model
+/// does, and give My the sign of the actual direction (the ODE wheel does both).
+/// The model's quantities (sigmax, sigmay, Kxk, Kya, Cx, Cy, mux, muy) come from mft_eval at
+/// the current Fz and slips (one evaluation; the nonlinear model makes two more for the tangent
+/// stiffnesses). Non-finite inputs give MFT_ERR_INPUT and leave the state unchanged. err may be
+/// NULL.
 MFT_API mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft_mode mode,
                                       const mft_transient_input *in, mft_input *out,
                                       mft_error *err);
 
 /// Same as mft_transient_step with the model's quantities taken from `model`, an mft_eval output
-/// at (nearly) this load, e.g. the previous step's: sigmax, sigmay, Kxk and Kya are read. No
-/// evaluation in the linear and steady dynamics (the nonlinear one still makes two).
+/// at (nearly) this load, e.g. the previous step's (sigmax, sigmay, Kxk, Kya, Cx, Cy, mux, muy
+/// are read). No evaluation in the linear and steady dynamics (the nonlinear one makes two).
 MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p, mft_mode mode,
                                            const mft_transient_input *in, const mft_output *model,
                                            mft_input *out, mft_error *err);
