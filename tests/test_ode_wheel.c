@@ -424,6 +424,49 @@ static void test_ground_types(void)
         dSpaceDestroy(space);
         dWorldDestroy(world);
     }
+    /* A moving road (a belt: a box on a kinematic body) under a wheel that stays in place is
+     * the same as the wheel moving over a still road. */
+    {
+        mft_ode_wheel_state still, belt;
+        dWorldID world = dWorldCreate();
+        double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+        for (int moving = 0; moving < 2; ++moving) {
+            dSpaceID space = dSimpleSpaceCreate(0);
+            dGeomID box = dCreateBox(space, 20, 4, 1);
+            dBodyID road = 0;
+            if (moving) {
+                road = dBodyCreate(world);
+                dBodySetKinematic(road);
+                dBodySetPosition(road, 0, 0, -0.5);
+                dBodySetLinearVel(road, -10.0, -0.4, 0.0);
+                dGeomSetBody(box, road);
+            } else {
+                dGeomSetPosition(box, 0, 0, -0.5);
+            }
+            dBodyID b = make_wheel(world, c, ex, s);
+            if (!moving)
+                dBodySetLinearVel(b, 10.0, 0.4, 0.0);
+            dBodySetAngularVel(b, 0, 27.0, 0);
+            mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_STEADY);
+            if (w) {
+                CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+                *(moving ? &belt : &still) = *mft_ode_wheel_get_state(w);
+                mft_ode_wheel_destroy(w);
+            }
+            dBodyDestroy(b);
+            if (road)
+                dBodyDestroy(road);
+            dSpaceDestroy(space);
+        }
+        dWorldDestroy(world);
+        CHECK_NEAR(belt.Vx, still.Vx, 1e-12, 0);
+        CHECK_NEAR(belt.Vsx, still.Vsx, 1e-12, 0);
+        CHECK_NEAR(belt.Vsy, still.Vsy, 1e-12, 0);
+        CHECK_NEAR(belt.omega, 27.0, 1e-12, 0);
+        CHECK_NEAR(belt.out.Fx, still.out.Fx, 1e-9, 1e-12);
+        CHECK_NEAR(belt.out.Fy, still.out.Fy, 1e-9, 1e-12);
+        CHECK(fabs(still.out.Fx) > 100.0 && fabs(still.out.Fy) > 100.0);
+    }
     /* A hole: no contact, no force, no NaN. */
     mft_ode_wheel_state st;
     CHECK(ground_state(NULL, NULL, no_ground, NULL, 0.0, &st));

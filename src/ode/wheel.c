@@ -457,11 +457,11 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
         dBodyGetPointVel(h.ground_body, h.pos[0], h.pos[1], h.pos[2], gv);
         for (int k = 0; k < 3; ++k)
             vC[k] -= gv[k];
+        /* The spin stays the wheel's own (Vsx compares omega*Re with the speed over the moving
+         * road surface, e.g. a drum); the plane's yaw rate is taken relative to the road. */
         const dReal *gw = dBodyGetAngularVel(h.ground_body);
-        double gwv[3] = {gw[0], gw[1], gw[2]};
-        omega -= dot3(gwv, s);
         for (int k = 0; k < 3; ++k)
-            w_plane[k] -= gwv[k];
+            w_plane[k] -= gw[k];
     }
     double Vx = dot3(vC, ex);
     double Vy = dot3(vC, ey);
