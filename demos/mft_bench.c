@@ -38,7 +38,7 @@ void mft_bench_wheel(void (*report)(const char *name, double ns));
  * pow or cbrt; want_iKya triples every count.) */
 #define FLOOR_SIN 7
 #define FLOOR_COS 8
-#define FLOOR_TAN 4
+#define FLOOR_TAN 3
 #define FLOOR_ATAN 26
 #define FLOOR_EXP 1
 #define FLOOR_POW 2
@@ -145,8 +145,41 @@ static void pass_eval(bench_ctx *c)
         }                                                                                          \
         c->sink += acc;                                                                            \
     }
+/* The same calls, but each argument waits for the previous result (CHAIN adds a vanishing
+ * multiple of it), as inside one Magic Formula curve (atan -> atan -> sin). The real
+ * evaluation lies between the two floors: its curves are chains, a few run side by side. */
+#define FLOOR_PASS_CHAINED(name, ATAN)                                                             \
+    static void name(bench_ctx *c)                                                                 \
+    {                                                                                              \
+        double acc = 0;                                                                            \
+        for (int i = 0; i < NPOINTS; ++i) {                                                        \
+            const mft_input *x = &c->in[i];                                                        \
+            double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4, r = 0;              \
+            for (int j = 0; j < FLOOR_SIN; ++j)                                                    \
+                r = sin(a + j * 0.01 + CHAIN * r);                                                 \
+            for (int j = 0; j < FLOOR_COS; ++j)                                                    \
+                r = cos(k + j * 0.01 + CHAIN * r);                                                 \
+            for (int j = 0; j < FLOOR_TAN; ++j)                                                    \
+                r = tan(a + j * 0.01 + CHAIN * r);                                                 \
+            for (int j = 0; j < FLOOR_ATAN; ++j)                                                   \
+                r = ATAN(a * (10 + j) + CHAIN * r);                                                \
+            for (int j = 0; j < FLOOR_EXP; ++j)                                                    \
+                r = exp(-f * (1 + j) + CHAIN * r);                                                 \
+            for (int j = 0; j < FLOOR_POW; ++j)                                                    \
+                r = pow(f + 0.5 + CHAIN * r, g + 0.5 + j * 0.1);                                   \
+            for (int j = 0; j < FLOOR_SQRT; ++j)                                                   \
+                r = sqrt(f + k * k + j + CHAIN * r);                                               \
+            for (int j = 0; j < FLOOR_CBRT; ++j)                                                   \
+                r = cbrt(f + j + CHAIN * r);                                                       \
+            acc += r;                                                                              \
+        }                                                                                          \
+        c->sink += acc;                                                                            \
+    }
+#define CHAIN 1e-300
+
 /* As mf.c calls them: its arctangents are the core's fm_atan (src/core/fastmath.h). */
 FLOOR_PASS(pass_floor, fm_atan)
+FLOOR_PASS_CHAINED(pass_floor_chained, fm_atan)
 /* Everything from libm, for comparison. */
 FLOOR_PASS(pass_floor_libm, atan)
 
@@ -242,6 +275,9 @@ int main(int argc, char **argv)
     printf("floor-ratio: %.2f\n", floor61 > 0 ? full61 / floor61 : 0.0);
     printf("floor-61-libm: %.1f ns (every call from libm, atan too)\n",
            measure(pass_floor_libm, &c));
+    double chained61 = measure(pass_floor_chained, &c);
+    printf("floor-61-chained: %.1f ns (each call waits for the previous one)\n", chained61);
+    printf("floor-ratio-chained: %.2f\n", chained61 > 0 ? full61 / chained61 : 0.0);
 
     c.in = pts_est;
     printf("full-61-omega-estimated: %.1f ns/eval\n", measure(pass_eval, &c));

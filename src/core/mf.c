@@ -75,6 +75,8 @@ typedef struct mf_point {
 /* Pure lateral force and the quantities Mz needs (calculateFy0). */
 typedef struct mf_fy0 {
     double Fy0, muy, Kya, Kyg0, SHy, SVy, By, Cy, zeta2;
+    /* what does not depend on gamma*, for a second evaluation at the same point */
+    double zeta3, SHyp, Kya_shape;
 } mf_fy0;
 
 /* --- effective rolling radius ------------------------------------------------------------ */
@@ -133,6 +135,9 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->Vcx = Vcx;
     double P = in->P != 0 ? in->P : p->INFLPRES; /* P = 0 means "not given" (MFeval) */
     double Fz_low = Fz;
+    const double alpha_in = alpha;
+    int have_tan_input = 0; /* tan(alpha_in) computed by the limit checks */
+    double tan_input = 0;
     c->reduction_smooth = 1;
 
     if (mode.limits) {
@@ -148,7 +153,9 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
             kappa = kappa * reduction_linear;
             c->flags |= MFT_LIM_LOW_SPEED;
         }
-        double Vsy = tan(alpha) * Vcx;
+        tan_input = tan(alpha);
+        have_tan_input = 1;
+        double Vsy = tan_input * Vcx;
         if (Vcx < 0)
             phit = -phit;
         double speed_sum = fabs(Vcx) + fabs(Vsy);
@@ -195,7 +202,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->Fz0_prime = p->LFZO * p->FNOMIN;                 /* (4.E1) */
     c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime;        /* (4.E2a) */
     c->dpi = (P - p->NOMPRES) / p->NOMPRES;             /* (4.E2b) */
-    c->tan_alpha = tan(alpha);
+    c->tan_alpha = have_tan_input && alpha == alpha_in ? tan_input : tan(alpha);
     if (mode.alpha_star) {
         c->alpha_star = c->tan_alpha * mf_sign_m(Vcx); /* (4.E3) */
         c->gamma_star = sin(gamma);               /* (4.E4) */
@@ -272,28 +279,40 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
 }
 
 /* Pure side slip (4.E19)-(4.E30) with the turn-slip factors (4.77)-(4.89), evaluated at the
- * given gamma* (MFeval evaluates it again at gamma = 0 for the aligning moment). */
-static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
+ * given gamma* (MFeval evaluates it again at gamma = 0 for the aligning moment). `same`, when
+ * not NULL, is an evaluation at the same point and another gamma*: what does not depend on
+ * gamma* is taken from it (the same numbers, fewer calls). */
+static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
 {
     const mft_params *p = c->p;
     const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, Fz0_prime = c->Fz0_prime;
     const double R0 = p->UNLOADED_RADIUS;
     double zeta2 = 1, zeta3 = 1, zeta0 = 1, zeta4 = 1;
-    if (c->turn_slip) {
+    if (same) {
+        zeta2 = same->zeta2;
+        zeta3 = same->zeta3;
+    } else if (c->turn_slip) {
         const double phi = c->phi;
         zeta3 = mf_cos_atan(p->PKYP1 * R0 * R0 * phi * phi);                              /* (4.79) */
         double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * mf_cos_atan(p->PDYP3 * c->tan_alpha); /* (4.78) */
         zeta2 = mf_cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi))));   /* (4.77) */
     }
-    const double Kya_arg = (Fz / Fz0_prime) /
-                           ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) * (1 + p->PPY2 * dpi));
+    double Kya_shape; /* sin(PKY4 atan(...)): gamma* only enters through PKY5 */
+    if (same && p->PKY5 == 0) {
+        Kya_shape = same->Kya_shape;
+    } else {
+        const double Kya_arg = (Fz / Fz0_prime) / ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) *
+                                                  (1 + p->PPY2 * dpi));
+        Kya_shape = sin(p->PKY4 * fm_atan(Kya_arg));
+    }
     const double Kya = p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
-                       (1 - p->PKY3 * fabs(gamma_star)) * sin(p->PKY4 * fm_atan(Kya_arg)) * zeta3 *
-                       p->LKY; /* (4.E25) */
+                       (1 - p->PKY3 * fabs(gamma_star)) * Kya_shape * zeta3 * p->LKY; /* (4.E25) */
     const double SVyg = Fz * (p->PVY3 + p->PVY4 * dfz) * gamma_star * p->LKYC * c->LMUY_prime *
                         zeta2; /* (4.E28) */
-    double Kyg0;
-    if (c->mf52) {
+    double Kyg0, SHyp = 0;
+    if (same) {
+        Kyg0 = same->Kyg0;
+    } else if (c->mf52) {
         /* MF 5.2 equation manual (no pressure terms) */
         double Kya0_52 = p->PKY1 * Fz0_prime * sin(p->PKY4 * fm_atan(Fz / (p->PKY2 * Fz0_prime))) *
                          p->LKYC;
@@ -301,13 +320,14 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     } else {
         Kyg0 = Fz * (p->PKY6 + p->PKY7 * dfz) * (1 + p->PPY5 * dpi) * p->LKYC; /* (4.E30) */
     }
-    if (c->turn_slip) {
+    if (c->turn_slip && same) {
+        SHyp = same->SHyp;
+    } else if (c->turn_slip) {
         /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
         const double Kya0 =
             p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
             sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
             p->LKY;
-        const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya);    /* (4.E39) */
         const double Kyao_prime = Kya0 + MF_EPSILON * mf_sign_p(Kya0);
         const double CHyp = p->PHYP1;                                     /* (4.85) */
         const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * mf_sign_m(c->Vcx); /* (4.86) */
@@ -318,12 +338,14 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
         }
         const double KyRp0 = Kyg0 / (1 - c->epsilong);               /* (4.89) */
         const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
-        double SHyp = 0; /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
-        if (DHyp != 0) {
+        /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
+        if (DHyp != 0)
             SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * mf_sign_m(c->Vcx); /* (4.80) */
-        }
-        zeta0 = 0;                          /* (4.83) */
-        zeta4 = 1 + SHyp - SVyg / Kya_prime; /* (4.84) */
+    }
+    if (c->turn_slip) {
+        const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya); /* (4.E39) */
+        zeta0 = 0;                                                  /* (4.83) */
+        zeta4 = 1 + SHyp - SVyg / Kya_prime;                        /* (4.84) */
     }
     double SHy;
     if (c->mf52)
@@ -361,6 +383,9 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r)
     r->By = By;
     r->Cy = Cy;
     r->zeta2 = zeta2;
+    r->zeta3 = zeta3;
+    r->SHyp = SHyp;
+    r->Kya_shape = Kya_shape;
 }
 
 /* Weighting of Fx under side slip (4.E50)-(4.E57). */
@@ -739,7 +764,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     double mux, Kxk;
     const double Fx0 = fx0(c, &mux, &Kxk);
     mf_fy0 f;
-    fy0(c, c->gamma_star, &f);
+    fy0(c, c->gamma_star, &f, NULL);
     const double zeta2 = c->turn_slip ? f.zeta2 : 1;
 
     /* Fx and Fy under combined slip (4.E50), (4.E58) */
@@ -819,7 +844,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     /* Fy at gamma = 0 (but turn slip kept) weighted by Gyk at the actual camber (MFeval) */
     mf_fy0 f0 = f;
     if (c->gamma_star != 0)
-        fy0(c, 0, &f0);
+        fy0(c, 0, &f0, &f);
     const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
     double t = Dt * cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
     t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
