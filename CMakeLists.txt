@@ -118,6 +118,14 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/mftyreConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mftyreConfig.cmake ${PROJECT_BINARY_DIR}/mftyreConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mftyre)
+# Relocatable: the prefix is found from the .pc file's own place (pcfiledir), whatever
+# CMAKE_INSTALL_LIBDIR is (lib, lib64, lib/x86_64-linux-gnu).
+file(RELATIVE_PATH MFT_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+string(REGEX REPLACE "/$" "" MFT_PC_TO_PREFIX "${MFT_PC_TO_PREFIX}")
 configure_file(cmake/mftyre.pc.in ${PROJECT_BINARY_DIR}/mftyre.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/mftyre.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(MFT_HAVE_ODE)
+  configure_file(cmake/mftyre_ode.pc.in ${PROJECT_BINARY_DIR}/mftyre_ode.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/mftyre_ode.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
 install(DIRECTORY tyres/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mftyre/tyres FILES_MATCHING PATTERN "*.tir" PATTERN "README.md")
