@@ -10,66 +10,66 @@
 static int check_passed_;
 static int check_failed_;
 
-#define CHECK(cond)                                                                              \
-    do {                                                                                         \
-        if (cond) {                                                                              \
-            ++check_passed_;                                                                     \
-        } else {                                                                                 \
-            ++check_failed_;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK(%s) failed\n", __FILE__, __LINE__, #cond);            \
-        }                                                                                        \
+#define CHECK(cond)                                                                                \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            ++check_passed_;                                                                       \
+        } else {                                                                                   \
+            ++check_failed_;                                                                       \
+            fprintf(stderr, "%s:%d: CHECK(%s) failed\n", __FILE__, __LINE__, #cond);               \
+        }                                                                                          \
     } while (0)
 
-#define CHECK_MSG(cond, ...)                                                                     \
-    do {                                                                                         \
-        if (cond) {                                                                              \
-            ++check_passed_;                                                                     \
-        } else {                                                                                 \
-            ++check_failed_;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond);            \
-            fprintf(stderr, __VA_ARGS__);                                                        \
-            fputc('\n', stderr);                                                                 \
-        }                                                                                        \
+#define CHECK_MSG(cond, ...)                                                                       \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            ++check_passed_;                                                                       \
+        } else {                                                                                   \
+            ++check_failed_;                                                                       \
+            fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond);               \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fputc('\n', stderr);                                                                   \
+        }                                                                                          \
     } while (0)
 
 /* |a - b| <= abs_tol + rel_tol * |b|, and both finite (or both the same infinity). */
-#define CHECK_NEAR(a, b, abs_tol, rel_tol)                                                       \
-    do {                                                                                         \
-        double check_a_ = (a), check_b_ = (b);                                                   \
-        double check_tol_ = (abs_tol) + (rel_tol)*fabs(check_b_);                               \
-        int check_ok_ = (check_a_ == check_b_) || fabs(check_a_ - check_b_) <= check_tol_;       \
-        if (check_ok_) {                                                                         \
-            ++check_passed_;                                                                     \
-        } else {                                                                                 \
-            ++check_failed_;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK_NEAR(%s, %s): %.17g vs %.17g (diff %.3g, tol %.3g)\n", \
-                    __FILE__, __LINE__, #a, #b, check_a_, check_b_, fabs(check_a_ - check_b_),   \
-                    check_tol_);                                                                 \
-        }                                                                                        \
+#define CHECK_NEAR(a, b, abs_tol, rel_tol)                                                         \
+    do {                                                                                           \
+        double check_a_ = (a), check_b_ = (b);                                                     \
+        double check_tol_ = (abs_tol) + (rel_tol)*fabs(check_b_);                                  \
+        int check_ok_ = (check_a_ == check_b_) || fabs(check_a_ - check_b_) <= check_tol_;         \
+        if (check_ok_) {                                                                           \
+            ++check_passed_;                                                                       \
+        } else {                                                                                   \
+            ++check_failed_;                                                                       \
+            fprintf(stderr, "%s:%d: CHECK_NEAR(%s, %s): %.17g vs %.17g (diff %.3g, tol %.3g)\n",   \
+                    __FILE__, __LINE__, #a, #b, check_a_, check_b_, fabs(check_a_ - check_b_),     \
+                    check_tol_);                                                                   \
+        }                                                                                          \
     } while (0)
 
-#define CHECK_INT(a, b)                                                                          \
-    do {                                                                                         \
-        long check_a_ = (long)(a), check_b_ = (long)(b);                                         \
-        if (check_a_ == check_b_) {                                                              \
-            ++check_passed_;                                                                     \
-        } else {                                                                                 \
-            ++check_failed_;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK_INT(%s, %s): %ld vs %ld\n", __FILE__, __LINE__, #a,    \
-                    #b, check_a_, check_b_);                                                     \
-        }                                                                                        \
+#define CHECK_INT(a, b)                                                                            \
+    do {                                                                                           \
+        long check_a_ = (long)(a), check_b_ = (long)(b);                                           \
+        if (check_a_ == check_b_) {                                                                \
+            ++check_passed_;                                                                       \
+        } else {                                                                                   \
+            ++check_failed_;                                                                       \
+            fprintf(stderr, "%s:%d: CHECK_INT(%s, %s): %ld vs %ld\n", __FILE__, __LINE__, #a, #b,  \
+                    check_a_, check_b_);                                                           \
+        }                                                                                          \
     } while (0)
 
-#define CHECK_STR_CONTAINS(hay, needle)                                                          \
-    do {                                                                                         \
-        const char *check_h_ = (hay), *check_n_ = (needle);                                      \
-        if (check_h_ && strstr(check_h_, check_n_)) {                                            \
-            ++check_passed_;                                                                     \
-        } else {                                                                                 \
-            ++check_failed_;                                                                     \
-            fprintf(stderr, "%s:%d: \"%s\" does not contain \"%s\"\n", __FILE__, __LINE__,       \
-                    check_h_ ? check_h_ : "(null)", check_n_);                                   \
-        }                                                                                        \
+#define CHECK_STR_CONTAINS(hay, needle)                                                            \
+    do {                                                                                           \
+        const char *check_h_ = (hay), *check_n_ = (needle);                                        \
+        if (check_h_ && strstr(check_h_, check_n_)) {                                              \
+            ++check_passed_;                                                                       \
+        } else {                                                                                   \
+            ++check_failed_;                                                                       \
+            fprintf(stderr, "%s:%d: \"%s\" does not contain \"%s\"\n", __FILE__, __LINE__,         \
+                    check_h_ ? check_h_ : "(null)", check_n_);                                     \
+        }                                                                                          \
     } while (0)
 
 static int check_report(const char *name)

@@ -148,8 +148,8 @@ static void test_atan(void)
     CHECK(isnan(fm_atan(NAN)));
     CHECK(isnan(fm_atan(-NAN)));
     /* tiny: atan x = x - x^3/3 rounds to x */
-    const double tiny[] = {DBL_TRUE_MIN, 3 * DBL_TRUE_MIN, DBL_MIN / 3, DBL_MIN, 1e-200, 1e-20,
-                           0x1p-27, 1e-9};
+    const double tiny[] = {DBL_TRUE_MIN, 3 * DBL_TRUE_MIN, DBL_MIN / 3, DBL_MIN, 1e-200,
+                           1e-20,        0x1p-27,          1e-9};
     for (int i = 0; i < (int)(sizeof tiny / sizeof tiny[0]); ++i) {
         CHECK_MSG(fm_atan(tiny[i]) == tiny[i], "fm_atan(%a) = %a", tiny[i], fm_atan(tiny[i]));
         CHECK_MSG(fm_atan(-tiny[i]) == -tiny[i], "fm_atan(%a)", -tiny[i]);
@@ -215,8 +215,14 @@ static void trig_points(const char *name, fm_fn f, ref_t (*ref)(ref_t))
     CHECK(isnan(f(NAN)));
 }
 
-static ref_t ref_sin(ref_t x) { return REF_SIN(x); }
-static ref_t ref_cos(ref_t x) { return REF_COS(x); }
+static ref_t ref_sin(ref_t x)
+{
+    return REF_SIN(x);
+}
+static ref_t ref_cos(ref_t x)
+{
+    return REF_COS(x);
+}
 
 static void test_trig(void)
 {
@@ -245,7 +251,8 @@ static void test_trig(void)
 
 int main(void)
 {
-    printf("fastmath against %s%s:\n", REF_NAME, FM_TEST_SLOW ? " (sanitizer: 1/4 the points)" : "");
+    printf("fastmath against %s%s:\n", REF_NAME,
+           FM_TEST_SLOW ? " (sanitizer: 1/4 the points)" : "");
     test_atan();
     test_trig();
     return check_report("test_fastmath");

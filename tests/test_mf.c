@@ -69,7 +69,8 @@ static void test_bad_inputs(const mft_params *p)
     for (int field = 0; field < 8; ++field) {
         for (int b = 0; b < 3; ++b) {
             mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
-            double *f[] = {&in.Fz, &in.kappa, &in.alpha, &in.gamma, &in.phit, &in.Vx, &in.P, &in.omega};
+            double *f[] = {&in.Fz,   &in.kappa, &in.alpha, &in.gamma,
+                           &in.phit, &in.Vx,    &in.P,     &in.omega};
             *f[field] = bad[b];
             memset(&o, 0x7f, sizeof o);
             CHECK_INT(mft_eval(p, &in, mode, &o, &err), MFT_ERR_INPUT);
@@ -119,10 +120,14 @@ static void test_mirror(const mft_params *p)
         left.side = MFT_SIDE_LEFT;
         right.side = MFT_SIDE_RIGHT;
         for (int k = 0; k < 500; ++k) {
-            mft_input a = {urand(&seed, 0, 9000),  urand(&seed, -0.5, 0.5),
-                           urand(&seed, -0.6, 0.6), urand(&seed, -0.15, 0.15),
-                           urand(&seed, -0.2, 0.2), urand(&seed, -5, 40),
-                           k % 2 ? urand(&seed, 1.5e5, 3e5) : 0, k % 3 ? 0 : urand(&seed, 5, 120)};
+            mft_input a = {urand(&seed, 0, 9000),
+                           urand(&seed, -0.5, 0.5),
+                           urand(&seed, -0.6, 0.6),
+                           urand(&seed, -0.15, 0.15),
+                           urand(&seed, -0.2, 0.2),
+                           urand(&seed, -5, 40),
+                           k % 2 ? urand(&seed, 1.5e5, 3e5) : 0,
+                           k % 3 ? 0 : urand(&seed, 5, 120)};
             mft_input b = a;
             b.alpha = -a.alpha;
             b.gamma = -a.gamma;
@@ -277,9 +282,14 @@ static void test_batch(const mft_params *p)
     mft_status st[N];
     unsigned seed = 7;
     for (int i = 0; i < N; ++i)
-        in[i] = (mft_input){urand(&seed, 500, 8000), urand(&seed, -0.3, 0.3),
-                            urand(&seed, -0.3, 0.3), urand(&seed, -0.1, 0.1), 0,
-                            urand(&seed, 1, 30), 0, 0};
+        in[i] = (mft_input){urand(&seed, 500, 8000),
+                            urand(&seed, -0.3, 0.3),
+                            urand(&seed, -0.3, 0.3),
+                            urand(&seed, -0.1, 0.1),
+                            0,
+                            urand(&seed, 1, 30),
+                            0,
+                            0};
     in[10].Vx = NAN;
     mft_mode mode = mft_mode_default();
     CHECK_INT(mft_eval_batch(p, in, N, mode, ob, st), MFT_ERR_INPUT);
@@ -301,9 +311,14 @@ static void test_mf62_radius(void)
     int unconverged = 0, above_free = 0;
     mft_mode mode = mft_mode_default();
     for (int k = 0; k < 2000; ++k) {
-        mft_input in = {urand(&seed, p.FZMIN, p.FZMAX), urand(&seed, -0.3, 0.3),
-                        urand(&seed, -0.3, 0.3),      urand(&seed, p.CAMMIN, p.CAMMAX), 0,
-                        urand(&seed, 1, 40),          0, 0};
+        mft_input in = {urand(&seed, p.FZMIN, p.FZMAX),
+                        urand(&seed, -0.3, 0.3),
+                        urand(&seed, -0.3, 0.3),
+                        urand(&seed, p.CAMMIN, p.CAMMAX),
+                        0,
+                        urand(&seed, 1, 40),
+                        0,
+                        0};
         mft_output o;
         mft_eval(&p, &in, mode, &o, NULL);
         if (o.limits & MFT_LIM_RL_UNCONVERGED)

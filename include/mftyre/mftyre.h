@@ -29,17 +29,17 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 /* X-macro list: code, text. */
-#define MFT_STATUS_LIST(X)                                                                       \
-    X(MFT_OK, "ok")                                                                              \
-    X(MFT_ERR_ARGUMENT, "invalid argument")                                                      \
-    X(MFT_ERR_IO, "cannot read or write the file")                                               \
-    X(MFT_ERR_NOT_TEXT, "not a text file")                                                       \
-    X(MFT_ERR_SYNTAX, "malformed line")                                                          \
-    X(MFT_ERR_VALUE, "bad value")                                                                \
-    X(MFT_ERR_UNIT, "unknown unit")                                                              \
-    X(MFT_ERR_MODEL, "unsupported tyre model (FITTYP)")                                          \
-    X(MFT_ERR_MODE, "invalid use mode")                                                          \
-    X(MFT_ERR_INPUT, "non-finite input")                                                         \
+#define MFT_STATUS_LIST(X)                                                                         \
+    X(MFT_OK, "ok")                                                                                \
+    X(MFT_ERR_ARGUMENT, "invalid argument")                                                        \
+    X(MFT_ERR_IO, "cannot read or write the file")                                                 \
+    X(MFT_ERR_NOT_TEXT, "not a text file")                                                         \
+    X(MFT_ERR_SYNTAX, "malformed line")                                                            \
+    X(MFT_ERR_VALUE, "bad value")                                                                  \
+    X(MFT_ERR_UNIT, "unknown unit")                                                                \
+    X(MFT_ERR_MODEL, "unsupported tyre model (FITTYP)")                                            \
+    X(MFT_ERR_MODE, "invalid use mode")                                                            \
+    X(MFT_ERR_INPUT, "non-finite input")                                                           \
     X(MFT_ERR_NOMEM, "out of memory")
 
 typedef enum mft_status {
@@ -102,7 +102,7 @@ typedef enum mft_param_str_id {
 
 /// The model a parameter set evaluates, derived from FITTYP at load.
 typedef enum mft_model {
-    MFT_MODEL_NONE = 0, /* FITTYP absent or not one the core evaluates */
+    MFT_MODEL_NONE = 0,  /* FITTYP absent or not one the core evaluates */
     MFT_MODEL_MF52 = 52, /* FITTYP 6 or 21 */
     MFT_MODEL_MF61 = 61,
     MFT_MODEL_MF62 = 62
@@ -257,50 +257,50 @@ MFT_API int mft_mode_code(mft_mode mode);
 
 /// Flags saying which limits acted on a point (MFeval only prints warnings).
 enum {
-    MFT_LIM_FZ_LOW = 1 << 0,      /* Fz < FZMIN: moments use FZMIN */
-    MFT_LIM_FZ_HIGH = 1 << 1,     /* Fz > FZMAX: saturated */
-    MFT_LIM_KAPPA = 1 << 2,       /* kappa outside KPUMIN..KPUMAX: saturated */
-    MFT_LIM_ALPHA = 1 << 3,       /* alpha outside ALPMIN..ALPMAX: saturated */
-    MFT_LIM_GAMMA = 1 << 4,       /* gamma outside CAMMIN..CAMMAX: saturated */
-    MFT_LIM_P = 1 << 5,           /* P outside PRESMIN..PRESMAX: saturated */
-    MFT_LIM_LOW_SPEED = 1 << 6,   /* |Vx| <= VXLOW: low-speed reductions */
-    MFT_LIM_COEFF = 1 << 7,       /* a curvature factor E > 1 was clipped to 1 */
-    MFT_LIM_MUY_NEG = 1 << 8,     /* muy < 0 reported as |muy| */
-    MFT_LIM_NONFINITE = 1 << 9,   /* MFeval gives NaN/Inf here; a finite substitute is given */
+    MFT_LIM_FZ_LOW = 1 << 0,         /* Fz < FZMIN: moments use FZMIN */
+    MFT_LIM_FZ_HIGH = 1 << 1,        /* Fz > FZMAX: saturated */
+    MFT_LIM_KAPPA = 1 << 2,          /* kappa outside KPUMIN..KPUMAX: saturated */
+    MFT_LIM_ALPHA = 1 << 3,          /* alpha outside ALPMIN..ALPMAX: saturated */
+    MFT_LIM_GAMMA = 1 << 4,          /* gamma outside CAMMIN..CAMMAX: saturated */
+    MFT_LIM_P = 1 << 5,              /* P outside PRESMIN..PRESMAX: saturated */
+    MFT_LIM_LOW_SPEED = 1 << 6,      /* |Vx| <= VXLOW: low-speed reductions */
+    MFT_LIM_COEFF = 1 << 7,          /* a curvature factor E > 1 was clipped to 1 */
+    MFT_LIM_MUY_NEG = 1 << 8,        /* muy < 0 reported as |muy| */
+    MFT_LIM_NONFINITE = 1 << 9,      /* MFeval gives NaN/Inf here; a finite substitute is given */
     MFT_LIM_RL_UNCONVERGED = 1 << 10 /* MF 6.2 loaded radius solve did not converge */
 };
 
 /// MFeval's 30 outputs in order: field, CSV name, unit, meaning.
-#define MFT_OUTPUT_LIST(X)                                                                       \
-    X(Fx, "Fx", "N", "longitudinal force")                                                       \
-    X(Fy, "Fy", "N", "lateral force")                                                            \
-    X(Fz, "Fz", "N", "vertical load (input, negative taken as 0)")                               \
-    X(Mx, "Mx", "N.m", "overturning moment")                                                     \
-    X(My, "My", "N.m", "rolling resistance moment")                                              \
-    X(Mz, "Mz", "N.m", "self-aligning moment")                                                   \
-    X(kappa, "kappa", "-", "longitudinal slip (with low-speed reduction)")                       \
-    X(alpha, "alpha", "rad", "slip angle (input; 0 at Vx = 0)")                                  \
-    X(gamma, "gamma", "rad", "inclination angle (input)")                                        \
-    X(phit, "phit", "1/m", "turn slip as used (cos(alpha) and low-speed factors)")               \
-    X(Vx, "Vx", "m/s", "longitudinal speed (input)")                                             \
-    X(P, "P", "Pa", "inflation pressure as used")                                                \
-    X(Re, "Re", "m", "effective rolling radius")                                                 \
-    X(rho, "rho", "m", "vertical tyre deflection")                                               \
-    X(a2, "2a", "m", "contact patch length")                                                     \
-    X(t, "t", "m", "pneumatic trail")                                                            \
-    X(mux, "mux", "-", "longitudinal friction coefficient")                                      \
-    X(muy, "muy", "-", "lateral friction coefficient")                                           \
-    X(omega, "omega", "rad/s", "wheel spin speed (input or estimated)")                          \
-    X(Rl, "Rl", "m", "loaded radius")                                                            \
-    X(b2, "2b", "m", "contact patch width")                                                      \
-    X(Mzr, "Mzr", "N.m", "residual aligning moment")                                             \
-    X(Cx, "Cx", "N/m", "longitudinal carcass stiffness")                                         \
-    X(Cy, "Cy", "N/m", "lateral carcass stiffness")                                              \
-    X(Cz, "Cz", "N/m", "vertical stiffness")                                                     \
-    X(Kya, "Kya", "N/rad", "cornering stiffness")                                                \
-    X(sigmax, "sigmax", "m", "longitudinal relaxation length")                                   \
-    X(sigmay, "sigmay", "m", "lateral relaxation length")                                        \
-    X(iKya, "iKya", "N/rad", "dFy/dalpha at this point (0 unless mode.want_iKya)")               \
+#define MFT_OUTPUT_LIST(X)                                                                         \
+    X(Fx, "Fx", "N", "longitudinal force")                                                         \
+    X(Fy, "Fy", "N", "lateral force")                                                              \
+    X(Fz, "Fz", "N", "vertical load (input, negative taken as 0)")                                 \
+    X(Mx, "Mx", "N.m", "overturning moment")                                                       \
+    X(My, "My", "N.m", "rolling resistance moment")                                                \
+    X(Mz, "Mz", "N.m", "self-aligning moment")                                                     \
+    X(kappa, "kappa", "-", "longitudinal slip (with low-speed reduction)")                         \
+    X(alpha, "alpha", "rad", "slip angle (input; 0 at Vx = 0)")                                    \
+    X(gamma, "gamma", "rad", "inclination angle (input)")                                          \
+    X(phit, "phit", "1/m", "turn slip as used (cos(alpha) and low-speed factors)")                 \
+    X(Vx, "Vx", "m/s", "longitudinal speed (input)")                                               \
+    X(P, "P", "Pa", "inflation pressure as used")                                                  \
+    X(Re, "Re", "m", "effective rolling radius")                                                   \
+    X(rho, "rho", "m", "vertical tyre deflection")                                                 \
+    X(a2, "2a", "m", "contact patch length")                                                       \
+    X(t, "t", "m", "pneumatic trail")                                                              \
+    X(mux, "mux", "-", "longitudinal friction coefficient")                                        \
+    X(muy, "muy", "-", "lateral friction coefficient")                                             \
+    X(omega, "omega", "rad/s", "wheel spin speed (input or estimated)")                            \
+    X(Rl, "Rl", "m", "loaded radius")                                                              \
+    X(b2, "2b", "m", "contact patch width")                                                        \
+    X(Mzr, "Mzr", "N.m", "residual aligning moment")                                               \
+    X(Cx, "Cx", "N/m", "longitudinal carcass stiffness")                                           \
+    X(Cy, "Cy", "N/m", "lateral carcass stiffness")                                                \
+    X(Cz, "Cz", "N/m", "vertical stiffness")                                                       \
+    X(Kya, "Kya", "N/rad", "cornering stiffness")                                                  \
+    X(sigmax, "sigmax", "m", "longitudinal relaxation length")                                     \
+    X(sigmay, "sigmay", "m", "lateral relaxation length")                                          \
+    X(iKya, "iKya", "N/rad", "dFy/dalpha at this point (0 unless mode.want_iKya)")                 \
     X(Kxk, "Kxk", "N", "longitudinal slip stiffness")
 
 #define MFT_OUTPUT_COUNT 30
@@ -321,8 +321,8 @@ MFT_API mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode m
 
 /// Evaluates n points; status[i] (may be NULL) gets each point's status. Returns MFT_OK when
 /// every point succeeded, otherwise the first failing status (the other points still run).
-MFT_API mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n,
-                                  mft_mode mode, mft_output *out, mft_status *status);
+MFT_API mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
+                                  mft_output *out, mft_status *status);
 
 /// Output i (0..29) of o in MFeval's column order, CSV names via mft_output_name(i).
 MFT_API double mft_output_get(const mft_output *o, int i);
@@ -342,9 +342,9 @@ typedef enum mft_check_severity { MFT_CHECK_ERROR = 0, MFT_CHECK_WARNING = 1 } m
 /// One implausible or unstable coefficient found by mft_check_params.
 typedef struct mft_check_issue {
     mft_check_severity severity;
-    int param;         /* mft_param_id of the key at fault, or -1 when it is a combination */
-    char key[32];      /* the key (or a short name of the quantity, e.g. "Dx") */
-    char reason[192];  /* why, with the offending value and where (load, slip) it happens */
+    int param;        /* mft_param_id of the key at fault, or -1 when it is a combination */
+    char key[32];     /* the key (or a short name of the quantity, e.g. "Dx") */
+    char reason[192]; /* why, with the offending value and where (load, slip) it happens */
 } mft_check_issue;
 
 /// Checks p for physically implausible or unstable coefficients over the file's load and slip

@@ -32,7 +32,6 @@
 #include "core_internal.h"
 #include "mf_factors.h"
 
-
 /* Points per range axis. MFeval's coefficientCheck uses linspace(min, max, 11); 21 points
  * contain those 11 (every second one) and halve the step, so whatever MFeval flags is
  * flagged here too. The 4-D combined-slip grids are 21^4 = 194481 points: a few ms. */

@@ -17,7 +17,8 @@
 
 #include <math.h>
 
-/* ---- constants -------------------------------------------------------------------------------- */
+/* ---- constants --------------------------------------------------------------------------------
+ */
 
 /* pi/2 and pi/4 as hi + lo (hi = the double nearest, lo = the rest rounded), so the atan
  * reconstructions pi/2 - atan(1/x) and pi/4 + atan(.) lose no more than the final rounding. */
@@ -45,12 +46,12 @@
 /* sin(r) = r + r*u*S(u), u = r^2: S is the degree-5 minimax fit of (sin(sqrt u)/sqrt u - 1)/u
  * on [0, (pi/4 (1 + 2^-20))^2] weighted by u (relative to sin r); max error 5.3e-18 = 2^-57.4.
  * The 2^-20 margin covers a quadrant index one off the nearest (see fm_rem_pio2_). */
-#define FM_SIN0 -0x1.5555555555549p-3 /* -0.16666666666666632068 */
-#define FM_SIN1 0x1.111111110f881p-7  /* 0.0083333333333224244244 */
+#define FM_SIN0 -0x1.5555555555549p-3  /* -0.16666666666666632068 */
+#define FM_SIN1 0x1.111111110f881p-7   /* 0.0083333333333224244244 */
 #define FM_SIN2 -0x1.a01a019c1269fp-13 /* -0.00019841269829816863116 */
-#define FM_SIN3 0x1.71de35787356bp-19 /* 2.7557313695194723019e-6 */
+#define FM_SIN3 0x1.71de35787356bp-19  /* 2.7557313695194723019e-6 */
 #define FM_SIN4 -0x1.ae5e66d406d1ep-26 /* -2.5050758648096638399e-8 */
-#define FM_SIN5 0x1.5d932f053797ap-33 /* 1.5896827618419262108e-10 */
+#define FM_SIN5 0x1.5d932f053797ap-33  /* 1.5896827618419262108e-10 */
 
 /* cos(r) = 1 - u/2 + u*u*C(u): C is the degree-5 minimax fit of (cos(sqrt u) - 1 + u/2)/u^2
  * on the same interval weighted by u^2 (absolute; cos r >= 0.7 there); max error 9.0e-19. */
@@ -76,7 +77,8 @@
  * NaN) to libm, whose Payne-Hanek reduction stays exact for huge arguments. */
 #define FM_TRIG_BOUND 64.0
 
-/* ---- atan ------------------------------------------------------------------------------------- */
+/* ---- atan -------------------------------------------------------------------------------------
+ */
 
 /* A(u) as above by Estrin's scheme: six independent pairs c_2i + c_2i+1 u, combined with
  * u^2, u^4, u^8. A few more instructions than Horner (no FMA in baseline SSE2) but the
@@ -128,7 +130,8 @@ static inline double fm_atan(double x)
     return copysign(s + ((err + lo) + zu * fm_atan_poly_(u)), x);
 }
 
-/* ---- sin, cos --------------------------------------------------------------------------------- */
+/* ---- sin, cos ---------------------------------------------------------------------------------
+ */
 
 /* sin(y + ylo) for |y| <= pi/4 (1 + 2^-20), |ylo| <= ulp(y):
  * sin(y + ylo) = sin y + ylo cos y, and cos y ~ 1 - u/2 is enough for the tiny ylo term. */
@@ -136,8 +139,8 @@ static inline double fm_sin_kernel_(double y, double ylo)
 {
     const double u = y * y, u2 = u * u, yu = y * u;
     /* Estrin: three independent pairs, so the chain is u, u^2, then two steps */
-    const double p = (FM_SIN0 + FM_SIN1 * u) +
-                     u2 * ((FM_SIN2 + FM_SIN3 * u) + u2 * (FM_SIN4 + FM_SIN5 * u));
+    const double p =
+        (FM_SIN0 + FM_SIN1 * u) + u2 * ((FM_SIN2 + FM_SIN3 * u) + u2 * (FM_SIN4 + FM_SIN5 * u));
     return y + (yu * p + (ylo - (0.5 * u) * ylo));
 }
 
@@ -147,8 +150,8 @@ static inline double fm_cos_kernel_(double y, double ylo)
 {
     const double u = y * y, u2 = u * u;
     const double h = 0.5 * u, w = 1.0 - h;
-    const double p = (FM_COS0 + FM_COS1 * u) +
-                     u2 * ((FM_COS2 + FM_COS3 * u) + u2 * (FM_COS4 + FM_COS5 * u));
+    const double p =
+        (FM_COS0 + FM_COS1 * u) + u2 * ((FM_COS2 + FM_COS3 * u) + u2 * (FM_COS4 + FM_COS5 * u));
     return w + (((1.0 - w) - h) + (u2 * p - y * ylo));
 }
 

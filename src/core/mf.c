@@ -84,12 +84,12 @@ typedef struct mf_fy0 {
 /* (A3.x) / Besselink (1), (5), (7): free-spinning radius R_omega and effective rolling radius
  * Re. When omega is not given MFeval iterates omega = (1 + kappa) Vx / Re from Re = 0.965 R0
  * until Re moves less than RE_TOL; we run the same iteration so the numbers match. */
-static void effective_radius(const mft_params *p, double Vcx, double uFz, double ukappa,
-                             double dpi, int omega_given, double omega_in, double *Re,
-                             double *Romega, double *omega)
+static void effective_radius(const mft_params *p, double Vcx, double uFz, double ukappa, double dpi,
+                             int omega_given, double omega_in, double *Re, double *Romega,
+                             double *omega)
 {
     const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
-    const double Cz = p->VERTICAL_STIFFNESS * (1 + p->PFZ1 * dpi);                    /* (5) */
+    const double Cz = p->VERTICAL_STIFFNESS * (1 + p->PFZ1 * dpi); /* (5) */
     const double defl = (Fz0 / Cz) * (p->DREFF * fm_atan(p->BREFF * (uFz / Fz0)) +
                                       p->FREFF * (uFz / Fz0)); /* (7), load part */
     if (omega_given) {
@@ -103,9 +103,9 @@ static void effective_radius(const mft_params *p, double Vcx, double uFz, double
     double re = R0 * 0.965, re_old = R0, w = 0, Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq(0.0));
     for (int i = 0; i < RE_MAX_ITER && fabs(re_old - re) > RE_TOL; ++i) {
         re_old = re;
-        w = (ukappa * Vcx + Vcx) / re;                   /* (2.5) */
+        w = (ukappa * Vcx + Vcx) / re;                         /* (2.5) */
         Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq((w * R0) / V0)); /* (1) */
-        re = Rw - defl;                                  /* (7) */
+        re = Rw - defl;                                        /* (7) */
     }
     *omega = w;
     *Romega = Rw;
@@ -199,21 +199,21 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->P = P;
 
     /* calculateBasic */
-    c->Fz0_prime = p->LFZO * p->FNOMIN;                 /* (4.E1) */
-    c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime;        /* (4.E2a) */
-    c->dpi = (P - p->NOMPRES) / p->NOMPRES;             /* (4.E2b) */
+    c->Fz0_prime = p->LFZO * p->FNOMIN;          /* (4.E1) */
+    c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime; /* (4.E2a) */
+    c->dpi = (P - p->NOMPRES) / p->NOMPRES;      /* (4.E2b) */
     c->tan_alpha = have_tan_input && alpha == alpha_in ? tan_input : tan(alpha);
     if (mode.alpha_star) {
         c->alpha_star = c->tan_alpha * mf_sign_m(Vcx); /* (4.E3) */
-        c->gamma_star = sin(gamma);               /* (4.E4) */
+        c->gamma_star = sin(gamma);                    /* (4.E4) */
     } else {
         c->alpha_star = alpha;
         c->gamma_star = gamma;
     }
-    const double Vsx = -kappa * fabs(Vcx);              /* (4.E5) */
-    const double Vsy = c->tan_alpha * fabs(Vcx);        /* (2.12), ISO sign */
-    const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);      /* (3.39) */
-    const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);      /* Vcy = Vsy (p. 67) */
+    const double Vsx = -kappa * fabs(Vcx);                   /* (4.E5) */
+    const double Vsy = c->tan_alpha * fabs(Vcx);             /* (2.12), ISO sign */
+    const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);           /* (3.39) */
+    const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);           /* Vcy = Vsy (p. 67) */
     const double Vc_prime = Vc + MF_EPSILON * mf_sign_p(Vc); /* (4.E6a) */
     /* (4.E6) alpha' = acos(Vcx / Vc'); only cos(alpha') is ever used */
     c->cos_alpha_prime = Vcx / Vc_prime;
@@ -234,7 +234,7 @@ static void turn_slip_spin(mf_point *c)
     double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);
     if (fabs(c->Vcx) < p->VXLOW)
         Vc_prime = p->VXLOW * mf_sign_p(c->Vcx);
-    const double psi_dot = -c->phit * Vc_prime;                                     /* (4.75) */
+    const double psi_dot = -c->phit * Vc_prime;                                         /* (4.75) */
     c->phi = (1 / Vc_prime) * (psi_dot - (1 - c->epsilong) * c->omega * sin(c->gamma)); /* (4.76) */
 }
 
@@ -248,17 +248,17 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
     double zeta1 = 1;
     if (c->turn_slip) {
         double Bxp = p->PDXP1 * (1 + p->PDXP2 * dfz) * mf_cos_atan(p->PDXP3 * kappa); /* (4.106) */
-        zeta1 = mf_cos_atan(Bxp * p->UNLOADED_RADIUS * c->phi);                     /* (4.105) */
+        zeta1 = mf_cos_atan(Bxp * p->UNLOADED_RADIUS * c->phi);                       /* (4.105) */
     }
-    const double Cx = p->PCX1 * p->LCX; /* (4.E11) */
+    const double Cx = p->PCX1 * p->LCX;                    /* (4.E11) */
     double mux = mf_mux(p, dfz, dpi, gamma, c->LMUX_star); /* (4.E13) */
     if (Fz == 0)
         mux = 0;
     const double Dx = mux * Fz * zeta1; /* (4.E12) */
     const double Kxk = Fz * (p->PKX1 + p->PKX2 * dfz) * exp(p->PKX3 * dfz) *
-                       (1 + p->PPX1 * dpi + p->PPX2 * dpi * dpi) * p->LKX; /* (4.E15) */
-    const double Bx = Kxk / (Cx * Dx + MF_EPSILON * mf_sign_p(Dx));         /* (4.E16) */
-    double SHx = mf_SHx(p, dfz);                                         /* (4.E17) */
+                       (1 + p->PPX1 * dpi + p->PPX2 * dpi * dpi) * p->LKX;        /* (4.E15) */
+    const double Bx = Kxk / (Cx * Dx + MF_EPSILON * mf_sign_p(Dx));               /* (4.E16) */
+    double SHx = mf_SHx(p, dfz);                                                  /* (4.E17) */
     double SVx = Fz * (p->PVX1 + p->PVX2 * dfz) * p->LVX * c->LMUX_prime * zeta1; /* (4.E18) */
     if (c->low_speed) {
         SVx *= c->reduction_smooth;
@@ -293,29 +293,30 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
         zeta3 = same->zeta3;
     } else if (c->turn_slip) {
         const double phi = c->phi;
-        zeta3 = mf_cos_atan(p->PKYP1 * R0 * R0 * phi * phi);                              /* (4.79) */
-        double Byp = p->PDYP1 * (1 + p->PDYP2 * dfz) * mf_cos_atan(p->PDYP3 * c->tan_alpha); /* (4.78) */
-        zeta2 = mf_cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi))));   /* (4.77) */
+        zeta3 = mf_cos_atan(p->PKYP1 * R0 * R0 * phi * phi); /* (4.79) */
+        double Byp =
+            p->PDYP1 * (1 + p->PDYP2 * dfz) * mf_cos_atan(p->PDYP3 * c->tan_alpha);    /* (4.78) */
+        zeta2 = mf_cos_atan(Byp * (R0 * fabs(phi) + p->PDYP4 * sqrt(R0 * fabs(phi)))); /* (4.77) */
     }
     double Kya_shape; /* sin(PKY4 atan(...)): gamma* only enters through PKY5 */
     if (same && p->PKY5 == 0) {
         Kya_shape = same->Kya_shape;
     } else {
         const double Kya_arg = (Fz / Fz0_prime) / ((p->PKY2 + p->PKY5 * gamma_star * gamma_star) *
-                                                  (1 + p->PPY2 * dpi));
+                                                   (1 + p->PPY2 * dpi));
         Kya_shape = sin(p->PKY4 * fm_atan(Kya_arg));
     }
     const double Kya = p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
                        (1 - p->PKY3 * fabs(gamma_star)) * Kya_shape * zeta3 * p->LKY; /* (4.E25) */
-    const double SVyg = Fz * (p->PVY3 + p->PVY4 * dfz) * gamma_star * p->LKYC * c->LMUY_prime *
-                        zeta2; /* (4.E28) */
+    const double SVyg =
+        Fz * (p->PVY3 + p->PVY4 * dfz) * gamma_star * p->LKYC * c->LMUY_prime * zeta2; /* (4.E28) */
     double Kyg0, SHyp = 0;
     if (same) {
         Kyg0 = same->Kyg0;
     } else if (c->mf52) {
         /* MF 5.2 equation manual (no pressure terms) */
-        double Kya0_52 = p->PKY1 * Fz0_prime * sin(p->PKY4 * fm_atan(Fz / (p->PKY2 * Fz0_prime))) *
-                         p->LKYC;
+        double Kya0_52 =
+            p->PKY1 * Fz0_prime * sin(p->PKY4 * fm_atan(Fz / (p->PKY2 * Fz0_prime))) * p->LKYC;
         Kyg0 = (p->PHY3 * Kya0_52 + Fz * (p->PVY3 + p->PVY4 * dfz)) * p->LKYC;
     } else {
         Kyg0 = Fz * (p->PKY6 + p->PKY7 * dfz) * (1 + p->PPY5 * dpi) * p->LKYC; /* (4.E30) */
@@ -329,18 +330,19 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
             sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
             p->LKY;
         const double Kyao_prime = Kya0 + MF_EPSILON * mf_sign_p(Kya0);
-        const double CHyp = p->PHYP1;                                     /* (4.85) */
+        const double CHyp = p->PHYP1;                                        /* (4.85) */
         const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * mf_sign_m(c->Vcx); /* (4.86) */
-        double EHyp = p->PHYP4;                                           /* (4.87) */
+        double EHyp = p->PHYP4;                                              /* (4.87) */
         if (c->limits && EHyp > 1) {
             EHyp = 1;
             c->flags |= MFT_LIM_COEFF;
         }
-        const double KyRp0 = Kyg0 / (1 - c->epsilong);               /* (4.89) */
-        const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime);      /* (4.88) */
+        const double KyRp0 = Kyg0 / (1 - c->epsilong);          /* (4.89) */
+        const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime); /* (4.88) */
         /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
         if (DHyp != 0)
-            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * mf_sign_m(c->Vcx); /* (4.80) */
+            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) *
+                   mf_sign_m(c->Vcx); /* (4.80) */
     }
     if (c->turn_slip) {
         const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya); /* (4.E39) */
@@ -354,22 +356,23 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
         SHy = (p->PHY1 + p->PHY2 * dfz) * p->LHY +
               ((Kyg0 * gamma_star - SVyg) / (Kya + MF_EPSILON * mf_sign_p(Kya))) * zeta0 + zeta4 -
               1; /* (4.E27) */
-    double SVy = Fz * (p->PVY1 + p->PVY2 * dfz) * p->LVY * c->LMUY_prime * zeta2 + SVyg; /* (4.E29) */
+    double SVy =
+        Fz * (p->PVY1 + p->PVY2 * dfz) * p->LVY * c->LMUY_prime * zeta2 + SVyg; /* (4.E29) */
     if (c->low_speed) {
         SVy *= c->reduction_smooth;
         SHy *= c->reduction_smooth;
     }
-    const double alphay = c->alpha_star + SHy; /* (4.E20) */
-    const double Cy = p->PCY1 * p->LCY;        /* (4.E21) */
+    const double alphay = c->alpha_star + SHy;                  /* (4.E20) */
+    const double Cy = p->PCY1 * p->LCY;                         /* (4.E21) */
     double muy = mf_muy(p, dfz, dpi, gamma_star, c->LMUY_star); /* (4.E23) */
-    const double Dy = muy * Fz * zeta2;                                  /* (4.E22) */
-    double Ey = mf_Ey(p, dfz, gamma_star, mf_sign_p(alphay)); /* (4.E24) */
+    const double Dy = muy * Fz * zeta2;                         /* (4.E22) */
+    double Ey = mf_Ey(p, dfz, gamma_star, mf_sign_p(alphay));   /* (4.E24) */
     if (c->limits && Ey > 1) {
         Ey = 1;
         c->flags |= MFT_LIM_COEFF;
     }
     const double By = Kya / (Cy * Dy + MF_EPSILON * mf_sign_p(Dy)); /* (4.E26) */
-    double Fy0 = Dy * sin(Cy * mf_atan(By * alphay, Ey)) + SVy; /* (4.E19) */
+    double Fy0 = Dy * sin(Cy * mf_atan(By * alphay, Ey)) + SVy;     /* (4.E19) */
     if (c->alpha_star_mode && c->Vcx < 0)
         Fy0 = -Fy0;
     if (Fz == 0)
@@ -392,18 +395,18 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
 static double gxa(mf_point *c)
 {
     const mft_params *p = c->p;
-    const double Cxa = p->RCX1;                  /* (4.E55) */
-    double Exa = mf_Exa(p, c->dfz);              /* (4.E56) */
+    const double Cxa = p->RCX1;     /* (4.E55) */
+    double Exa = mf_Exa(p, c->dfz); /* (4.E56) */
     if (c->limits && Exa > 1) {
         Exa = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    const double SHxa = p->RHX1; /* (4.E57) */
-    const double Bxa = mf_Bxa(p, c->kappa, c->gamma_star);    /* (4.E54) */
-    const double alphas = c->alpha_star + SHxa;                /* (4.E53) */
+    const double SHxa = p->RHX1;                           /* (4.E57) */
+    const double Bxa = mf_Bxa(p, c->kappa, c->gamma_star); /* (4.E54) */
+    const double alphas = c->alpha_star + SHxa;            /* (4.E53) */
     const double b0 = Bxa * SHxa;
     const double Gxa0 = b0 == 0 ? 1 : mf_weighting(Bxa, Cxa, Exa, SHxa); /* (4.E52) */
-    return mf_weighting(Bxa, Cxa, Exa, alphas) / Gxa0;                  /* (4.E51) */
+    return mf_weighting(Bxa, Cxa, Exa, alphas) / Gxa0;                   /* (4.E51) */
 }
 
 /* Weighting of Fy under longitudinal slip (4.E59)-(4.E65) and the kappa-induced side force
@@ -414,16 +417,17 @@ static double gyk(mf_point *c, double muy, double zeta2, double *SVyk_out)
     const double dfz = c->dfz, gs = c->gamma_star, as = c->alpha_star, kappa = c->kappa;
     const double DVyk = muy * c->Fz * (p->RVY1 + p->RVY2 * dfz + p->RVY3 * gs) *
                         mf_cos_atan(p->RVY4 * as) * zeta2; /* (4.E67) */
-    double SVyk = DVyk == 0 ? 0 : DVyk * sin(p->RVY5 * fm_atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
-    const double SHyk = p->RHY1 + p->RHY2 * dfz;                          /* (4.E65) */
-    double Eyk = mf_Eyk(p, dfz);                                          /* (4.E64) */
+    double SVyk =
+        DVyk == 0 ? 0 : DVyk * sin(p->RVY5 * fm_atan(p->RVY6 * kappa)) * p->LVYKA; /* (4.E66) */
+    const double SHyk = p->RHY1 + p->RHY2 * dfz;                                   /* (4.E65) */
+    double Eyk = mf_Eyk(p, dfz);                                                   /* (4.E64) */
     if (c->limits && Eyk > 1) {
         Eyk = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    const double Cyk = p->RCY1;                                                     /* (4.E63) */
-    const double Byk = mf_Byk(p, as, gs);                                          /* (4.E62) */
-    const double kappas = kappa + SHyk;                                            /* (4.E61) */
+    const double Cyk = p->RCY1;           /* (4.E63) */
+    const double Byk = mf_Byk(p, as, gs); /* (4.E62) */
+    const double kappas = kappa + SHyk;   /* (4.E61) */
     const double b0 = Byk * SHyk;
     const double Gyk0 = b0 == 0 ? 1 : mf_weighting(Byk, Cyk, Eyk, SHyk); /* (4.E60) */
     const double Gyk = mf_weighting(Byk, Cyk, Eyk, kappas) / Gyk0;       /* (4.E59) */
@@ -528,7 +532,7 @@ static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega
         x = -C / B;
     double rho_zfr = x * R0;
     if (!(rho_zfr > 0))
-        rho_zfr = 0; /* MATLAB max(NaN, 0) = 0 */
+        rho_zfr = 0;              /* MATLAB max(NaN, 0) = 0 */
     double rl = Romega - rho_zfr; /* (A3.2) */
     *Rl = rl > 0 ? rl : 0;
     double rho_z = Fz == 0 ? RHO_AT_ZERO_LOAD : rho_zfr;
@@ -612,8 +616,8 @@ static double fz62(const fz62_ctx *z, double Rl, double *rho_out, double *dFz)
  * in about 1 % of points and sometimes lands on a root above R_omega, where only the camber
  * term deflects the tyre: see docs/mfeval-choices.md.) When even Rl = R_omega gives more load
  * than Fz (light load and camber), the tyre sits at R_omega. */
-static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, double *rho,
-                          double *Rl, double *Cz)
+static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, double *rho, double *Rl,
+                          double *Cz)
 {
     const double Fz = c->uFz, R0 = c->p->UNLOADED_RADIUS;
     fz62_ctx z;
@@ -737,7 +741,8 @@ static void relaxation(const mf_point *c, double Kxk, double Kya, mft_output *o)
     o->Cy = p->LATERAL_STIFFNESS * (1 + p->PCFY1 * dfz + p->PCFY2 * dfz * dfz) *
             (1 + p->PCFY3 * dpi); /* (18) */
     if (c->mf52) {
-        o->sigmax = (p->PTX1 + p->PTX2 * dfz) * exp(-p->PTX3 * dfz) * p->LSGKP * R0 * Fz / p->FNOMIN;
+        o->sigmax =
+            (p->PTX1 + p->PTX2 * dfz) * exp(-p->PTX3 * dfz) * p->LSGKP * R0 * Fz / p->FNOMIN;
         const double sigmayg = 1 - p->PKY3 * fabs(c->gamma);
         const double PTYfzn = p->PTY2 * c->Fz0_prime;
         o->sigmay = p->PTY1 * sin(2 * fm_atan(Fz / PTYfzn)) * sigmayg * R0 * p->LFZO * p->LSGAL;
@@ -756,8 +761,8 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     const double R0 = p->UNLOADED_RADIUS;
 
     double Re, Romega;
-    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, &Re,
-                     &Romega, &c->omega);
+    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, &Re, &Romega,
+                     &c->omega);
     if (c->turn_slip)
         turn_slip_spin(c);
 
@@ -777,19 +782,19 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
      * below it when limits apply (but 0 at zero load). */
     const double Fz = c->limits ? (c->Fz <= 0 ? 0 : c->Fz_low) : c->Fz;
     const double dfz = c->dfz, gamma = c->gamma, gs = c->gamma_star, as = c->alpha_star;
-    const double SHt = mf_SHt(p, dfz, gs);                                      /* (4.E35) */
-    const double Kya_prime = f.Kya + MF_EPSILON * mf_sign_p(f.Kya);                /* (4.E39) */
-    const double SHf = f.SHy + f.SVy / Kya_prime;                               /* (4.E38) */
-    const double alphar = as + SHf;                                             /* (4.E37) */
-    const double alphat = as + SHt;                                             /* (4.E34) */
-    const double zeta5 = c->turn_slip ? mf_cos_atan(p->QDTP1 * R0 * c->phi) : 1;   /* (4.91) */
+    const double SHt = mf_SHt(p, dfz, gs);                                       /* (4.E35) */
+    const double Kya_prime = f.Kya + MF_EPSILON * mf_sign_p(f.Kya);              /* (4.E39) */
+    const double SHf = f.SHy + f.SVy / Kya_prime;                                /* (4.E38) */
+    const double alphar = as + SHf;                                              /* (4.E37) */
+    const double alphat = as + SHt;                                              /* (4.E34) */
+    const double zeta5 = c->turn_slip ? mf_cos_atan(p->QDTP1 * R0 * c->phi) : 1; /* (4.91) */
     /* (A60) instead of (4.E43): gamma, not |gamma*|, on QDZ3 (matches TNO); zeta5 added */
     const double Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
                       (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) *
                       p->LTR * zeta5;
     /* (A58) instead of (4.E40), which needs a QBZ6 no file has */
     const double Bt = mf_Bt(p, dfz, gamma, c->LMUY_star);
-    const double Ct = p->QCZ1; /* (4.E41) */
+    const double Ct = p->QCZ1;                       /* (4.E41) */
     double Et = mf_Et(p, dfz, gs, Bt * Ct * alphat); /* (4.E44) */
     if (c->limits && Et > 1) {
         Et = 1;
@@ -800,17 +805,19 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     if (c->turn_slip) {
         zeta0 = 0;
         zeta6 = mf_cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
-        double Mzp_inf = p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
+        double Mzp_inf =
+            p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
         if (Mzp_inf < 0)
-            Mzp_inf = 1e-6; /* MFeval: must stay > 0 */
-        const double CDrp = p->QDRP1;                      /* (4.96) */
+            Mzp_inf = 1e-6;                                   /* MFeval: must stay > 0 */
+        const double CDrp = p->QDRP1;                         /* (4.96) */
         const double DDrp = Mzp_inf / sin(0.5 * M_PI * CDrp); /* (4.94) */
         const double Kzgr0 = Fz * R0 *
                              (p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma))) *
-                             p->LKZC; /* (4.99) as MFeval has it */
+                             p->LKZC;                                  /* (4.99) as MFeval has it */
         const double BDrp = Kzgr0 / (CDrp * DDrp * (1 - c->epsilong)); /* equation manual */
         const double Drp = DDrp == 0 ? 0 : DDrp * sin(CDrp * fm_atan(BDrp * R0 * c->phit));
-        const double Mzp90 = Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
+        const double Mzp90 =
+            Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
         double x = Mzp90 / fabs(Drp);
         if (Drp == 0 || !isfinite(x)) {
             /* MFeval: 0/0 or x/0 -> NaN. Take the limit phit -> 0 of the ratio (both vanish
@@ -831,13 +838,15 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
                                gs * p->LKZC * zeta0) *
                           c->LMUY_star * sVx * cos(as) +
                       zeta8 - 1; /* (4.E47) */
-    const double Br = (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f.By * f.Cy) * zeta6; /* (4.E45) */
+    const double Br =
+        (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f.By * f.Cy) * zeta6; /* (4.E45) */
 
     /* Combined-slip aligning moment (calculateMz) with (A54)-(A56) for (4.E76)-(4.E78). */
     const double kr = (Kxk / Kya_prime) * (Kxk / Kya_prime) * c->kappa * c->kappa;
     const double alphar_eq = fm_atan(sqrt(mf_sq(tan(alphar)) + kr)) * mf_sign_m(alphar); /* (A54) */
     const double alphat_eq = fm_atan(sqrt(mf_sq(tan(alphat)) + kr)) * mf_sign_m(alphat); /* (A55) */
-    const double s = R0 * (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
+    const double s = R0 *
+                     (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
                      p->LS; /* (A56) */
     double Mzr = Dr * (Cr_is_one ? mf_cos_atan(Br * alphar_eq)
                                  : cos_cr(Cr_arg, fm_atan(Br * alphar_eq))); /* (4.E75) */
@@ -845,7 +854,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     mf_fy0 f0 = f;
     if (c->gamma_star != 0)
         fy0(c, 0, &f0, &f);
-    const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
+    const double Fy_prime = Gyk * f0.Fy0;                                       /* (4.E74) */
     double t = Dt * cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
     t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
     if (c->low_speed) {
@@ -957,8 +966,10 @@ mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft
                       p->FITTYP);
         return MFT_ERR_MODEL;
     }
-    const double v[] = {in->Fz, in->kappa, in->alpha, in->gamma, in->phit, in->Vx, in->P, in->omega};
-    static const char *const names[] = {"Fz", "kappa", "alpha", "gamma", "phit", "Vx", "P", "omega"};
+    const double v[] = {in->Fz,   in->kappa, in->alpha, in->gamma,
+                        in->phit, in->Vx,    in->P,     in->omega};
+    static const char *const names[] = {"Fz",   "kappa", "alpha", "gamma",
+                                        "phit", "Vx",    "P",     "omega"};
     for (int i = 0; i < 8; ++i) {
         if (!isfinite(v[i])) {
             memset(out, 0, sizeof *out);

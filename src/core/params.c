@@ -197,9 +197,7 @@ mft_status mft_params_finalize(mft_params *p, mft_error *err)
         p->model = MFT_MODEL_MF52;
     else {
         p->model = MFT_MODEL_NONE;
-        const char *why = f == 5   ? " (MF-Tyre 5.0/5.1)"
-                          : f == 60 ? " (MF-Tyre 6.0)"
-                                    : "";
+        const char *why = f == 5 ? " (MF-Tyre 5.0/5.1)" : f == 60 ? " (MF-Tyre 6.0)" : "";
         mft_set_error(err, MFT_ERR_MODEL, "", 0,
                       "FITTYP = %g%s is not supported: expected 61 (MF 6.1), 62 (MF 6.2), or "
                       "6/21 (MF 5.2)",
