@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "vec3.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/transient.h"
@@ -66,27 +67,6 @@ typedef struct rig_result {
     int finite;
 } rig_result;
 
-static void cross(const double a[3], const double b[3], double o[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
-}
-
-static double dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void unit(double a[3])
-{
-    double l = sqrt(dot(a, a));
-    a[0] /= l;
-    a[1] /= l;
-    a[2] /= l;
-}
 
 /* Body rotation whose columns (body x, y, z in world) are c0, c1, c2. */
 static void set_rotation(dBodyID b, const double c0[3], const double c1[3], const double c2[3])

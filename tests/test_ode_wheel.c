@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "vec3.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/transient.h"
@@ -52,27 +53,6 @@
 
 static mft_params tyre;
 
-static void cross(const double a[3], const double b[3], double o[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
-}
-
-static double dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void unit(double a[3])
-{
-    double l = sqrt(dot(a, a));
-    a[0] /= l;
-    a[1] /= l;
-    a[2] /= l;
-}
 
 static double wheel_mass(void)
 {
