@@ -67,7 +67,6 @@ typedef struct rig_result {
     int finite;
 } rig_result;
 
-
 /* Body rotation whose columns (body x, y, z in world) are c0, c1, c2. */
 static void set_rotation(dBodyID b, const double c0[3], const double c1[3], const double c2[3])
 {

@@ -53,7 +53,6 @@
 
 static mft_params tyre;
 
-
 static double wheel_mass(void)
 {
     return tyre.MASS1 > 0 ? tyre.MASS1 : 10.0;
