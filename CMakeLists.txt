@@ -12,10 +12,11 @@ option(MFT_BUILD_TESTS "Build the tests" ${MFT_TOP_LEVEL})
 option(MFT_BUILD_DEMOS "Build the command-line programs" ${MFT_TOP_LEVEL})
 option(MFT_WITH_ODE "Build the ODE wheel binding (needs ODE, double precision)" ON)
 option(MFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MFT_TSAN "Build with ThreadSanitizer (not together with MFT_SANITIZE)" OFF)
 option(MFT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 if(NOT MFT_TOP_LEVEL)
-  mark_as_advanced(MFT_BUILD_TESTS MFT_BUILD_DEMOS MFT_WITH_ODE MFT_SANITIZE MFT_FUZZ)
+  mark_as_advanced(MFT_BUILD_TESTS MFT_BUILD_DEMOS MFT_WITH_ODE MFT_SANITIZE MFT_TSAN MFT_FUZZ)
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -42,6 +43,10 @@ if(MFT_SANITIZE)
   target_compile_options(mft_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(mft_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(MFT_TSAN)
+  target_compile_options(mft_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(mft_warnings INTERFACE -fsanitize=thread)
 endif()
 
 # ---- tyre core (no ODE) -------------------------------------------------------------------------

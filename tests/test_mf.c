@@ -1,6 +1,7 @@
 /* test_mf.c: the evaluator beyond parity: modes, bad inputs, mirroring, the places where
  * MFeval is not finite, limit flags, iKya, batch = single. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -330,6 +331,56 @@ static void test_mf62_radius(void)
     CHECK_INT(above_free, 0);
 }
 
+/* Evaluation is reentrant: threads sharing one const mft_params get the single-thread answers. */
+enum { THREADS = 4, THREAD_POINTS = 3000 };
+typedef struct thread_job {
+    const mft_params *p;
+    const mft_input *in;
+    mft_output *out;
+} thread_job;
+
+static void *thread_eval(void *arg)
+{
+    thread_job *job = arg;
+    mft_mode mode;
+    mft_mode_decode(112, &mode, NULL);
+    mode.side = MFT_SIDE_LEFT;
+    for (int i = 0; i < THREAD_POINTS; ++i)
+        mft_eval(job->p, &job->in[i], mode, &job->out[i], NULL);
+    return NULL;
+}
+
+static void test_threads(const mft_params *p)
+{
+    static mft_input in[THREAD_POINTS];
+    static mft_output ref[THREAD_POINTS], got[THREADS][THREAD_POINTS];
+    unsigned seed = 4242;
+    for (int i = 0; i < THREAD_POINTS; ++i)
+        in[i] = (mft_input){urand(&seed, 0, 9000),
+                            urand(&seed, -0.5, 0.5),
+                            urand(&seed, -0.5, 0.5),
+                            urand(&seed, -0.1, 0.1),
+                            urand(&seed, -0.1, 0.1),
+                            urand(&seed, 0, 40),
+                            0,
+                            0};
+    thread_job job = {p, in, ref};
+    thread_eval(&job);
+    pthread_t t[THREADS];
+    thread_job jobs[THREADS];
+    for (int k = 0; k < THREADS; ++k) {
+        jobs[k] = (thread_job){p, in, got[k]};
+        CHECK_INT(pthread_create(&t[k], NULL, thread_eval, &jobs[k]), 0);
+    }
+    int none[MFT_OUTPUT_COUNT] = {0}, mismatches = 0;
+    for (int k = 0; k < THREADS; ++k) {
+        pthread_join(t[k], NULL);
+        for (int i = 0; i < THREAD_POINTS; ++i)
+            mismatches += !same_output(&ref[i], &got[k][i], none);
+    }
+    CHECK_INT(mismatches, 0);
+}
+
 int main(void)
 {
     mft_params p61, book;
@@ -344,5 +395,6 @@ int main(void)
     test_ikya();
     test_batch(&p61);
     test_mf62_radius();
+    test_threads(&p61);
     return check_report("test_mf");
 }
