@@ -16,6 +16,10 @@ foreach(src ${MFT_TEST_SOURCES})
     MFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MFT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  if(name MATCHES "noalloc$")
+    # Counts heap allocations of our code by wrapping malloc & co. at link time (GNU ld).
+    target_link_options(${name} PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 

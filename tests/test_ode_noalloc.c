@@ -1,0 +1,79 @@
+/* test_ode_noalloc.c: the per-step wheel update (ground ray, kinematics, transient, vertical
+ * model, evaluation, apply) allocates nothing in mftyre's code, on a plane and on a callback
+ * ground, in all three dynamics. (ODE's own allocations inside libode are not counted.) */
+#include <ode/ode.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "alloc_count.h"
+#include "check.h"
+#include "mftyre/mftyre.h"
+#include "mftyre/ode.h"
+
+static int flat_ground(void *user, double x, double y, double *z, double normal[3],
+                       double *mu_scale)
+{
+    (void)user;
+    (void)x;
+    (void)y;
+    *z = 0;
+    normal[0] = normal[1] = 0;
+    normal[2] = 1;
+    *mu_scale = 1;
+    return 1;
+}
+
+int main(void)
+{
+    dInitODE2(0);
+    mft_params tyre;
+    mft_error err;
+    char path[512];
+    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
+    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
+        CHECK_MSG(0, "cannot load %s", path);
+        return check_report("test_ode_noalloc");
+    }
+    long steps = 0;
+    for (int ground = 0; ground < 2; ++ground) {
+        for (int dyn = MFT_DYN_STEADY; dyn <= MFT_DYN_NONLINEAR; ++dyn) {
+            dWorldID world = dWorldCreate();
+            dSpaceID space = dSimpleSpaceCreate(0);
+            dWorldSetGravity(world, 0, 0, -9.81);
+            dCreatePlane(space, 0, 0, 1, 0);
+            dBodyID body = dBodyCreate(world);
+            dMass m;
+            dMassSetCylinderTotal(&m, 20.0, 2, 0.3, 0.2);
+            dBodySetMass(body, &m);
+            dBodySetPosition(body, 0, 0, 0.30);
+            dBodySetLinearVel(body, 15, 0, 0);
+            dBodySetAngularVel(body, 0, 15 / 0.3 * 1.02, 0);
+            mft_ode_wheel_def def = mft_ode_wheel_def_default();
+            def.body = body;
+            def.params = &tyre;
+            def.dynamics = (mft_dynamics)dyn;
+            if (ground)
+                def.ground_fn = flat_ground;
+            else
+                def.ground_space = space;
+            mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+            CHECK_MSG(w != NULL, "create: %s", err.message);
+            if (!w)
+                continue;
+            alloc_count = 0;
+            for (int i = 0; i < 300; ++i, ++steps) {
+                mft_ode_wheel_step(w, 1e-3, &err);
+                long ours = alloc_count;
+                dWorldStep(world, 1e-3);
+                alloc_count = ours; /* dWorldStep is ODE's business */
+            }
+            CHECK_INT(alloc_count, 0);
+            mft_ode_wheel_destroy(w);
+            dSpaceDestroy(space);
+            dWorldDestroy(world);
+        }
+    }
+    printf("test_ode_noalloc: %ld wheel steps without a heap allocation in mftyre\n", steps);
+    dCloseODE();
+    return check_report("test_ode_noalloc");
+}
