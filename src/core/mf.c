@@ -650,16 +650,16 @@ static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, doub
     if (f_hi >= 0) {
         x = hi; /* no deflection smaller than the camber's own */
     } else {
-        /* walk down from the guess until the load exceeds Fz */
-        double step = guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0;
-        lo = Romega - step;
+        /* walk down from the guess, in growing steps, until the load exceeds Fz */
+        const double first = guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0;
+        double step = 0.25 * first;
+        lo = Romega - first;
         f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
         for (int i = 0; i < 60 && f_lo < 0; ++i) {
             hi = lo;
             f_hi = f_lo;
-            step *= 0.25;
             lo -= step;
-            step *= 8;
+            step *= 2;
             f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
         }
         if (!(f_lo >= 0)) {
