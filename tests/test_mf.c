@@ -212,6 +212,25 @@ static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
     CHECK(o.rho > 0.005 && o.rho < 0.05);
 }
 
+/* A degenerate file (Model_Unstable: VERTICAL_STIFFNESS = 0, WIDTH = 0) makes MFeval divide
+ * by zero (Re, rho, the patch): ours are 0 and flagged, never NaN. */
+static void test_degenerate_file(void)
+{
+    mft_params p;
+    CHECK(load("Model_Unstable.tir", &p));
+    mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
+    mft_output o;
+    CHECK_INT(mft_eval(&p, &in, mft_mode_default(), &o, NULL), MFT_OK);
+    CHECK(all_finite(&o));
+    CHECK(o.limits & MFT_LIM_NONFINITE);
+    CHECK_NEAR(o.Re, 0, 0, 0);
+    /* A good file at the same point raises no such flag. */
+    mft_params q;
+    CHECK(load("MagicFormula61_Paramerters.tir", &q));
+    CHECK_INT(mft_eval(&q, &in, mft_mode_default(), &o, NULL), MFT_OK);
+    CHECK(!(o.limits & MFT_LIM_NONFINITE));
+}
+
 static void test_limits(const mft_params *p)
 {
     mft_mode mode = mft_mode_default();
@@ -392,6 +411,7 @@ int main(void)
     test_mirror(&p61);
     test_mfeval_nonfinite(&p61, &book);
     test_limits(&p61);
+    test_degenerate_file();
     test_ikya();
     test_batch(&p61);
     test_mf62_radius();

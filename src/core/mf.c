@@ -15,7 +15,6 @@
  */
 #include <math.h>
 #include <stddef.h>
-#include <stdint.h>
 #include <string.h>
 
 #include "mftyre/mftyre.h"
@@ -908,21 +907,20 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
  * parameter sets (zero stiffness, zero width); a simulation must never see those. */
 /* mft_output is MFT_OUTPUT_COUNT doubles in list order, then the flags: checked here once so
  * that the outputs can be read as an array (a copy, no aliasing tricks). */
-_Static_assert(offsetof(mft_output, Kxk) == (MFT_OUTPUT_COUNT - 1) * sizeof(double),
+_Static_assert(MFT_OUTPUT_COUNT % 2 == 0 &&
+                   offsetof(mft_output, Kxk) == (MFT_OUTPUT_COUNT - 1) * sizeof(double),
                "mft_output must be its outputs in order, without padding");
 
 static void sanitize(mft_output *o)
 {
     double v[MFT_OUTPUT_COUNT];
     memcpy(v, o, sizeof v);
-    /* A double is finite unless all its exponent bits are set. */
-    unsigned bad = 0;
-    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i) {
-        uint64_t u;
-        memcpy(&u, &v[i], sizeof u);
-        bad |= ((u >> 52) & 0x7ff) == 0x7ff;
+    /* x - x is 0 for a finite x and NaN otherwise; four partial sums keep it short. */
+    double s[4] = {0, 0, 0, 0};
+    for (int i = 0; i + 1 < MFT_OUTPUT_COUNT; i += 2) {
+        s[(i / 2) & 3] += (v[i] - v[i]) + (v[i + 1] - v[i + 1]);
     }
-    if (!bad)
+    if ((s[0] + s[1]) + (s[2] + s[3]) == 0)
         return;
     for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
         if (!isfinite(v[i]))
