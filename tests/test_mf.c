@@ -1,5 +1,6 @@
 /* test_mf.c: the evaluator beyond parity: modes, bad inputs, mirroring, the places where
  * MFeval is not finite, limit flags, iKya, batch = single. */
+#include <dirent.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -400,6 +401,78 @@ static void test_threads(const mft_params *p)
     CHECK_INT(mismatches, 0);
 }
 
+/* Every file that loads evaluates over its own ranges in all six modes without a substitute
+ * for a non-finite value, except where documented: turn-slip modes of files whose Kzgr0 is
+ * zero (MFeval's Mz is NaN there, docs/mfeval-choices.md) or at zero load, and the deliberately
+ * degenerate Model_Unstable. Returns the files evaluated. */
+static int sweep_file(const char *path, const char *name)
+{
+    mft_params p;
+    if (mft_tir_load(path, NULL, &p, NULL) != MFT_OK)
+        return 0;
+    const int codes[] = {111, 121, 211, 221, 112, 122};
+    const int degenerate = strstr(name, "Model_Unstable") != NULL;
+    int flagged_plain = 0, unconverged = 0;
+    for (int m = 0; m < 6; ++m) {
+        mft_mode mode;
+        mft_mode_decode(codes[m], &mode, NULL);
+        for (int i = 0; i < 300; ++i) {
+            /* low-discrepancy points over the file's ranges, both directions of travel */
+            double r1 = fmod(i * 0.6180339887, 1), r2 = fmod(i * 0.4142135624, 1),
+                   r3 = fmod(i * 0.7320508076, 1);
+            mft_input in = {p.FZMIN + (p.FZMAX - p.FZMIN) * r1,
+                            p.KPUMIN + (p.KPUMAX - p.KPUMIN) * r2,
+                            p.ALPMIN + (p.ALPMAX - p.ALPMIN) * r3,
+                            p.CAMMIN + (p.CAMMAX - p.CAMMIN) * r1 * r2,
+                            (r3 - 0.5) * 0.2,
+                            -5 + 45 * r2,
+                            0,
+                            i % 4 ? 0 : 40};
+            mft_output o;
+            CHECK_INT(mft_eval(&p, &in, mode, &o, NULL), MFT_OK);
+            CHECK(all_finite(&o));
+            if ((o.limits & MFT_LIM_NONFINITE) && !mode.turn_slip)
+                ++flagged_plain;
+            if (o.limits & MFT_LIM_RL_UNCONVERGED)
+                ++unconverged;
+        }
+    }
+    if (degenerate)
+        CHECK(flagged_plain > 0);
+    else
+        CHECK_MSG(flagged_plain == 0, "%s: %d points needed a finite substitute", name,
+                  flagged_plain);
+    CHECK_MSG(unconverged == 0, "%s: %d loaded radii unconverged", name, unconverged);
+    return 1;
+}
+
+static void test_all_files(void)
+{
+    char dirs[3][600];
+    snprintf(dirs[0], sizeof dirs[0], "%s/tyres", MFT_SOURCE_DIR);
+    snprintf(dirs[1], sizeof dirs[1], "%s/tyres", MFT_SHARED_DIR);
+    snprintf(dirs[2], sizeof dirs[2], "%s/tyres-extra", MFT_SHARED_DIR);
+    int files = 0;
+    for (int d = 0; d < 3; ++d) {
+        DIR *dir = opendir(dirs[d]);
+        if (!dir)
+            continue; /* ../shared is absent on a plain checkout */
+        struct dirent *e;
+        while ((e = readdir(dir)) != NULL) {
+            size_t n = strlen(e->d_name);
+            if (n < 4 || strcmp(e->d_name + n - 4, ".tir") != 0)
+                continue;
+            char path[2048];
+            if (snprintf(path, sizeof path, "%s/%s", dirs[d], e->d_name) >= (int)sizeof path)
+                continue;
+            files += sweep_file(path, e->d_name);
+        }
+        closedir(dir);
+    }
+    printf("test_mf: %d tyre files evaluated over their ranges in all six modes\n", files);
+    CHECK(files >= 7); /* the shipped MF files at least */
+}
+
 int main(void)
 {
     mft_params p61, book;
@@ -416,5 +489,6 @@ int main(void)
     test_batch(&p61);
     test_mf62_radius();
     test_threads(&p61);
+    test_all_files();
     return check_report("test_mf");
 }
