@@ -89,6 +89,21 @@ static void test_bad_inputs(const mft_params *p)
     mft_input in = {4000, 0, 0, 0, 0, 16, 0, 0};
     CHECK_INT(mft_eval(&raw, &in, mode, &o, &err), MFT_ERR_MODEL);
     CHECK_INT(mft_eval(NULL, &in, mode, &o, &err), MFT_ERR_ARGUMENT);
+    /* A side that is none of ASIS, LEFT, RIGHT is refused rather than taken as "mirror". */
+    mft_mode odd = mode;
+    odd.side = (mft_side)9;
+    CHECK_INT(mft_eval(p, &in, odd, &o, &err), MFT_ERR_MODE);
+    CHECK_STR_CONTAINS(err.message, "mode.side");
+    /* TYRESIDE: LEFT/RIGHT in any case and quoting; anything else is LEFT. */
+    mft_params q = *p;
+    const char *texts[] = {"Right", "'RIGHT'", " r ", "left", "L", "SYMMETRIC", "Rigth", ""};
+    const mft_side sides[] = {MFT_SIDE_RIGHT, MFT_SIDE_RIGHT, MFT_SIDE_RIGHT, MFT_SIDE_LEFT,
+                              MFT_SIDE_LEFT,  MFT_SIDE_LEFT,  MFT_SIDE_LEFT,  MFT_SIDE_LEFT};
+    for (int i = 0; i < 8; ++i) {
+        snprintf(q.TYRESIDE, sizeof q.TYRESIDE, "%s", texts[i]);
+        CHECK_INT(mft_params_finalize(&q, NULL), MFT_OK);
+        CHECK_INT(q.tyreside, sides[i]);
+    }
 }
 
 static int same_output(const mft_output *a, const mft_output *b, const int *negate)

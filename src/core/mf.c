@@ -964,6 +964,12 @@ mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft
                       p->FITTYP);
         return MFT_ERR_MODEL;
     }
+    if (mode.side != MFT_SIDE_ASIS && mode.side != MFT_SIDE_LEFT && mode.side != MFT_SIDE_RIGHT) {
+        memset(out, 0, sizeof *out);
+        mft_set_error(err, MFT_ERR_MODE, "", 0, "mode.side = %d is not ASIS, LEFT or RIGHT",
+                      (int)mode.side);
+        return MFT_ERR_MODE;
+    }
     const double v[] = {in->Fz,   in->kappa, in->alpha, in->gamma,
                         in->phit, in->Vx,    in->P,     in->omega};
     static const char *const names[] = {"Fz",   "kappa", "alpha", "gamma",

@@ -166,19 +166,41 @@ int mft_param_used(mft_model model, int turn_slip, int id)
     return 1;
 }
 
+int mft_parse_side(const char *text, mft_side *side)
+{
+    if (!text)
+        return 0;
+    while (*text == ' ' || *text == '\t' || *text == '\'')
+        ++text;
+    size_t n = strlen(text);
+    while (n > 0 && (text[n - 1] == ' ' || text[n - 1] == '\t' || text[n - 1] == '\''))
+        --n;
+    char word[8];
+    if (n == 0 || n >= sizeof word)
+        return 0;
+    for (size_t i = 0; i < n; ++i)
+        word[i] = (char)toupper((unsigned char)text[i]);
+    word[n] = '\0';
+    if (strcmp(word, "LEFT") == 0 || strcmp(word, "L") == 0) {
+        *side = MFT_SIDE_LEFT;
+        return 1;
+    }
+    if (strcmp(word, "RIGHT") == 0 || strcmp(word, "R") == 0) {
+        *side = MFT_SIDE_RIGHT;
+        return 1;
+    }
+    return 0;
+}
+
 mft_status mft_params_finalize(mft_params *p, mft_error *err)
 {
     if (!p) {
         mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "no parameter set");
         return MFT_ERR_ARGUMENT;
     }
-    /* Side: case-insensitive, blanks and quotes already stripped by the reader. */
-    const char *side = p->TYRESIDE;
-    while (*side == ' ' || *side == '\t' || *side == '\'')
-        ++side;
-    if (toupper((unsigned char)side[0]) == 'R')
-        p->tyreside = MFT_SIDE_RIGHT;
-    else
+    /* Side: LEFT or RIGHT, case-insensitive; anything else is MFeval's default LEFT (the
+     * reader warns about it). */
+    if (!mft_parse_side(p->TYRESIDE, &p->tyreside))
         p->tyreside = MFT_SIDE_LEFT;
 
     double f = p->FITTYP;

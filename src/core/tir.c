@@ -851,6 +851,11 @@ static mft_status finish(tir_parser *ps)
                         p->PROPERTY_FILE_FORMAT);
         return fail(ps, st, line, "%s", e.message);
     }
+    mft_side side;
+    if (p->given_str[MFT_S_TYRESIDE] && !mft_parse_side(p->TYRESIDE, &side))
+        warnf(ps, ps->seen_str[MFT_S_TYRESIDE],
+              "TYRESIDE = '%s' is neither LEFT nor RIGHT: taken as LEFT (MFeval's default)",
+              p->TYRESIDE);
     /* Refused numbers in line order: an error for the first one the model uses, warnings for
      * the ones it does not use. */
     int last = 0;
