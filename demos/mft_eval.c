@@ -37,6 +37,9 @@ static const struct {
     {"omega", "rad/s", "wheel spin speed (optional; 0 = estimated from Vx and kappa)"},
 };
 
+/* Longest input line accepted (bytes). */
+#define MAX_LINE (1 << 20)
+
 /* Most issues --check prints one by one; the count of the rest is still reported. */
 #define MAX_CHECK_ISSUES 64
 /* More columns than this in a header is certainly an error (there are 8 known ones). */
@@ -109,8 +112,10 @@ static void print_warning(void *user, const char *file, int line, const char *me
         fprintf(stderr, "warning: %s\n", message);
 }
 
-/* Reads one line of any length into *buf (grown with realloc), without the '\n' and without a
- * trailing '\r'. Returns its length, or -1 at end of file with nothing read, -2 out of memory. */
+/* Reads one line into *buf (grown with realloc), without its end: "\n", "\r\n" or a lone "\r"
+ * (old Mac files). Returns its length, or -1 at end of file with nothing read, -2 out of
+ * memory, -3 longer than MAX_LINE (a CSV row of eight numbers is a few hundred bytes: anything
+ * that long is not a CSV, e.g. /dev/zero). */
 static long read_line(FILE *f, char **buf, size_t *cap)
 {
     size_t len = 0;
@@ -118,6 +123,14 @@ static long read_line(FILE *f, char **buf, size_t *cap)
     while ((c = fgetc(f)) != EOF) {
         if (c == '\n')
             break;
+        if (c == '\r') {
+            int next = fgetc(f);
+            if (next != '\n' && next != EOF)
+                ungetc(next, f);
+            break;
+        }
+        if (len >= MAX_LINE)
+            return -3;
         if (len + 1 >= *cap) {
             size_t ncap = *cap ? *cap * 2 : 256;
             char *nbuf = realloc(*buf, ncap);
@@ -136,8 +149,6 @@ static long read_line(FILE *f, char **buf, size_t *cap)
             return -2;
         *cap = 1;
     }
-    if (len > 0 && (*buf)[len - 1] == '\r')
-        --len;
     (*buf)[len] = '\0';
     return (long)len;
 }
@@ -249,7 +260,9 @@ static int parse_row(char *line, const char *src, long lineno, const int *map, i
         char *end = NULL;
         errno = 0;
         double x = strtod(fields[i], &end);
-        if (fields[i][0] == '\0' || end == fields[i] || *end != '\0') {
+        /* decimal numbers only: strtod would also take hexadecimal ("0x10" = 16) */
+        const int hex = strpbrk(fields[i], "xX") != NULL;
+        if (fields[i][0] == '\0' || end == fields[i] || *end != '\0' || hex) {
             fprintf(stderr, "%s:%ld: column %s: \"%s\" is not a number\n", src, lineno, name,
                     fields[i]);
             return 0;
@@ -311,10 +324,6 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
     long lineno = 0, len;
     int map[MAX_HEADER_COLS], ncols = 0, have_header = 0, rc = EXIT_OK;
 
-    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
-        printf("%s%s", i ? "," : "", mft_output_name(i));
-    putchar('\n');
-
     while ((len = read_line(f, &line, &cap)) >= 0) {
         ++lineno;
         if (strlen(line) != (size_t)len) {
@@ -330,6 +339,10 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
                 break;
             }
             have_header = 1;
+            /* The output header only once the input's is good: a failed run prints no CSV. */
+            for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
+                printf("%s%s", i ? "," : "", mft_output_name(i));
+            putchar('\n');
             continue;
         }
         mft_input in;
@@ -356,6 +369,10 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
     }
     if (len == -2) {
         fprintf(stderr, "%s:%ld: out of memory reading the line\n", src, lineno + 1);
+        rc = EXIT_FAIL;
+    } else if (len == -3) {
+        fprintf(stderr, "%s:%ld: line longer than %d bytes: not a CSV of operating points\n", src,
+                lineno + 1, MAX_LINE);
         rc = EXIT_FAIL;
     } else if (rc == EXIT_OK && ferror(f)) {
         fprintf(stderr, "%s: read error\n", src);

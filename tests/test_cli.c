@@ -234,6 +234,21 @@ static void test_bad_input(void)
                     "bad.csv:2:", "Fz: nan is not finite");
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n1e999,0,0,0,0,16\n", "bad.csv:2:", "not finite");
     check_bad_input("# only a comment\n", "no header line", NULL);
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n0x10,0,0,0,0,16\n",
+                    "bad.csv:2:", "Fz: \"0x10\" is not a number");
+    /* A bad header writes no CSV at all. */
+    check_bad_input("Fz;kappa;alpha;gamma;phit;Vx\n", "unknown column", NULL);
+    CHECK_INT((long)strlen(result.out), 0);
+    /* Old Mac line ends (a lone CR) are line ends. */
+    write_file(MFT_CLI_TMP "/cr.csv", "Fz,kappa,alpha,gamma,phit,Vx\r4000,0.05,0.05,0,0,16\r");
+    CHECK_INT(run("\"" TYRE61 "\" \"" MFT_CLI_TMP "/cr.csv\"", NULL), EXIT_OK);
+    int lines = 0;
+    for (const char *c = result.out; (c = strchr(c, '\n')); ++c)
+        ++lines;
+    CHECK_INT(lines, 2);
+    /* Something that is not a CSV (no line end in 1 MiB) is refused, not swallowed. */
+    CHECK_INT(run("\"" TYRE61 "\" /dev/zero", NULL), EXIT_FAIL);
+    CHECK_STR_CONTAINS(result.err, "line longer than");
     /* The rows before a bad one are still written, the bad one is not. */
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.05,0,0,16\n4000,0,0,0,0,abc\n",
                     "bad.csv:3:", NULL);
