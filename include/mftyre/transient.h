@@ -30,7 +30,9 @@ extern "C" {
 
 /// Dynamics of the slip inputs (MFeval CPI block: 1 steady, 2 linear, 3 nonlinear).
 typedef enum mft_dynamics {
-    MFT_DYN_STEADY = 0,   /* slips straight from the velocities; mft_eval's low-speed model acts */
+    MFT_DYN_STEADY = 0,   /* slips straight from the velocities; mft_eval's low-speed model acts.
+                             Explicit: for rigs at speed, not for vehicles at low speed or
+                             large steps (docs/wheel.md, Limits) */
     MFT_DYN_LINEAR = 1,   /* first-order lag with sigma_x, sigma_y of the model at the current Fz */
     MFT_DYN_NONLINEAR = 2 /* as linear, sigma scaled by the tangent/initial slip stiffness ratio */
 } mft_dynamics;
