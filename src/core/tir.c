@@ -840,6 +840,15 @@ static mft_status finish(tir_parser *ps)
         bad_message(ps, MFT_P_FITTYP, msg, sizeof msg);
         return fail(ps, MFT_ERR_VALUE, ps->bad_line[MFT_P_FITTYP], "%s", msg);
     }
+    /* A side that is neither LEFT nor RIGHT is LEFT (MFeval's default), and says so: the text
+     * becomes LEFT, so that what is written back reads the same without the warning. */
+    mft_side side;
+    if (p->given_str[MFT_S_TYRESIDE] && !mft_parse_side(p->TYRESIDE, &side)) {
+        warnf(ps, ps->seen_str[MFT_S_TYRESIDE],
+              "TYRESIDE = '%s' is neither LEFT nor RIGHT: taken as LEFT (MFeval's default)",
+              p->TYRESIDE);
+        snprintf(p->TYRESIDE, sizeof p->TYRESIDE, "LEFT");
+    }
     mft_error e;
     memset(&e, 0, sizeof e);
     mft_status st = mft_params_finalize(p, &e);
@@ -851,11 +860,6 @@ static mft_status finish(tir_parser *ps)
                         p->PROPERTY_FILE_FORMAT);
         return fail(ps, st, line, "%s", e.message);
     }
-    mft_side side;
-    if (p->given_str[MFT_S_TYRESIDE] && !mft_parse_side(p->TYRESIDE, &side))
-        warnf(ps, ps->seen_str[MFT_S_TYRESIDE],
-              "TYRESIDE = '%s' is neither LEFT nor RIGHT: taken as LEFT (MFeval's default)",
-              p->TYRESIDE);
     /* Refused numbers in line order: an error for the first one the model uses, warnings for
      * the ones it does not use. */
     int last = 0;
