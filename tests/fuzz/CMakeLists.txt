@@ -24,8 +24,10 @@ endif()
 # the seed corpus of the source tree.
 set(MFT_FUZZ_WORK ${CMAKE_CURRENT_BINARY_DIR}/corpus-work)
 file(MAKE_DIRECTORY ${MFT_FUZZ_WORK})
+# The smoke run is reproducible: a fixed seed and a fixed number of runs from an empty work
+# corpus give the same inputs every time (long random runs are for people: README).
 add_test(NAME fuzz_tir_smoke
-  COMMAND fuzz_tir -max_total_time=20 -runs=2000000 -timeout=10 -rss_limit_mb=2048
+  COMMAND fuzz_tir -seed=1 -runs=60000 -max_total_time=60 -timeout=10 -rss_limit_mb=2048
           -max_len=16384 -dict=${CMAKE_CURRENT_SOURCE_DIR}/tir.dict
           ${MFT_FUZZ_WORK} ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 set_tests_properties(fuzz_tir_smoke PROPERTIES TIMEOUT 120)
