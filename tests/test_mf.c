@@ -488,6 +488,62 @@ static void test_all_files(void)
     CHECK(files >= 7); /* the shipped MF files at least */
 }
 
+/* Paths the MFeval reference never visits (it has no Vx < 0 rows and every scaling factor is 1
+ * in its four tyres), checked by properties Solver.m implies. */
+static void test_unreferenced_paths(const mft_params *p61)
+{
+    mft_mode plain = mft_mode_default();
+    unsigned seed = 2024;
+    int bad_backward = 0, bad_scale = 0;
+    for (int k = 0; k < 300; ++k) {
+        /* Backward running above VXLOW, no alpha star: Fx0 changes sign (Solver.m negates it for
+         * Vx < 0), nothing else in Fx depends on the direction; Fy does not change at all. */
+        mft_input f = {urand(&seed, 1000, 8000),
+                       urand(&seed, -0.3, 0.3),
+                       urand(&seed, -0.3, 0.3),
+                       urand(&seed, -0.1, 0.1),
+                       0,
+                       urand(&seed, 2, 30),
+                       0,
+                       0};
+        mft_input b = f;
+        b.Vx = -f.Vx;
+        mft_output of, ob;
+        mft_eval(p61, &f, plain, &of, NULL);
+        mft_eval(p61, &b, plain, &ob, NULL);
+        if (!(ob.Fx == -of.Fx && ob.Fy == of.Fy && ob.omega == -of.omega && ob.My == -of.My))
+            ++bad_backward;
+        /* LMUX and LMUY scale the friction coefficients they name, exactly (4.E13, 4.E23). */
+        mft_params q = *p61;
+        q.LMUX = 1.5;
+        q.LMUY = 0.75;
+        mft_output os;
+        mft_eval(&q, &f, plain, &os, NULL);
+        if (!(fabs(os.mux - 1.5 * of.mux) <= 1e-15 * fabs(of.mux) &&
+              fabs(os.muy - 0.75 * of.muy) <= 1e-15 * fabs(of.muy)))
+            ++bad_scale;
+    }
+    CHECK_INT(bad_backward, 0);
+    CHECK_INT(bad_scale, 0);
+    /* LKX and LKY scale the slip stiffnesses exactly (4.E15, 4.E25). */
+    mft_params q = *p61;
+    q.LKX = 2;
+    q.LKY = 3;
+    mft_input in = {4000, 0.01, 0.01, 0.02, 0, 20, 0, 0};
+    mft_output o1, o2;
+    mft_eval(p61, &in, plain, &o1, NULL);
+    mft_eval(&q, &in, plain, &o2, NULL);
+    CHECK_NEAR(o2.Kxk, 2 * o1.Kxk, 0, 1e-15);
+    CHECK_NEAR(o2.Kya, 3 * o1.Kya, 0, 1e-15);
+    /* Fz above FZMAX is saturated for the forces but reported as given. */
+    in.Fz = 2 * p61->FZMAX;
+    mft_eval(p61, &in, plain, &o1, NULL);
+    in.Fz = p61->FZMAX;
+    mft_eval(p61, &in, plain, &o2, NULL);
+    CHECK_NEAR(o1.Fx, o2.Fx, 0, 1e-15);
+    CHECK_NEAR(o1.Fz, 2 * p61->FZMAX, 0, 0);
+}
+
 int main(void)
 {
     mft_params p61, book;
@@ -505,5 +561,6 @@ int main(void)
     test_mf62_radius();
     test_threads(&p61);
     test_all_files();
+    test_unreferenced_paths(&p61);
     return check_report("test_mf");
 }
