@@ -87,24 +87,22 @@ static void effective_radius(const mft_params *p, double Vcx, double uFz, double
                              int omega_given, double omega_in, double *Re, double *Romega,
                              double *omega)
 {
-    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
-    const double Cz = p->VERTICAL_STIFFNESS * (1 + p->PFZ1 * dpi); /* (5) */
-    const double defl = (Fz0 / Cz) * (p->DREFF * fm_atan(p->BREFF * (uFz / Fz0)) +
-                                      p->FREFF * (uFz / Fz0)); /* (7), load part */
+    const double R0 = p->UNLOADED_RADIUS;
+    const double defl = mf_re_load_deflection(p, uFz, dpi); /* (7), load part */
     if (omega_given) {
         double w = omega_in + MATLAB_EPS;
-        double Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq((w * R0) / V0)); /* (1) */
+        double Rw = mf_free_radius(p, w); /* (1) */
         *omega = w;
         *Romega = Rw;
         *Re = Rw - defl; /* (7) */
         return;
     }
-    double re = R0 * 0.965, re_old = R0, w = 0, Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq(0.0));
+    double re = R0 * 0.965, re_old = R0, w = 0, Rw = mf_free_radius(p, 0);
     for (int i = 0; i < RE_MAX_ITER && fabs(re_old - re) > RE_TOL; ++i) {
         re_old = re;
-        w = (ukappa * Vcx + Vcx) / re;                         /* (2.5) */
-        Rw = R0 * (p->Q_RE0 + p->Q_V1 * mf_sq((w * R0) / V0)); /* (1) */
-        re = Rw - defl;                                        /* (7) */
+        w = (ukappa * Vcx + Vcx) / re; /* (2.5) */
+        Rw = mf_free_radius(p, w);     /* (1) */
+        re = Rw - defl;                /* (7) */
     }
     *omega = w;
     *Romega = Rw;
@@ -144,8 +142,7 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
         phit = phit * cos(alpha); /* MFeval: empirically matches TNO */
         c->low_speed = fabs(Vcx) <= VXLOW;
         if (c->low_speed) {
-            double Wvlow = 0.5 * (1 + cos(M_PI * (Vcx / VXLOW)));
-            c->reduction_smooth = 1 - Wvlow;
+            c->reduction_smooth = mf_low_speed_smooth(Vcx, VXLOW);
             double reduction_linear = fabs(Vcx / VXLOW);
             c->kappa_low = kappa * reduction_linear;
             phit = phit * reduction_linear;
@@ -507,11 +504,6 @@ static double rolling_moment(const mf_point *c, double Fx)
 
 /* --- vertical ---------------------------------------------------------------------------- */
 
-static double q_fz1(const mft_params *p) /* Besselink (4) solved for Q_FZ1 */
-{
-    return sqrt(mf_sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2);
-}
-
 /* MF 5.2 / 6.1 deflection: (A3.3) solved for rho (a quadratic in rho/R0). MFeval gets 0/0
  * when Q_FZ2 = 0 and reports rho = 0 and Cz = Inf; the equation is then linear and we solve
  * it as such (a loaded tyre deflects). */
@@ -523,7 +515,7 @@ static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega
     const double speed = p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega);
     const double fx = mf_sq(p->Q_FCX * Fx / Fz0), fy = mf_sq(p->Q_FCY * Fy / Fz0);
     const double external = (1 + speed - fx - fy) * (1 + p->PFZ1 * c->dpi) * Fz0;
-    const double A = p->Q_FZ2, B = q_fz1(p), C = -(Fz / external);
+    const double A = p->Q_FZ2, B = mf_q_fz1(p), C = -(Fz / external);
     double x;
     if (A != 0)
         x = (-B + sqrt(B * B - 4 * A * C)) / (2 * A);
@@ -543,7 +535,7 @@ static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega
  * the deflection and stiffness). What does not depend on Rl is computed once per point. */
 typedef struct fz62_ctx {
     const mft_params *p;
-    double Romega, gamma, abs_gamma, Fy, fcorr0, pressure, cam_k, cam_den, q_fz1;
+    double Romega, gamma, Fy, fcorr0, pressure, cam_scale, q_fz1;
 } fz62_ctx;
 
 static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, double Romega)
@@ -553,14 +545,11 @@ static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, doub
     z->p = p;
     z->Romega = Romega;
     z->gamma = gamma;
-    z->abs_gamma = fabs(gamma);
     z->Fy = Fy;
     z->fcorr0 = 1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - mf_sq((p->Q_FCX * Fx) / Fz0);
     z->pressure = 1 + p->PFZ1 * c->dpi;
-    const double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
-    z->cam_k = (rtw / 8) * fabs(tan(gamma));
-    z->cam_den = mf_sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma);
-    z->q_fz1 = q_fz1(p);
+    z->cam_scale = mf_camber_scale(p, gamma, Romega);
+    z->q_fz1 = mf_q_fz1(p);
 }
 
 /* Fz(Rl) and, when dFz is not NULL, dFz/dRl (for Newton's method; the chain rule through the
@@ -570,17 +559,10 @@ static double fz62(const fz62_ctx *z, double Rl, double *rho_out, double *dFz)
     const mft_params *p = z->p;
     const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
     const double r = Rl / z->Romega;
-    const double Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * z->gamma;
+    const double Sfyg = mf_Sfyg(p, r, z->gamma);
     const double free = z->Romega - Rl > 0; /* below the free radius */
     const double rho_zfr = free ? z->Romega - Rl : 0;
-    /* deflection caused by camber; 0/0 at gamma = 0 means none */
-    double rho_zg = 0, cam = 0;
-    if (z->cam_den != 0) {
-        cam = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma;
-        rho_zg = mf_sq(cam) * z->cam_k / z->cam_den;
-    }
-    rho_zg -= p->Q_CAM3 * rho_zfr * z->abs_gamma;
-    double rho_z = rho_zfr + rho_zg;
+    double rho_z = rho_zfr + mf_camber_deflection(p, Rl, z->gamma, rho_zfr, z->cam_scale);
     const int floored = !(rho_z > 1e-12);
     if (floored)
         rho_z = 1e-12;
@@ -592,9 +574,9 @@ static double fz62(const fz62_ctx *z, double Rl, double *rho_out, double *dFz)
     *rho_out = rho_z;
     if (dFz) {
         const double d_zfr = free ? -1 : 0;
-        double d_rho = d_zfr - p->Q_CAM3 * z->abs_gamma * d_zfr;
-        if (z->cam_den != 0)
-            d_rho += 2 * cam * (p->Q_CAM1 + 2 * p->Q_CAM2 * Rl) * z->gamma * z->cam_k / z->cam_den;
+        const double cam = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma;
+        double d_rho = d_zfr - p->Q_CAM3 * fabs(z->gamma) * d_zfr +
+                       2 * cam * (p->Q_CAM1 + 2 * p->Q_CAM2 * Rl) * z->gamma * z->cam_scale;
         if (floored)
             d_rho = 0;
         const double d_Sfyg = (p->Q_FYS2 + 2 * p->Q_FYS3 * r) * z->gamma / z->Romega;

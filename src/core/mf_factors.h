@@ -123,4 +123,59 @@ static inline double mf_Eyk(const mft_params *p, double dfz)
     return p->REY1 + p->REY2 * dfz; /* (4.E64) */
 }
 
+/* ---- radii and the vertical model: shared by mf.c and transient.c ---------------------- */
+
+/* Free-spinning radius with centrifugal growth, Besselink 2010 eq. (1). */
+static inline double mf_free_radius(const mft_params *p, double omega)
+{
+    return p->UNLOADED_RADIUS *
+           (p->Q_RE0 + p->Q_V1 * mf_sq((omega * p->UNLOADED_RADIUS) / p->LONGVL));
+}
+
+/* The load part of the effective rolling radius Re = R_omega - this, eq. (7), with the
+ * pressure-corrected vertical stiffness of eq. (5). Fz >= 0. */
+static inline double mf_re_load_deflection(const mft_params *p, double Fz, double dpi)
+{
+    const double Fz0 = p->FNOMIN, Cz = p->VERTICAL_STIFFNESS * (1 + p->PFZ1 * dpi); /* (5) */
+    return (Fz0 / Cz) * (p->DREFF * fm_atan(p->BREFF * (Fz / Fz0)) + p->FREFF * (Fz / Fz0));
+}
+
+/* Q_FZ1 from eq. (4) solved for it (NaN when Q_FZ2 is too large for the stiffness). */
+static inline double mf_q_fz1(const mft_params *p)
+{
+    return sqrt(mf_sq(p->VERTICAL_STIFFNESS * p->UNLOADED_RADIUS / p->FNOMIN) - 4 * p->Q_FZ2);
+}
+
+/* MF 6.2 (equation manual): lateral-force offset of the camber effect on the stiffness, at
+ * r = Rl / R_omega. */
+static inline double mf_Sfyg(const mft_params *p, double r, double gamma)
+{
+    return (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * gamma;
+}
+
+/* MF 6.2: the part of the camber deflection that does not depend on Rl, (rtw/8) |tan gamma| /
+ * ((Q_CAM1 R_omega + Q_CAM2 R_omega^2) gamma)^2 with the reference tread width rtw; 0 where
+ * gamma = 0 (the manual's 0/0: no camber, no camber deflection). */
+static inline double mf_camber_scale(const mft_params *p, double gamma, double Romega)
+{
+    const double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH;
+    const double den = mf_sq((p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma);
+    return den != 0 ? (rtw / 8) * fabs(tan(gamma)) / den : 0;
+}
+
+/* MF 6.2: deflection caused by camber at loaded radius Rl, for a free-rolling deflection
+ * rho_zfr = R_omega - Rl (>= 0) and the scale above. */
+static inline double mf_camber_deflection(const mft_params *p, double Rl, double gamma,
+                                          double rho_zfr, double scale)
+{
+    return mf_sq((p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma) * scale -
+           p->Q_CAM3 * rho_zfr * fabs(gamma);
+}
+
+/* MFeval's smooth low-speed reduction 1 - 0.5 (1 + cos(pi Vx / VXLOW)) for |Vx| <= VXLOW. */
+static inline double mf_low_speed_smooth(double Vx, double VXLOW)
+{
+    return 1 - 0.5 * (1 + cos(M_PI * (Vx / VXLOW)));
+}
+
 #endif

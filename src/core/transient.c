@@ -8,6 +8,7 @@
 
 #include "mftyre/transient.h"
 #include "core_internal.h"
+#include "mf_factors.h"
 
 /* Below this |Vx| (m/s) a slip ratio -Vsx/Vx is not formed in the steady dynamics: MFeval's
  * low-speed model multiplies it by |Vx|/VXLOW, which is 0 to machine precision here. */
@@ -21,7 +22,6 @@
 /* A spin speed of exactly 0 means "estimate omega" to mft_eval; a locked wheel is given as this
  * (rad/s) instead, far below any physical spin. */
 #define OMEGA_LOCKED 1e-300
-#define PI 3.14159265358979323846
 
 void mft_transient_init(mft_transient *s, mft_dynamics dynamics)
 {
@@ -56,24 +56,19 @@ double mft_low_speed_weight(const mft_params *p, double Vx)
     double VXLOW = low_speed(p);
     if (fabs(Vx) > VXLOW)
         return 1.0;
-    double Wvlow = 0.5 * (1.0 + cos(PI * Vx / VXLOW)); /* book (9.126) */
-    return 1.0 - Wvlow;
+    return mf_low_speed_smooth(Vx, VXLOW); /* book (9.126), as mft_eval */
 }
 
 void mft_effective_radius(const mft_params *p, double Fz, double omega, double P, double *Romega,
                           double *Re)
 {
-    double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
     double pres = P != 0.0 ? P : p->INFLPRES;
     double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
-    double wR0V0 = omega * R0 / V0;
-    double Rw = R0 * (p->Q_RE0 + p->Q_V1 * wR0V0 * wR0V0);     /* paper (1) */
-    double Cz = p->VERTICAL_STIFFNESS * (1.0 + p->PFZ1 * dpi); /* paper (5) */
-    double fz = (Fz > 0.0 ? Fz : 0.0) / Fz0;
+    double Rw = mf_free_radius(p, omega);          /* paper (1) */
     if (Romega)
         *Romega = Rw;
     if (Re)
-        *Re = Rw - (Fz0 / Cz) * (p->DREFF * atan(p->BREFF * fz) + p->FREFF * fz); /* paper (7) */
+        *Re = Rw - mf_re_load_deflection(p, Fz > 0.0 ? Fz : 0.0, dpi); /* paper (7) */
 }
 
 /* Positive root of a x^2 + b x - c = 0 (a >= 0, c >= 0), in the form that does not cancel. */
@@ -96,12 +91,11 @@ static double vertical_spring(const mft_params *p, double rho, double omega, dou
                               double fxv, double fyv, int scaled, double P, double *k)
 {
     double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
-    double Cz0 = p->VERTICAL_STIFFNESS;
     double pres = P != 0.0 ? P : p->INFLPRES;
     double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
-    double q = Cz0 * R0 / Fz0;
-    double Q_FZ1_sq = q * q - 4.0 * p->Q_FZ2;
-    double Q_FZ1 = Q_FZ1_sq > 0.0 ? sqrt(Q_FZ1_sq) : 0.0; /* paper (4) rearranged */
+    double Q_FZ1 = mf_q_fz1(p);                    /* paper (4) rearranged */
+    if (!(Q_FZ1 > 0.0))
+        Q_FZ1 = 0.0; /* imaginary for a Q_FZ2 too large (mft_check_params reports it) */
     double speed = p->Q_V2 * (R0 / V0) * fabs(omega);
     double X = p->Q_FCX / Fz0, Y = p->Q_FCY / Fz0, Sfyg = 0.0;
     double rho_z = rho;
@@ -111,14 +105,8 @@ static double vertical_spring(const mft_params *p, double rho, double omega, dou
         mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
         double Rl = Romega - rho;
         double r = Rl / Romega;
-        Sfyg = (p->Q_FYS1 + p->Q_FYS2 * r + p->Q_FYS3 * r * r) * gamma;
-        double rtw = (1.075 - 0.5 * p->ASPECT_RATIO) * p->WIDTH; /* reference tread width */
-        double num = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * gamma;
-        double den = (p->Q_CAM1 * Romega + p->Q_CAM2 * Romega * Romega) * gamma;
-        double rho_zg = -p->Q_CAM3 * rho * fabs(gamma);
-        if (den != 0.0)
-            rho_zg += num * num * (rtw / 8.0) * fabs(tan(gamma)) / (den * den);
-        rho_z = rho + rho_zg;
+        Sfyg = mf_Sfyg(p, r, gamma);
+        rho_z = rho + mf_camber_deflection(p, Rl, gamma, rho, mf_camber_scale(p, gamma, Romega));
         if (rho_z < 1e-12)
             rho_z = 1e-12;
         if (p->Q_FCY2 != 0.0)
