@@ -735,29 +735,52 @@ static void relaxation(const mf_point *c, double Kxk, double Kya, mft_output *o)
 
 /* --- the whole evaluation ---------------------------------------------------------------- */
 
-static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *o)
+/* Input processing, effective radius (and omega when it is estimated) and the turn-slip spin:
+ * what every force needs. */
+static void prepare_point(const mft_params *p, const mft_input *in, mft_mode mode, mf_point *c,
+                          double *Re, double *Romega)
 {
-    mf_point pt, *c = &pt;
     process_inputs(p, in, mode, c);
-    const double R0 = p->UNLOADED_RADIUS;
-
-    double Re, Romega;
-    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, &Re, &Romega,
+    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, Re, Romega,
                      &c->omega);
     if (c->turn_slip)
         turn_slip_spin(c);
+}
+
+/* Lateral force under combined slip (4.E58) with the pure-slip quantities the aligning moment
+ * needs (f, Gyk, SVyk). */
+static double lateral_force(mf_point *c, mf_fy0 *f, double *Gyk, double *SVyk)
+{
+    fy0(c, c->gamma_star, f, NULL);
+    *Gyk = gyk(c, f->muy, c->turn_slip ? f->zeta2 : 1, SVyk);
+    return *Gyk * f->Fy0 + *SVyk;
+}
+
+/* Fy alone at a point, for iKya: no moments, radii or patch. */
+static double lateral_force_only(const mft_params *p, const mft_input *in, mft_mode mode)
+{
+    mf_point c;
+    double Re, Romega, Gyk, SVyk;
+    mf_fy0 f;
+    prepare_point(p, in, mode, &c, &Re, &Romega);
+    return lateral_force(&c, &f, &Gyk, &SVyk);
+}
+
+static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *o)
+{
+    mf_point pt, *c = &pt;
+    double Re, Romega;
+    prepare_point(p, in, mode, c, &Re, &Romega);
+    const double R0 = p->UNLOADED_RADIUS;
 
     double mux, Kxk;
     const double Fx0 = fx0(c, &mux, &Kxk);
-    mf_fy0 f;
-    fy0(c, c->gamma_star, &f, NULL);
-    const double zeta2 = c->turn_slip ? f.zeta2 : 1;
-
     /* Fx and Fy under combined slip (4.E50), (4.E58) */
     const double Fx = gxa(c) * Fx0;
-    double SVyk;
-    const double Gyk = gyk(c, f.muy, zeta2, &SVyk);
-    const double Fy = Gyk * f.Fy0 + SVyk;
+    mf_fy0 f;
+    double Gyk, SVyk;
+    const double Fy = lateral_force(c, &f, &Gyk, &SVyk);
+    const double zeta2 = c->turn_slip ? f.zeta2 : 1;
 
     /* Aligning moment, pure-slip parameters (calculateMz0). MFeval uses FZMIN as the load
      * below it when limits apply (but 0 at zero load). */
@@ -972,16 +995,13 @@ mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft
     }
     evaluate(p, &x, mode, out);
     if (mode.want_iKya) {
-        /* iKya: dFy/dalpha by a central difference on the full model (MFeval's is a
+        /* iKya: dFy/dalpha by a central difference of the lateral force (MFeval's is a
          * difference between consecutive rows, meaningless for one point). */
-        mft_output o2;
         mft_input xp = x, xm = x;
         xp.alpha += IKYA_STEP;
         xm.alpha -= IKYA_STEP;
-        evaluate(p, &xp, mode, &o2);
-        double fp = o2.Fy;
-        evaluate(p, &xm, mode, &o2);
-        out->iKya = (fp - o2.Fy) / (2 * IKYA_STEP);
+        out->iKya =
+            (lateral_force_only(p, &xp, mode) - lateral_force_only(p, &xm, mode)) / (2 * IKYA_STEP);
     }
     sanitize(out);
     if (mirror)
