@@ -61,7 +61,7 @@ typedef struct mf_point {
     const mft_params *p;
     int limits, alpha_star_mode, turn_slip, mf52;
     /* inputs: u* = as given (Fz clipped at 0); the others limited / reduced */
-    double uFz, Fz, Fz_low, ukappa, kappa, kappa_low, ualpha, alpha, ugamma, gamma, uphit, phit;
+    double uFz, Fz, Fz_low, ukappa, kappa, kappa_low, ualpha, alpha, ugamma, gamma, phit;
     double Vcx, P, omega, phi, epsilong;
     int low_speed;
     double reduction_smooth;
@@ -128,7 +128,6 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->kappa_low = kappa;
     c->ualpha = alpha;
     c->ugamma = gamma;
-    c->uphit = phit;
     c->Vcx = Vcx;
     double P = in->P != 0 ? in->P : p->INFLPRES; /* P = 0 means "not given" (MFeval) */
     double Fz_low = Fz;
