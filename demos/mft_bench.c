@@ -116,72 +116,48 @@ static void pass_eval(bench_ctx *c)
 }
 
 /* The transcendental calls of NPOINTS evaluations, with arguments that depend on the points
- * (so none is folded) and in the ranges the model uses them. ATAN is the arctangent used. */
-#define FLOOR_PASS(name, ATAN)                                                                     \
-    static void name(bench_ctx *c)                                                                 \
-    {                                                                                              \
-        double acc = 0;                                                                            \
-        for (int i = 0; i < NPOINTS; ++i) {                                                        \
-            const mft_input *x = &c->in[i];                                                        \
-            double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4;                     \
-            for (int j = 0; j < FLOOR_SIN; ++j)                                                    \
-                acc += sin(a + j * 0.01);                                                          \
-            for (int j = 0; j < FLOOR_COS; ++j)                                                    \
-                acc += cos(k + j * 0.01);                                                          \
-            for (int j = 0; j < FLOOR_TAN; ++j)                                                    \
-                acc += tan(a + j * 0.01);                                                          \
-            for (int j = 0; j < FLOOR_ATAN; ++j)                                                   \
-                acc += ATAN(a * (10 + j));                                                         \
-            for (int j = 0; j < FLOOR_EXP; ++j)                                                    \
-                acc += exp(-f * (1 + j));                                                          \
-            for (int j = 0; j < FLOOR_POW; ++j)                                                    \
-                acc += pow(f + 0.5, g + 0.5 + j * 0.1);                                            \
-            for (int j = 0; j < FLOOR_SQRT; ++j)                                                   \
-                acc += sqrt(f + k * k + j);                                                        \
-            for (int j = 0; j < FLOOR_ACOS; ++j)                                                   \
-                acc += acos(0.5 * g + j * 1e-3);                                                   \
-            for (int j = 0; j < FLOOR_CBRT; ++j)                                                   \
-                acc += cbrt(f + j);                                                                \
-        }                                                                                          \
-        c->sink += acc;                                                                            \
-    }
-/* The same calls, but each argument waits for the previous result (CHAIN adds a vanishing
- * multiple of it), as inside one Magic Formula curve (atan -> atan -> sin). The real
- * evaluation lies between the two floors: its curves are chains, a few run side by side. */
-#define FLOOR_PASS_CHAINED(name, ATAN)                                                             \
+ * (so none is folded) and in the ranges the model uses them. ATAN is the arctangent used.
+ * CHAINED = 1: each argument also waits for the previous result (a vanishing multiple of it
+ * is added), as inside one Magic Formula curve (atan -> atan -> sin); CHAINED = 0: the calls
+ * are independent. The real evaluation lies between the two: its curves are chains, a few run
+ * side by side. */
+#define CHAIN_WEIGHT 1e-300
+#define FLOOR_PASS(name, ATAN, CHAINED)                                                            \
     static void name(bench_ctx *c)                                                                 \
     {                                                                                              \
         double acc = 0;                                                                            \
         for (int i = 0; i < NPOINTS; ++i) {                                                        \
             const mft_input *x = &c->in[i];                                                        \
             double a = x->alpha, k = x->kappa, g = x->gamma, f = x->Fz * 1e-4, r = 0;              \
-            for (int j = 0; j < FLOOR_SIN; ++j)                                                    \
-                r = sin(a + j * 0.01 + CHAIN * r);                                                 \
-            for (int j = 0; j < FLOOR_COS; ++j)                                                    \
-                r = cos(k + j * 0.01 + CHAIN * r);                                                 \
-            for (int j = 0; j < FLOOR_TAN; ++j)                                                    \
-                r = tan(a + j * 0.01 + CHAIN * r);                                                 \
-            for (int j = 0; j < FLOOR_ATAN; ++j)                                                   \
-                r = ATAN(a * (10 + j) + CHAIN * r);                                                \
-            for (int j = 0; j < FLOOR_EXP; ++j)                                                    \
-                r = exp(-f * (1 + j) + CHAIN * r);                                                 \
-            for (int j = 0; j < FLOOR_POW; ++j)                                                    \
-                r = pow(f + 0.5 + CHAIN * r, g + 0.5 + j * 0.1);                                   \
-            for (int j = 0; j < FLOOR_SQRT; ++j)                                                   \
-                r = sqrt(f + k * k + j + CHAIN * r);                                               \
-            for (int j = 0; j < FLOOR_CBRT; ++j)                                                   \
-                r = cbrt(f + j + CHAIN * r);                                                       \
-            acc += r;                                                                              \
+            FLOOR_CALLS(ATAN, (CHAINED) ? CHAIN_WEIGHT *r : 0.0)                                   \
         }                                                                                          \
         c->sink += acc;                                                                            \
     }
-#define CHAIN 1e-300
+#define FLOOR_CALLS(ATAN, LINK)                                                                    \
+    for (int j = 0; j < FLOOR_SIN; ++j)                                                            \
+        acc += r = sin(a + j * 0.01 + (LINK));                                                     \
+    for (int j = 0; j < FLOOR_COS; ++j)                                                            \
+        acc += r = cos(k + j * 0.01 + (LINK));                                                     \
+    for (int j = 0; j < FLOOR_TAN; ++j)                                                            \
+        acc += r = tan(a + j * 0.01 + (LINK));                                                     \
+    for (int j = 0; j < FLOOR_ATAN; ++j)                                                           \
+        acc += r = ATAN(a * (10 + j) + (LINK));                                                    \
+    for (int j = 0; j < FLOOR_EXP; ++j)                                                            \
+        acc += r = exp(-f * (1 + j) + (LINK));                                                     \
+    for (int j = 0; j < FLOOR_POW; ++j)                                                            \
+        acc += r = pow(f + 0.5 + (LINK), g + 0.5 + j * 0.1);                                       \
+    for (int j = 0; j < FLOOR_SQRT; ++j)                                                           \
+        acc += r = sqrt(f + k * k + j + (LINK));                                                   \
+    for (int j = 0; j < FLOOR_ACOS; ++j)                                                           \
+        acc += r = acos(0.5 * g + j * 1e-3 + (LINK));                                              \
+    for (int j = 0; j < FLOOR_CBRT; ++j)                                                           \
+        acc += r = cbrt(f + j + (LINK));
 
 /* As mf.c calls them: its arctangents are the core's fm_atan (src/core/fastmath.h). */
-FLOOR_PASS(pass_floor, fm_atan)
-FLOOR_PASS_CHAINED(pass_floor_chained, fm_atan)
+FLOOR_PASS(pass_floor, fm_atan, 0)
+FLOOR_PASS(pass_floor_chained, fm_atan, 1)
 /* Everything from libm, for comparison. */
-FLOOR_PASS(pass_floor_libm, atan)
+FLOOR_PASS(pass_floor_libm, atan, 0)
 
 static int cmp_double(const void *a, const void *b)
 {
