@@ -98,6 +98,24 @@ else()
   set(MFT_HAVE_ODE OFF)
 endif()
 
+# ---- vehicle, drivers, manoeuvres, metrics (on the ODE wheel binding) ------------------------------
+file(GLOB MFT_VEHICLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/vehicle/*.c)
+if(MFT_HAVE_ODE AND MFT_VEHICLE_SOURCES)
+  add_library(mftyre_vehicle ${MFT_VEHICLE_SOURCES})
+  add_library(mftyre::mftyre_vehicle ALIAS mftyre_vehicle)
+  target_include_directories(mftyre_vehicle PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle ${PROJECT_SOURCE_DIR}/src/core)
+  target_compile_definitions(mftyre_vehicle PRIVATE MFT_BUILDING)
+  target_link_libraries(mftyre_vehicle PUBLIC mftyre_ode PRIVATE $<BUILD_INTERFACE:mft_warnings>)
+  set_target_properties(mftyre_vehicle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  list(APPEND MFT_INSTALL_TARGETS mftyre_vehicle)
+  set(MFT_HAVE_VEHICLE ON)
+else()
+  set(MFT_HAVE_VEHICLE OFF)
+endif()
+
 # ---- programs ------------------------------------------------------------------------------------
 if(MFT_BUILD_DEMOS)
   add_subdirectory(demos)
