@@ -153,6 +153,13 @@ MFT_API void mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
 /// Sets the inflation pressure, Pa (0 = INFLPRES).
 MFT_API void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure);
 
+/// Tells the wheel that its host holds the spin with a friction torque of at most torque_bound
+/// N.m (a brake or parking brake: e.g. a hinge motor with velocity 0 and FMax = torque_bound, or
+/// a dJointTypeFixed lock: pass INFINITY). 0 = free spin (the default). Call it whenever the
+/// bound changes (each step of a brake pedal). The implicit spin coupling uses it so that a held
+/// wheel neither rocks nor creeps at any supported dt (docs/wheel.md, Brakes).
+MFT_API void mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound);
+
 /// Clears the transient state (e.g. after teleporting the body).
 MFT_API void mft_ode_wheel_reset(mft_ode_wheel *w);
 

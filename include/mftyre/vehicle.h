@@ -217,31 +217,8 @@ MFT_API int mft_steady_sweep(const mft_vehicle_params *vp, const mft_params tyre
                              mft_error *err);
 
 /* =============================================================================================
- * 2. The ODE vehicle (src/vehicle/vehicle.c). Needs mftyre/ode.h (include it before using it).
+ * The vehicle's inputs and state (plain data, no ODE: recorders and metrics use them)
  * =========================================================================================== */
-#ifdef MFTYRE_ODE_H
-
-/// The vehicle in an ODE world (opaque).
-typedef struct mft_vehicle mft_vehicle;
-
-/// What to build. Start from mft_vehicle_def_default().
-typedef struct mft_vehicle_def {
-    const mft_vehicle_params *params; /* required; copied */
-    const mft_params *tyre[2];        /* required: front, rear; copied */
-    dWorldID world;                   /* required: the caller's world (gravity is the caller's) */
-    /* The ground, as for mft_ode_wheel_def: one of them. */
-    dGeomID ground_geom;
-    dSpaceID ground_space;
-    mft_ground_fn ground_fn;
-    void *ground_user;
-    double position[3]; /* ground point under the sprung mass centre at start, m (default 0) */
-    double yaw;         /* heading at start, rad (default 0: along world +x) */
-    double speed;       /* initial forward speed, m/s; wheels spin to match (default 0) */
-    mft_mode mode;      /* tyre use mode (default 111) */
-    mft_dynamics dynamics; /* tyre slip dynamics (default MFT_DYN_LINEAR) */
-    double mu_road;        /* road friction scale (default 1) */
-    int cookie_;           /* set by mft_vehicle_def_default; do not touch */
-} mft_vehicle_def;
 
 /// Driver inputs. Each is followed within the step (steering rate limited by STEER_RATE_MAX).
 typedef struct mft_vehicle_controls {
@@ -277,6 +254,33 @@ typedef struct mft_vehicle_state {
     mft_vehicle_controls controls; /* as applied (steer after the rate limit) */
     mft_vehicle_corner corner[MFT_CORNERS];
 } mft_vehicle_state;
+
+/* =============================================================================================
+ * 2. The ODE vehicle (src/vehicle/vehicle.c). Needs mftyre/ode.h (include it before using it).
+ * =========================================================================================== */
+#ifdef MFTYRE_ODE_H
+
+/// The vehicle in an ODE world (opaque).
+typedef struct mft_vehicle mft_vehicle;
+
+/// What to build. Start from mft_vehicle_def_default().
+typedef struct mft_vehicle_def {
+    const mft_vehicle_params *params; /* required; copied */
+    const mft_params *tyre[2];        /* required: front, rear; copied */
+    dWorldID world;                   /* required: the caller's world (gravity is the caller's) */
+    /* The ground, as for mft_ode_wheel_def: one of them. */
+    dGeomID ground_geom;
+    dSpaceID ground_space;
+    mft_ground_fn ground_fn;
+    void *ground_user;
+    double position[3]; /* ground point under the sprung mass centre at start, m (default 0) */
+    double yaw;         /* heading at start, rad (default 0: along world +x) */
+    double speed;       /* initial forward speed, m/s; wheels spin to match (default 0) */
+    mft_mode mode;      /* tyre use mode (default 111) */
+    mft_dynamics dynamics; /* tyre slip dynamics (default MFT_DYN_LINEAR) */
+    double mu_road;        /* road friction scale (default 1) */
+    int cookie_;           /* set by mft_vehicle_def_default; do not touch */
+} mft_vehicle_def;
 
 MFT_API mft_vehicle_def mft_vehicle_def_default(void);
 /// Builds the chassis, four carriers and four wheels with their joints in def->world, at static

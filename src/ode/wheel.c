@@ -615,6 +615,12 @@ void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure)
         w->pressure = pressure;
 }
 
+void mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound)
+{
+    (void)w; /* placeholder: the wheel binding work implements it */
+    (void)torque_bound;
+}
+
 void mft_ode_wheel_reset(mft_ode_wheel *w)
 {
     mft_transient_reset(&w->tr);
