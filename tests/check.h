@@ -72,8 +72,30 @@ static int check_failed_;
         }                                                                                          \
     } while (0)
 
+/* One case at a time: main() calls CHECK_ARGS(argc, argv) and then RUN(case) for every
+ * `static void case(void)`. With an argument, only the cases whose name contains it run
+ * (`test_veh_ode parked`). Each case prints one line: "ok" or "FAIL", its name and its counts. */
+static const char *check_filter_;
+
+#define CHECK_ARGS(argc, argv) (check_filter_ = (argc) > 1 ? (argv)[1] : NULL)
+#define RUN(fn) check_run_(#fn, fn)
+
+static inline void check_run_(const char *name, void (*fn)(void))
+{
+    if (check_filter_ && !strstr(name, check_filter_))
+        return;
+    int passed = check_passed_, failed = check_failed_;
+    fn();
+    passed = check_passed_ - passed;
+    failed = check_failed_ - failed;
+    printf("%-4s %s (%d checks, %d failed)\n", failed ? "FAIL" : "ok", name, passed + failed,
+           failed);
+    fflush(stdout);
+}
+
 static int check_report(const char *name)
 {
+    (void)check_filter_;
     printf("%s: %d passed, %d failed\n", name, check_passed_, check_failed_);
     return check_failed_ ? 1 : 0;
 }

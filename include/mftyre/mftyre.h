@@ -303,7 +303,9 @@ enum {
     X(iKya, "iKya", "N/rad", "dFy/dalpha at this point (0 unless mode.want_iKya)")                 \
     X(Kxk, "Kxk", "N", "longitudinal slip stiffness")
 
-#define MFT_OUTPUT_COUNT 30
+/* The number of outputs, counted from the list (30: MFeval's). */
+#define MFT_OUTPUT_COUNT_ONE_(field, csv, unit, doc) +1
+#define MFT_OUTPUT_COUNT (0 MFT_OUTPUT_LIST(MFT_OUTPUT_COUNT_ONE_))
 
 /// MFeval's 30 outputs as named fields (same order as the list), plus limit flags.
 typedef struct mft_output {

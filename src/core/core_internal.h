@@ -10,10 +10,6 @@
 #define MFT_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #else
 #define MFT_PRINTF(a, b)
-/// 1 and *side set when text (quotes and blanks around it allowed) is LEFT, RIGHT, L or R in
-/// any case; 0 otherwise (*side untouched).
-int mft_parse_side(const char *text, mft_side *side);
-
 #endif
 
 /// Fills err (when not NULL) with code, place and a printf-style message.

@@ -914,6 +914,7 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
 _Static_assert(MFT_OUTPUT_COUNT % 2 == 0 &&
                    offsetof(mft_output, Kxk) == (MFT_OUTPUT_COUNT - 1) * sizeof(double),
                "mft_output must be its outputs in order, without padding");
+_Static_assert(MFT_OUTPUT_COUNT == 30, "MFeval's output layout has 30 columns");
 
 static void sanitize(mft_output *o)
 {
