@@ -20,26 +20,14 @@
 #include "mftyre/mftyre.h"
 #include "core_internal.h"
 #include "mf_factors.h"
+#include "vertical.h"
 
 /* (4.E6a): small numbers that keep the low-speed and zero-load singularities away. */
 #define MF_EPSILON 1e-6
-/* MATLAB's eps, which MFeval adds to a given omega in the effective radius (MFeval). */
-#define MATLAB_EPS 2.220446049250313e-16
-/* Deflection used for the vertical stiffness at zero load (MFeval: avoids 0/0). */
-#define RHO_AT_ZERO_LOAD 1e-6
 /* Friction decay with slip speed (4.E7): TNO's MF 6.1 files have no LMUV: 0. */
 #define LMUV 0.0
 /* Digressive friction factor (4.E8): Amu = 1 matches TNO (the book suggests 10). */
 #define AMU 1.0
-/* Stop rule of the effective-radius fixed point when omega is estimated (MFeval). */
-#define RE_TOL 1e-9
-/* A cap on that loop; it converges in 2-4 passes for any real file. */
-#define RE_MAX_ITER 100
-/* MF 6.2 loaded radius: our solve stops at this residual (N) or step (m). */
-#define RL62_FZ_TOL 1e-9
-#define RL62_STEP_TOL 1e-14
-#define RL62_MAX_ITER 100
-#define RL62_NEWTON_ITER 8
 /* Step of the central difference that gives iKya = dFy/dalpha (rad). */
 #define IKYA_STEP 1e-6
 
@@ -77,37 +65,6 @@ typedef struct mf_fy0 {
     /* what does not depend on gamma*, for a second evaluation at the same point */
     double zeta3, SHyp, Kya_shape;
 } mf_fy0;
-
-/* --- effective rolling radius ------------------------------------------------------------ */
-
-/* (A3.x) / Besselink (1), (5), (7): free-spinning radius R_omega and effective rolling radius
- * Re. When omega is not given MFeval iterates omega = (1 + kappa) Vx / Re from Re = 0.965 R0
- * until Re moves less than RE_TOL; we run the same iteration so the numbers match. */
-static void effective_radius(const mft_params *p, double Vcx, double uFz, double ukappa, double dpi,
-                             int omega_given, double omega_in, double *Re, double *Romega,
-                             double *omega)
-{
-    const double R0 = p->UNLOADED_RADIUS;
-    const double defl = mf_re_load_deflection(p, uFz, dpi); /* (7), load part */
-    if (omega_given) {
-        double w = omega_in + MATLAB_EPS;
-        double Rw = mf_free_radius(p, w); /* (1) */
-        *omega = w;
-        *Romega = Rw;
-        *Re = Rw - defl; /* (7) */
-        return;
-    }
-    double re = R0 * 0.965, re_old = R0, w = 0, Rw = mf_free_radius(p, 0);
-    for (int i = 0; i < RE_MAX_ITER && fabs(re_old - re) > RE_TOL; ++i) {
-        re_old = re;
-        w = (ukappa * Vcx + Vcx) / re; /* (2.5) */
-        Rw = mf_free_radius(p, w);     /* (1) */
-        re = Rw - defl;                /* (7) */
-    }
-    *omega = w;
-    *Romega = Rw;
-    *Re = re;
-}
 
 /* --- input processing (MFeval parseInputs) ---------------------------------------------- */
 
@@ -501,216 +458,6 @@ static double rolling_moment(const mf_point *c, double Fx)
     return My;
 }
 
-/* --- vertical ---------------------------------------------------------------------------- */
-
-/* MF 5.2 / 6.1 deflection: (A3.3) solved for rho (a quadratic in rho/R0). MFeval gets 0/0
- * when Q_FZ2 = 0 and reports rho = 0 and Cz = Inf; the equation is then linear and we solve
- * it as such (a loaded tyre deflects). */
-static void deflection_61(const mf_point *c, double Fx, double Fy, double Romega, double *rho,
-                          double *Rl, double *Cz)
-{
-    const mft_params *p = c->p;
-    const double Fz = c->Fz_low, R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
-    const double speed = p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega);
-    const double fx = mf_sq(p->Q_FCX * Fx / Fz0), fy = mf_sq(p->Q_FCY * Fy / Fz0);
-    const double external = (1 + speed - fx - fy) * (1 + p->PFZ1 * c->dpi) * Fz0;
-    const double A = p->Q_FZ2, B = mf_q_fz1(p), C = -(Fz / external);
-    double x;
-    if (A != 0)
-        x = (-B + sqrt(B * B - 4 * A * C)) / (2 * A);
-    else
-        x = -C / B;
-    double rho_zfr = x * R0;
-    if (!(rho_zfr > 0))
-        rho_zfr = 0;              /* MATLAB max(NaN, 0) = 0 */
-    double rl = Romega - rho_zfr; /* (A3.2) */
-    *Rl = rl > 0 ? rl : 0;
-    double rho_z = Fz == 0 ? RHO_AT_ZERO_LOAD : rho_zfr;
-    *rho = rho_z;
-    *Cz = Fz / rho_z;
-}
-
-/* MF 6.2 vertical force for a loaded radius Rl (equation manual 6.2: camber and Fy effects on
- * the deflection and stiffness). What does not depend on Rl is computed once per point. */
-typedef struct fz62_ctx {
-    const mft_params *p;
-    double Romega, gamma, Fy, fcorr0, pressure, cam_scale, q_fz1;
-} fz62_ctx;
-
-static void fz62_init(fz62_ctx *z, const mf_point *c, double Fx, double Fy, double Romega)
-{
-    const mft_params *p = c->p;
-    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, gamma = c->gamma;
-    z->p = p;
-    z->Romega = Romega;
-    z->gamma = gamma;
-    z->Fy = Fy;
-    z->fcorr0 = 1 + p->Q_V2 * (R0 / p->LONGVL) * fabs(c->omega) - mf_sq((p->Q_FCX * Fx) / Fz0);
-    z->pressure = 1 + p->PFZ1 * c->dpi;
-    z->cam_scale = mf_camber_scale(p, gamma, Romega);
-    z->q_fz1 = mf_q_fz1(p);
-}
-
-/* Fz(Rl) and, when dFz is not NULL, dFz/dRl (for Newton's method; the chain rule through the
- * same terms). */
-static double fz62(const fz62_ctx *z, double Rl, double *rho_out, double *dFz)
-{
-    const mft_params *p = z->p;
-    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN;
-    const double r = Rl / z->Romega;
-    const double Sfyg = mf_Sfyg(p, r, z->gamma);
-    const double free = z->Romega - Rl > 0; /* below the free radius */
-    const double rho_zfr = free ? z->Romega - Rl : 0;
-    double rho_z = rho_zfr + mf_camber_deflection(p, Rl, z->gamma, rho_zfr, z->cam_scale);
-    const int floored = !(rho_z > 1e-12);
-    if (floored)
-        rho_z = 1e-12;
-    const double pw = p->Q_FCY2 == 0 ? 1 : pow(rho_z / R0, p->Q_FCY2);
-    const double y = p->Q_FCY * (z->Fy - Sfyg) / Fz0;
-    const double fy_term = p->Q_FCY == 0 ? 0 : pw * y;
-    const double fcorr = (z->fcorr0 - fy_term * fy_term) * z->pressure;
-    const double g = z->q_fz1 * (rho_z / R0) + p->Q_FZ2 * mf_sq(rho_z / R0);
-    *rho_out = rho_z;
-    if (dFz) {
-        const double d_zfr = free ? -1 : 0;
-        const double cam = (p->Q_CAM1 * Rl + p->Q_CAM2 * Rl * Rl) * z->gamma;
-        double d_rho = d_zfr - p->Q_CAM3 * fabs(z->gamma) * d_zfr +
-                       2 * cam * (p->Q_CAM1 + 2 * p->Q_CAM2 * Rl) * z->gamma * z->cam_scale;
-        if (floored)
-            d_rho = 0;
-        const double d_Sfyg = (p->Q_FYS2 + 2 * p->Q_FYS3 * r) * z->gamma / z->Romega;
-        const double d_pw = p->Q_FCY2 == 0 ? 0 : p->Q_FCY2 * pw / rho_z * d_rho;
-        const double d_fy = p->Q_FCY == 0 ? 0 : d_pw * y - pw * p->Q_FCY * d_Sfyg / Fz0;
-        const double d_fcorr = -2 * fy_term * d_fy * z->pressure;
-        const double d_g = (z->q_fz1 / R0 + 2 * p->Q_FZ2 * rho_z / (R0 * R0)) * d_rho;
-        *dFz = (d_fcorr * g + fcorr * d_g) * Fz0;
-    }
-    return fcorr * g * Fz0;
-}
-
-/* MF 6.2: solve fz62(Rl) = Fz for Rl below R_omega, where Fz falls as Rl grows. A bracket
- * Newton's method from the MF 6.1 deflection converges in 2-4 steps where Fz falls with Rl; if
- * it leaves that branch, a bracket [lo, hi] is found and regula falsi with the Illinois
- * modification converges. Either stops at RL62_FZ_TOL newtons or RL62_STEP_TOL metres.
- * (MFeval runs an unbracketed secant capped at 20 calls to 1e-6 FNOMIN; it stops unconverged
- * in about 1 % of points and sometimes lands on a root above R_omega, where only the camber
- * term deflects the tyre: see docs/mfeval-choices.md.) When even Rl = R_omega gives more load
- * than Fz (light load and camber), the tyre sits at R_omega. */
-static void deflection_62(mf_point *c, double Fx, double Fy, double Romega, double *rho, double *Rl,
-                          double *Cz)
-{
-    const double Fz = c->uFz, R0 = c->p->UNLOADED_RADIUS;
-    fz62_ctx z;
-    fz62_init(&z, c, Fx, Fy, Romega);
-    double rho_z, guess_rho, guess_Rl, guess_Cz;
-    deflection_61(c, Fx, Fy, Romega, &guess_rho, &guess_Rl, &guess_Cz);
-    (void)guess_Rl;
-    (void)guess_Cz;
-    /* Newton from the MF 6.1 guess: 2-4 steps on the falling branch, the usual case. */
-    double x = Romega - (guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0);
-    for (int i = 0; i < RL62_NEWTON_ITER; ++i) {
-        double dF;
-        const double f = fz62(&z, x, &rho_z, &dF) - Fz;
-        if (fabs(f) <= RL62_FZ_TOL)
-            goto solved; /* rho_z is that of x */
-        if (!(dF < 0))
-            break; /* not on the falling branch: bracket instead */
-        double next = x - f / dF;
-        if (next >= Romega)
-            next = 0.5 * (x + Romega);
-        if (fabs(next - x) <= RL62_STEP_TOL) {
-            x = next;
-            goto done;
-        }
-        x = next;
-    }
-    double hi = Romega, lo, f_hi = fz62(&z, hi, &rho_z, NULL) - Fz, f_lo;
-    x = hi;
-    int ok = 1;
-    if (f_hi >= 0) {
-        x = hi; /* no deflection smaller than the camber's own */
-    } else {
-        /* walk down from the guess, in growing steps, until the load exceeds Fz */
-        const double first = guess_rho > 1e-4 * R0 ? guess_rho : 1e-4 * R0;
-        double step = 0.25 * first;
-        lo = Romega - first;
-        f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
-        for (int i = 0; i < 60 && f_lo < 0; ++i) {
-            hi = lo;
-            f_hi = f_lo;
-            lo -= step;
-            step *= 2;
-            f_lo = fz62(&z, lo, &rho_z, NULL) - Fz;
-        }
-        if (!(f_lo >= 0)) {
-            ok = 0;
-        } else {
-            int side = 0;
-            ok = 0;
-            for (int i = 0; i < RL62_MAX_ITER; ++i) {
-                x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-                const double fx_ = fz62(&z, x, &rho_z, NULL) - Fz;
-                if (fabs(fx_) <= RL62_FZ_TOL || hi - lo <= RL62_STEP_TOL) {
-                    ok = 1;
-                    break;
-                }
-                if (fx_ > 0) { /* too much load: radius too small */
-                    lo = x;
-                    f_lo = fx_;
-                    if (side == -1)
-                        f_hi *= 0.5;
-                    side = -1;
-                } else {
-                    hi = x;
-                    f_hi = fx_;
-                    if (side == 1)
-                        f_lo *= 0.5;
-                    side = 1;
-                }
-            }
-        }
-    }
-    if (!ok)
-        c->flags |= MFT_LIM_RL_UNCONVERGED;
-done:
-    fz62(&z, x, &rho_z, NULL);
-solved:
-    *Rl = x;
-    if (c->Fz == 0)
-        rho_z = RHO_AT_ZERO_LOAD;
-    *rho = rho_z;
-    *Cz = c->Fz / rho_z;
-}
-
-/* Contact patch (Besselink (9), (10); MF 5.2 from its equation manual). MFeval caps the load at
- * the one that bottoms the tyre on the rim. */
-static void contact_patch(const mf_point *c, double *a, double *b)
-{
-    const mft_params *p = c->p;
-    const double R0 = p->UNLOADED_RADIUS, w = p->WIDTH, Cz0 = p->VERTICAL_STIFFNESS,
-                 Fz0 = p->FNOMIN;
-    const double NCz = Cz0 * (1 + p->PFZ1 * c->dpi); /* (5) */
-    double Fz = c->uFz;
-    const double Rl_approx = R0 - (Fz / NCz);
-    if (Rl_approx - (p->RIM_RADIUS + p->BOTTOM_OFFST) < 0)
-        Fz = (R0 - p->RIM_RADIUS - p->BOTTOM_OFFST) * NCz;
-    if (c->mf52) {
-        double Q_A1 = p->Q_A1, Q_A2 = p->Q_A2;
-        if (Q_A1 == 0 && Q_A2 == 0) {
-            /* MFeval's fit of TNO's defaults against R0 Cz0 / Fz0 */
-            const double y = log10(R0 * (Cz0 / Fz0));
-            Q_A1 = -0.0388 * y * y * y + 0.2509 * y * y + -0.6283 * y + 0.6279;
-            Q_A2 = 1.693 * Q_A1 * Q_A1;
-        }
-        *a = R0 * (Q_A2 * (Fz / Fz0) + Q_A1 * sqrt(Fz / Fz0));
-        *b = w / 2;
-    } else {
-        const double f = Fz / (NCz * R0);
-        *a = R0 * (p->Q_RA2 * f + p->Q_RA1 * sqrt(f)); /* (9) */
-        *b = w * (p->Q_RB2 * f + p->Q_RB1 * cbrt(f));  /* (10) */
-    }
-}
-
 /* Carcass stiffnesses and relaxation lengths (Besselink (17)-(19); MF 5.2 equation manual). */
 static void relaxation(const mf_point *c, double Kxk, double Kya, mft_output *o)
 {
@@ -740,8 +487,8 @@ static void prepare_point(const mft_params *p, const mft_input *in, mft_mode mod
                           double *Re, double *Romega)
 {
     process_inputs(p, in, mode, c);
-    effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, Re, Romega,
-                     &c->omega);
+    mf_effective_radius(p, c->Vcx, c->uFz, c->ukappa, c->dpi, in->omega != 0, in->omega, Re, Romega,
+                        &c->omega);
     if (c->turn_slip)
         turn_slip_spin(c);
 }
@@ -883,12 +630,11 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     o->Vx = c->Vcx;
     o->P = c->P;
     o->Re = Re;
-    if (p->model == MFT_MODEL_MF62)
-        deflection_62(c, Fx, Fy, Romega, &o->rho, &o->Rl, &o->Cz);
-    else
-        deflection_61(c, Fx, Fy, Romega, &o->rho, &o->Rl, &o->Cz);
+    const mf_vertical_point vp = {c->uFz,   c->Fz_low, c->Fz, c->omega, c->dpi,
+                                  c->gamma, Fx,        Fy,    Romega};
+    mf_loaded_radius(p, &vp, &o->rho, &o->Rl, &o->Cz, &c->flags);
     double a, b;
-    contact_patch(c, &a, &b);
+    mf_contact_patch(p, c->uFz, c->dpi, &a, &b);
     o->a2 = 2 * a;
     o->b2 = 2 * b;
     o->t = t;

@@ -1,7 +1,8 @@
-/* transient.c: transient slip (first-order relaxation of the contact deflections) and the MF
- * vertical model. Equations: Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012 (book), sect. 7.2
- * and appendix 3; Besselink, Schmeitz, Pacejka 2010, "An improved Magic Formula/Swift tyre model
- * that can handle inflation pressure changes" (paper). Design notes: docs/wheel.md. */
+/* transient.c: transient slip (first-order relaxation of the contact deflections); the MF
+ * vertical model it uses lives in vertical.c. Equations: Pacejka, Tire and Vehicle Dynamics, 3rd
+ * ed. 2012 (book), sect. 7.2 and appendix 3; Besselink, Schmeitz, Pacejka 2010, "An improved Magic
+ * Formula/Swift tyre model that can handle inflation pressure changes" (paper). Design notes:
+ * docs/wheel.md. */
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -57,117 +58,6 @@ double mft_low_speed_weight(const mft_params *p, double Vx)
     if (fabs(Vx) > VXLOW)
         return 1.0;
     return mf_low_speed_smooth(Vx, VXLOW); /* book (9.126), as mft_eval */
-}
-
-void mft_effective_radius(const mft_params *p, double Fz, double omega, double P, double *Romega,
-                          double *Re)
-{
-    double pres = P != 0.0 ? P : p->INFLPRES;
-    double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
-    double Rw = mf_free_radius(p, omega);          /* paper (1) */
-    if (Romega)
-        *Romega = Rw;
-    if (Re)
-        *Re = Rw - mf_re_load_deflection(p, Fz > 0.0 ? Fz : 0.0, dpi); /* paper (7) */
-}
-
-/* Positive root of a x^2 + b x - c = 0 (a >= 0, c >= 0), in the form that does not cancel. */
-static double positive_root(double a, double b, double c)
-{
-    if (!(c > 0.0))
-        return 0.0;
-    if (!(a > 0.0))
-        return b > 0.0 ? c / b : 0.0;
-    double disc = b * b + 4.0 * a * c;
-    double sq = sqrt(disc);
-    return b >= 0.0 ? 2.0 * c / (b + sq) : (-b + sq) / (2.0 * a);
-}
-
-/* The spring part of the vertical model (no damping, no bottoming). Fx, Fy enter the stiffness
- * corrections either as given (scaled = 0) or as ratios rx = Fx/Fz, ry = Fy/Fz of the load
- * being solved for (scaled = 1): then Fz(1 + ... - (c rx Fz)^2 - ...) is a quadratic in Fz,
- * solved in closed form. */
-static double vertical_spring(const mft_params *p, double rho, double omega, double gamma,
-                              double fxv, double fyv, int scaled, double P, double *k)
-{
-    double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, V0 = p->LONGVL;
-    double pres = P != 0.0 ? P : p->INFLPRES;
-    double dpi = (pres - p->NOMPRES) / p->NOMPRES; /* (4.E2b) */
-    double Q_FZ1 = mf_q_fz1(p);                    /* paper (4) rearranged */
-    if (!(Q_FZ1 > 0.0))
-        Q_FZ1 = 0.0; /* imaginary for a Q_FZ2 too large (mft_check_params reports it) */
-    double speed = p->Q_V2 * (R0 / V0) * fabs(omega);
-    double X = p->Q_FCX / Fz0, Y = p->Q_FCY / Fz0, Sfyg = 0.0;
-    double rho_z = rho;
-    if (p->model == MFT_MODEL_MF62) {
-        /* MF-Tyre/MF-Swift 6.2 equation manual: Fz from the loaded radius, with camber. */
-        double Romega;
-        mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
-        double Rl = Romega - rho;
-        double r = Rl / Romega;
-        Sfyg = mf_Sfyg(p, r, gamma);
-        rho_z = rho + mf_camber_deflection(p, Rl, gamma, rho, mf_camber_scale(p, gamma, Romega));
-        if (rho_z < 1e-12)
-            rho_z = 1e-12;
-        if (p->Q_FCY2 != 0.0)
-            Y *= pow(rho_z / R0, p->Q_FCY2);
-    }
-    double x = rho_z / R0;
-    double G = (1.0 + p->PFZ1 * dpi) * (Q_FZ1 * x + p->Q_FZ2 * x * x) * Fz0; /* (A3.3) */
-    double Fz;
-    if (scaled) {
-        /* Fz = G (1 + speed - (X rx Fz)^2 - (Y (ry Fz - Sfyg))^2) */
-        double A = X * X * fxv * fxv + Y * Y * fyv * fyv;
-        double B = -2.0 * Y * Y * fyv * Sfyg;
-        double C0 = 1.0 + speed - Y * Y * Sfyg * Sfyg;
-        Fz = positive_root(G * A, 1.0 + G * B, G * C0);
-    } else {
-        double fx = X * fxv, fy = Y * (fyv - Sfyg);
-        Fz = G * (1.0 + speed - fx * fx - fy * fy);
-    }
-    double fcorr = G > 0.0 ? Fz / G : 0.0;
-    *k = fcorr * (1.0 + p->PFZ1 * dpi) * (Q_FZ1 + 2.0 * p->Q_FZ2 * x) * Fz0 / R0;
-    return Fz;
-}
-
-static double vertical_total(const mft_params *p, double rho, double rho_dot, double omega,
-                             double gamma, double fxv, double fyv, int scaled, double P,
-                             double *dFz_drho)
-{
-    if (dFz_drho)
-        *dFz_drho = 0.0;
-    if (!(rho > 0.0))
-        return 0.0;
-    double k;
-    double Fz = vertical_spring(p, rho, omega, gamma, fxv, fyv, scaled, P, &k);
-    /* Bottoming: the rim (plus BOTTOM_OFFST) reaches the road; a linear spring takes over. */
-    if (p->BOTTOM_STIFF > 0.0 && p->RIM_RADIUS > 0.0) {
-        double Romega;
-        mft_effective_radius(p, 0.0, omega, P, &Romega, NULL);
-        double pen = p->RIM_RADIUS + p->BOTTOM_OFFST - (Romega - rho);
-        if (pen > 0.0) {
-            Fz += p->BOTTOM_STIFF * pen;
-            k += p->BOTTOM_STIFF;
-        }
-    }
-    Fz += p->VERTICAL_DAMPING * rho_dot;
-    if (!(Fz > 0.0))
-        return 0.0; /* the tyre pushes, never pulls (also catches a NaN from bad parameters) */
-    if (dFz_drho)
-        *dFz_drho = k;
-    return Fz;
-}
-
-double mft_vertical_force(const mft_params *p, double rho, double rho_dot, double omega,
-                          double gamma, double Fx, double Fy, double P, double *dFz_drho)
-{
-    return vertical_total(p, rho, rho_dot, omega, gamma, Fx, Fy, 0, P, dFz_drho);
-}
-
-double mft_vertical_force_ratio(const mft_params *p, double rho, double rho_dot, double omega,
-                                double gamma, double rx, double ry, double P, double *dFz_drho)
-{
-    return vertical_total(p, rho, rho_dot, omega, gamma, rx, ry, 1, P, dFz_drho);
 }
 
 static int finite_input(const mft_transient_input *in)
