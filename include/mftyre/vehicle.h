@@ -23,6 +23,8 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/transient.h"
 
+#include <stdio.h> /* FILE: the CSV and JSON writers of section 5 */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -158,9 +160,74 @@ MFT_API mft_status mft_vehicle_write(const char *path, const mft_vehicle_params 
     X(understeer_gradient_mz, "understeer_gradient_mz", "rad/(m/s2)",                              \
       "linear bicycle-model understeer gradient with the aligning moments (pneumatic trail)")      \
     X(characteristic_speed, "characteristic_speed", "m/s",                                         \
-      "sqrt(L/K) for understeer, 0 for neutral or oversteer (critical speed then)")                \
+      "sqrt(L/K) with K = understeer_gradient_mz when > 0, else 0 (neutral or oversteer)")        \
     X(steering_ratio, "steering_ratio", "-", "steering-wheel over mean road-wheel angle")          \
-    X(width, "width", "m", "overall width")
+    X(width, "width", "m", "overall width")                                                        \
+    /* --- the rest of the set-up, so that the steady state can be rebuilt from this block --- */ \
+    X(gravity, "gravity", "m/s2", "gravitational acceleration used (9.80665)")                     \
+    X(sprung_cg_to_front, "sprung_cg_to_front", "m", "front axle to the sprung mass centre")      \
+    X(sprung_ixx, "sprung_ixx", "kg.m2", "sprung roll inertia about its mass centre")             \
+    X(sprung_iyy, "sprung_iyy", "kg.m2", "sprung pitch inertia about its mass centre")            \
+    X(sprung_izz, "sprung_izz", "kg.m2", "sprung yaw inertia about its mass centre")              \
+    X(wheel_inertia_f, "wheel_inertia_f", "kg.m2", "spin inertia of a front wheel")               \
+    X(wheel_inertia_r, "wheel_inertia_r", "kg.m2", "spin inertia of a rear wheel")                \
+    X(tyre_pressure_f, "tyre_pressure_f", "Pa", "front inflation pressure used")                  \
+    X(tyre_pressure_r, "tyre_pressure_r", "Pa", "rear inflation pressure used")                   \
+    X(free_radius_f, "free_radius_f", "m", "front free tyre radius R_omega at rest")              \
+    X(free_radius_r, "free_radius_r", "m", "rear free tyre radius at rest")                       \
+    X(loaded_radius_f, "loaded_radius_f", "m",                                                     \
+      "front loaded radius at the static load (in the wheel plane, R_omega - rho)")                \
+    X(loaded_radius_r, "loaded_radius_r", "m", "rear loaded radius at the static load")           \
+    X(effective_radius_f, "effective_radius_f", "m", "front effective rolling radius, static load") \
+    X(effective_radius_r, "effective_radius_r", "m", "rear effective rolling radius, static load")  \
+    X(spring_f, "spring_f", "N/m", "front spring rate along the suspension line")                 \
+    X(spring_r, "spring_r", "N/m", "rear spring rate along the suspension line")                  \
+    X(arb_f, "arb_f", "N.m/rad", "front anti-roll bar key ARB_F (bar rate ARB_F/track^2)")       \
+    X(arb_r, "arb_r", "N.m/rad", "rear anti-roll bar key ARB_R")                                   \
+    X(line_angle_f, "line_angle_f", "rad",                                                         \
+      "front suspension line lean theta, tan(theta) = 2 h_rc / track (top outward > 0)")           \
+    X(line_angle_r, "line_angle_r", "rad", "rear suspension line lean")                           \
+    X(spring_preload_f, "spring_preload_f", "N",                                                   \
+      "front spring force along the line at static ride: (Fz - m_u g) cos(theta)")                 \
+    X(spring_preload_r, "spring_preload_r", "N", "rear spring force along the line at static ride") \
+    X(wheel_rate_f, "wheel_rate_f", "N/m", "front vertical wheel rate SPRING / cos^2(theta)")     \
+    X(wheel_rate_r, "wheel_rate_r", "N/m", "rear vertical wheel rate")                            \
+    X(camber_f, "camber_f", "rad", "front static camber (< 0 top inward; ISO-W gamma left = -it)") \
+    X(camber_r, "camber_r", "rad", "rear static camber")                                           \
+    X(toe_f, "toe_f", "rad", "front static toe per wheel (> 0 toe-in)")                            \
+    X(toe_r, "toe_r", "rad", "rear static toe per wheel (> 0 toe-in)")                             \
+    X(ackermann, "ackermann", "-", "fraction of Ackermann geometry")                               \
+    X(steer_lock, "steer_lock", "rad", "largest road-wheel angle")                                 \
+    X(drive_split_f, "drive_split_f", "-", "share of drive torque on the front axle")              \
+    X(air_density, "air_density", "kg/m3", "air density")                                          \
+    X(cda, "cda", "m2", "drag coefficient times area")                                             \
+    X(cla_f, "cla_f", "m2", "downforce coefficient times area, front axle")                        \
+    X(cla_r, "cla_r", "m2", "downforce coefficient times area, rear axle")                         \
+    X(drag_height, "drag_height", "m", "height of the drag force")                                 \
+    X(camber_stiffness_f, "camber_stiffness_f", "N/rad",                                           \
+      "front axle camber stiffness 2 dFy/dgamma at zero slip (ISO-W, per unit roll)")              \
+    X(camber_stiffness_r, "camber_stiffness_r", "N/rad", "rear axle camber stiffness")            \
+    X(camber_moment_stiffness_f, "camber_moment_stiffness_f", "N.m/rad",                           \
+      "front axle 2 dMz/dgamma at zero slip (ISO-W)")                                              \
+    X(camber_moment_stiffness_r, "camber_moment_stiffness_r", "N.m/rad",                           \
+      "rear axle 2 dMz/dgamma at zero slip")                                                       \
+    X(offset_force_load_f, "offset_force_load_f", "N/N",                                           \
+      "front d(Fy_right - Fy_left)/dFz at the static toe and camber (load transfer on them)")      \
+    X(offset_force_load_r, "offset_force_load_r", "N/N", "rear d(Fy_right - Fy_left)/dFz")        \
+    X(offset_moment_load_f, "offset_moment_load_f", "N.m/N", "front d(Mz_right - Mz_left)/dFz")   \
+    X(offset_moment_load_r, "offset_moment_load_r", "N.m/N", "rear d(Mz_right - Mz_left)/dFz")    \
+    X(rolling_resistance_f, "rolling_resistance_f", "-",                                           \
+      "front -dMy/dFz / Rl at LONGVL (rolling resistance coefficient)")                            \
+    X(rolling_resistance_r, "rolling_resistance_r", "-", "rear -dMy/dFz / Rl")                    \
+    X(understeer_gradient_lin, "understeer_gradient_lin", "rad/(m/s2)",                            \
+      "understeer_gradient plus roll camber, load transfer on toe/camber forces and rolling "      \
+      "resistance (no Mz)")                                                                        \
+    X(understeer_gradient_lin_mz, "understeer_gradient_lin_mz", "rad/(m/s2)",                      \
+      "understeer_gradient_mz with the same effects (all first-order effects of the model)")       \
+    X(load_transfer_gradient_f, "load_transfer_gradient_f", "N/(m/s2)",                            \
+      "linear lateral load transfer per front wheel per lateral acceleration")                     \
+    X(load_transfer_gradient_r, "load_transfer_gradient_r", "N/(m/s2)",                            \
+      "linear lateral load transfer per rear wheel per lateral acceleration")
 
 typedef struct mft_vehicle_static {
 #define MFT_VEHICLE_STATIC_FIELD_(field, json, unit, doc) double field;
@@ -185,6 +252,13 @@ typedef struct mft_steady_wheel {
     double Fz, kappa, alpha, gamma; /* ISO-W, as given to mft_eval (alpha, gamma as mounted) */
     double Fx, Fy, Mz;              /* tyre forces in the wheel's ISO-W frame */
     double omega;                   /* spin speed, rad/s */
+    double Mx, My;                  /* overturning and rolling-resistance moments, N.m */
+    double Vx, Vy;                  /* contact-centre velocity in the wheel's ISO-W frame, m/s */
+    double Re, Rl;                  /* effective rolling and loaded radius, m */
+    double travel;                  /* suspension travel along the line from static ride, m */
+    double drive_torque;            /* drive torque on this wheel (open differential), N.m */
+    double pos[3];  /* contact point relative to the mass centre, vehicle axes, m */
+    double force[3]; /* tyre force in vehicle axes (x forward, y left, z up), N */
 } mft_steady_wheel;
 
 typedef struct mft_steady_point {
@@ -201,20 +275,56 @@ typedef struct mft_steady_point {
     mft_steady_wheel wheel[MFT_CORNERS];
     int iterations;
     double residual;    /* largest scaled residual at the solution */
+    double pitch;       /* body pitch angle (> 0 nose down, rotation about +y), rad */
+    double heave;       /* rise of the body reference point (ground under the sprung mass centre
+                           at static ride) above its static height, m */
+    double cg_height;   /* mass centre of the whole vehicle above the ground, m */
+    double drag;        /* aerodynamic drag, N */
+    double downforce[2];/* aerodynamic downforce front, rear axle, N */
+    double gyro[3];     /* inertial moment of the spinning wheels and the yawing body (-dH/dt),
+                           vehicle axes, N.m */
 } mft_steady_point;
 
+/// Options of the steady solver. Start from mft_steady_options_default().
+enum {
+    MFT_STEADY_NO_MZ = 1 /* leave the tyres' aligning moments out of the yaw balance (for the
+                            side-force-only bicycle comparison; not a physical vehicle) */
+};
+typedef struct mft_steady_options {
+    unsigned flags; /* MFT_STEADY_* bits, default 0 */
+    int mode;       /* tyre use mode, default 111 (as the ODE vehicle's default) */
+    double mu_road; /* road friction scale on LMUX and LMUY, default 1 (as mft_vehicle_def) */
+    int max_iter;   /* Newton iterations, default 40 */
+    double tol;     /* largest scaled residual accepted (forces / (m g)), default 1e-12 */
+} mft_steady_options;
+MFT_API mft_steady_options mft_steady_options_default(void);
+
 /// Solves the steady state at radius R, speed V, turn +1/-1. guess may be NULL (linear start) or a
-/// neighbouring solution. MFT_ERR_VALUE when no equilibrium exists (beyond the grip limit):
-/// out then holds the last iterate. err may be NULL.
+/// neighbouring solution. MFT_ERR_VALUE when no equilibrium exists (beyond the grip limit, a
+/// wheel lifting or at a travel limit, steering lock, more drive torque than the driveline gives):
+/// out then holds the last iterate. err may be NULL. Default options.
 MFT_API mft_status mft_steady_solve(const mft_vehicle_params *vp, const mft_params tyres[2],
                                     double R, double V, int turn, const mft_steady_point *guess,
                                     mft_steady_point *out, mft_error *err);
+/// Same with options (NULL = defaults).
+MFT_API mft_status mft_steady_solve_opts(const mft_vehicle_params *vp, const mft_params tyres[2],
+                                         double R, double V, int turn,
+                                         const mft_steady_point *guess,
+                                         const mft_steady_options *opt, mft_steady_point *out,
+                                         mft_error *err);
 
-/// Steady-state sweep on radius R from speed V0 in steps of ay (m/s2) until no equilibrium; fills
-/// at most max points and returns how many (the largest ay with an equilibrium is the last).
+/// Steady-state sweep on radius R at ay = ay_step, 2 ay_step, ... until no equilibrium; fills
+/// at most max points and returns how many. When the sweep ends at the limit (not at max), the
+/// last point is the limit refined by bisection of the last step (to ay_step / 256): the largest
+/// ay with an equilibrium. 0 with err when not even the first point has one.
 MFT_API int mft_steady_sweep(const mft_vehicle_params *vp, const mft_params tyres[2], double R,
                              int turn, double ay_step, mft_steady_point *points, int max,
                              mft_error *err);
+/// Same with options (NULL = defaults).
+MFT_API int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params tyres[2],
+                                  double R, int turn, double ay_step,
+                                  const mft_steady_options *opt, mft_steady_point *points,
+                                  int max, mft_error *err);
 
 /* =============================================================================================
  * The vehicle's inputs and state (plain data, no ODE: recorders and metrics use them)
@@ -311,14 +421,24 @@ MFT_API mft_ode_wheel *mft_vehicle_get_wheel(const mft_vehicle *v, int corner);
  * 3. Drivers (src/vehicle/driver.c): plain data, stepped by the manoeuvres (or by a user).
  * =========================================================================================== */
 
-/// Speed PI controller: output u in [-1, 1], > 0 throttle, < 0 brake.
+/// Speed PI controller: output u in [-1, 1], > 0 throttle, < 0 brake. Anti-windup by
+/// conditional integration: the integral is frozen while the output is saturated in the
+/// direction of the error, and ki * integral stays within [-1, 1].
 typedef struct mft_speed_pi {
-    double kp;       /* 1/(m/s), default 0.5 */
-    double ki;       /* 1/m, default 0.2 */
-    double integral; /* state */
+    double kp;         /* 1/(m/s), default 0.5 */
+    double ki;         /* 1/m, default 0.2 */
+    double dead_band;  /* |u| below it gives neither throttle nor brake (mft_speed_pi_split),
+                          default 0.02 */
+    double brake_gain; /* brake pedal per unit of -u beyond the dead band, default 0.5: the brakes
+                          (about 1 g at full pedal) are stronger than the drive */
+    double integral;   /* state: integral of the speed error, m; 0 at start */
 } mft_speed_pi;
 MFT_API mft_speed_pi mft_speed_pi_default(void);
+/// One step of dt (s) toward v_target from the measured speed v (m/s); returns u in [-1, 1].
 MFT_API double mft_speed_pi_update(mft_speed_pi *pi, double v_target, double v, double dt);
+/// Splits u into pedals: throttle = (u - db)/(1 - db) above the dead band db, brake =
+/// brake_gain (-u - db)/(1 - db) below -db, each in [0, 1]; the other pedal is 0.
+MFT_API void mft_speed_pi_split(const mft_speed_pi *pi, double u, double *throttle, double *brake);
 
 /// A path: a polyline of points (x, y world) or a circle. Plain data; the points are the
 /// caller's (not copied).
@@ -326,27 +446,53 @@ typedef struct mft_path {
     int is_circle;
     double cx, cy, radius; /* circle centre and radius, m */
     int turn;              /* circle: +1 counter-clockwise (left turn), -1 clockwise */
-    const double *xy;      /* polyline: 2*n doubles */
+    const double *xy;      /* polyline: 2*n doubles (x0, y0, x1, y1, ...), n >= 2; beyond its
+                              ends the path continues straight along the end segments */
     int n;
 } mft_path;
 
-/// Path follower with preview (pure pursuit on the front axle): steering-wheel angle.
+/// Path follower for the mass centre (pure pursuit on the velocity direction): the preview
+/// point G lies a preview distance ld = max(preview_min, preview_time v) ahead along the path
+/// from the mass centre's nearest point N; the commanded path curvature is k = gain 2 sin(eta)/|PG|
+/// (eta: angle from the velocity to PG; exact on a circle) + ff_curvature (k_path - k_chord)
+/// (k_path: the path's curvature ff_preview_time ahead; k_chord: pure pursuit's command if the
+/// vehicle were at N on the path; both equal on circles and straights, so this only stops pure
+/// pursuit cutting the bends of a polyline). k becomes a road-wheel angle by the kinematic
+/// bicycle (tan delta = L k / sqrt(1 - (b k)^2), b = mass centre to rear axle) plus the
+/// understeer feed-forward understeer * v^2 k, minus ki * integral of the lateral offset
+/// (removes the steady offset an understeer estimate leaves), plus steer_ff / steering_ratio.
 typedef struct mft_path_follower {
-    double preview_time;  /* s, default 0.8 */
-    double preview_min;   /* m, default 4 */
-    double gain;          /* on the pure-pursuit road-wheel angle, default 1 */
-    double ff_curvature;  /* 1: add the path's curvature feed-forward (circles), default 1 */
-    int last_index;       /* state: last polyline segment */
+    double preview_time;    /* s, default 0.8 */
+    double preview_min;     /* m, default 4 */
+    double gain;            /* on the pure-pursuit curvature, default 1 */
+    double ff_curvature;    /* weight of the polyline curvature feed-forward, default 1 */
+    double ff_preview_time; /* s ahead at which the path's curvature is fed forward, default 0.1 */
+    double understeer;     /* road-wheel angle per lateral acceleration fed forward, rad/(m/s2),
+                              default 0 (e.g. mft_vehicle_static.understeer_gradient_mz) */
+    double ki;             /* road-wheel angle per metre-second of offset (offset > 0 left of the
+                              path steers right), rad/(m.s), default 0 (skidpad: 0.01) */
+    double integral_max;   /* bound of |ki * integral|, rad, default 0.05 */
+    double wheelbase;      /* m, default 2.7 (set from the vehicle) */
+    double cg_to_rear;     /* mass centre to the rear axle, m, default 1.6 (mft_vehicle_static.b) */
+    double steering_ratio; /* steering-wheel over road-wheel angle, default 16 */
+    double steer_ff;       /* steering-wheel angle added, rad (caller's feed-forward), default 0 */
+    double integral;       /* state: integral of the offset, m.s */
+    int last_index;        /* state: last polyline segment */
 } mft_path_follower;
 MFT_API mft_path_follower mft_path_follower_default(void);
-/// Steering-wheel angle (rad) for the vehicle at (x, y, yaw) with speed v, wheelbase L, ratio is.
-MFT_API double mft_path_follower_steer(mft_path_follower *pf, const mft_path *path, double x,
-                                       double y, double yaw, double v, double wheelbase,
-                                       double steering_ratio);
-/// Signed lateral distance of (x, y) from the path (> 0 left of it), m.
+/// Sets wheelbase, cg_to_rear, steering_ratio and understeer (with the aligning moments) from a
+/// static analysis.
+MFT_API void mft_path_follower_set_vehicle(mft_path_follower *pf, const mft_vehicle_static *st);
+/// Steering-wheel angle (rad) for the vehicle in state s (pos, yaw, vx, vy, yaw rate are used),
+/// integrating over dt (s; 0 = no integration).
+MFT_API double mft_path_follower_steer(mft_path_follower *pf, const mft_path *path,
+                                       const mft_vehicle_state *s, double dt);
+/// Signed lateral distance of (x, y) from the path (> 0 left of it), m (nearest segment of a
+/// polyline, its end segments extended).
 MFT_API double mft_path_offset(const mft_path *path, double x, double y);
 
-/// Open-loop table: linear interpolation of v over t (held outside). Points are the caller's.
+/// Open-loop table: linear interpolation of v over t (t increasing; held outside). Points are
+/// the caller's.
 typedef struct mft_table {
     const double *t, *v;
     int n;
@@ -354,64 +500,285 @@ typedef struct mft_table {
 MFT_API double mft_table_eval(const mft_table *tab, double t);
 
 /* =============================================================================================
- * 4. Metrics from recorded signals (src/vehicle/metrics.c): no ODE, tested on synthetic signals.
+ * 4. Metrics from recorded signals (src/vehicle/metrics.c): no ODE, pure functions on arrays,
+ *    tested on synthetic signals. docs/metrics.md gives each standard's definition and how it
+ *    is computed here. Times in s, angles in rad, all arrays of n samples with t increasing.
  * =========================================================================================== */
 
-/// Understeer gradient from steady points (ISO 4138, constant radius): least-squares slope of
-/// steer/steering_ratio against ay over |ay| <= ay_linear (minus d(L/R)/day = 0 on a constant
-/// radius), rad/(m/s2). Also the sideslip and roll gradients over the same range.
-typedef struct mft_steady_gradients {
-    double understeer; /* rad/(m/s2) */
-    double sideslip;   /* rad/(m/s2) */
-    double roll;       /* rad/(m/s2) */
-    double ay_from, ay_to; /* range used, m/s2 */
-    int points;            /* points used */
-} mft_steady_gradients;
-MFT_API mft_status mft_metric_steady_gradients(const double *ay, const double *steer,
-                                               const double *beta, const double *roll, int n,
-                                               double steering_ratio, double ay_linear,
-                                               mft_steady_gradients *out, mft_error *err);
+/* ---- ISO 4138 steady-state circular driving ------------------------------------------------ */
 
-/// ISO 7401 step response of one signal (yaw rate or ay) to a steering step.
+/// Steady-state gradients by least squares over the linear range |ay| <= ay_linear.
+typedef struct mft_steady_gradients {
+    double understeer;     /* U = d(delta_H/i_s)/d(ay) - d(L/R)/d(ay), rad/(m/s2) */
+    double steer_gradient; /* d(delta_H)/d(ay), steering-wheel angle, rad/(m/s2) */
+    double sideslip;       /* d(beta)/d(ay), rad/(m/s2); NaN when beta is NULL */
+    double roll;           /* d(roll)/d(ay), rad/(m/s2); NaN when roll is NULL */
+    double ay_from, ay_to; /* smallest and largest ay of the points used, m/s2 */
+    int points;            /* points used */
+    double ay_max;         /* largest |ay| of all n points (the maximum steady ay), m/s2 */
+} mft_steady_gradients;
+/// ay (m/s2), steer (steering-wheel angle delta_H, rad), beta and roll (rad; each may be NULL)
+/// per steady point; curvature: the path curvature 1/R per point (1/m, signed like ay, > 0 left)
+/// for constant-speed or constant-steer tests, or NULL on a constant radius (d(L/R)/d(ay) = 0;
+/// then all points must turn the same way). wheelbase L (m) is used only with curvature.
+/// MFT_ERR_VALUE when fewer than 2 distinct ay lie in the linear range. err may be NULL.
+MFT_API mft_status mft_metric_steady_gradients(const double *ay, const double *steer,
+                                               const double *beta, const double *roll,
+                                               const double *curvature, int n,
+                                               double steering_ratio, double wheelbase,
+                                               double ay_linear, mft_steady_gradients *out,
+                                               mft_error *err);
+
+/// Least-squares line y = intercept + slope x over the points with lo <= x <= hi. Returns the
+/// number of points used; slope and intercept are NaN when fewer than 2 distinct x were used.
+MFT_API int mft_metric_line_fit(const double *x, const double *y, int n, double lo, double hi,
+                                double *slope, double *intercept);
+
+/* ---- ISO 7401 step steer --------------------------------------------------------------------- */
+
+/// Step response of one signal (yaw rate or ay) to a steering step. Changes are taken from the
+/// first sample (the straight run before the step); t = 0 of the standard is t_ref, where the
+/// steering-wheel angle has made 50 % of its change.
 typedef struct mft_step_response {
-    double steady;        /* steady-state value (mean over the last window) */
-    double gain;          /* steady / steering-wheel angle */
-    double response_time; /* from 50 % steering to 90 % of steady, s */
-    double rise_time;     /* from 10 % to 90 % of steady, s */
-    double peak_time;     /* from 50 % steering to the peak, s */
-    double peak;          /* largest value */
-    double overshoot;     /* (peak - steady)/steady, - */
+    double t_ref;         /* 50 % of the steering input, s */
+    double steer_steady;  /* steering-wheel angle, mean over the final window, rad */
+    double initial;       /* signal at the first sample */
+    double steady;        /* signal, mean over the final window */
+    double gain;          /* (steady - initial) / (steer_steady - steer[0]) */
+    double response_time; /* t_ref to 90 % of the change, s */
+    double rise_time;     /* 10 % to 90 % of the change, s */
+    double peak_time;     /* t_ref to the peak, s; NaN without overshoot */
+    double peak;          /* peak value (= steady without overshoot) */
+    double overshoot;     /* (peak - steady) / (steady - initial), 0 without overshoot */
 } mft_step_response;
-/// t, steer and signal have n samples; steady is averaged over the last `window` seconds.
+/// steady values are means over the samples of the last `window` seconds (window > 0). The peak
+/// is the sample extremum in the direction of the change refined by a parabola through its
+/// neighbours; when it falls inside the final window there is no overshoot. Crossing times are
+/// interpolated linearly. MFT_ERR_VALUE when the steer or the signal does not change or a level
+/// is never reached. err may be NULL.
 MFT_API mft_status mft_metric_step_response(const double *t, const double *steer,
                                             const double *signal, int n, double window,
                                             mft_step_response *out, mft_error *err);
 
-/// FMVSS 126 sine with dwell: yaw-rate ratios and lateral displacement.
-typedef struct mft_sine_dwell_result {
-    double yaw_rate_peak;  /* first yaw-rate peak after the second steering peak (signed), rad/s */
-    double ratio_1s;       /* yaw rate 1.00 s after completion of steer / peak */
-    double ratio_175s;     /* at 1.75 s */
-    double lateral_disp;   /* lateral displacement of the CG 1.07 s after beginning of steer, m */
-    int pass;              /* ratio_1s <= 0.35 and ratio_175s <= 0.20 and lateral_disp >= 1.83 */
-} mft_sine_dwell_result;
-/// t_start, t_end: beginning and completion of steer (s); y: lateral displacement of the CG
-/// relative to its start, perpendicular to the initial heading.
-MFT_API mft_status mft_metric_sine_dwell(const double *t, const double *yaw_rate,
-                                         const double *y, int n, double t_start, double t_end,
-                                         double amplitude_sign, mft_sine_dwell_result *out,
-                                         mft_error *err);
+/* ---- FMVSS 126 sine with dwell --------------------------------------------------------------- */
 
-/// ISO 3888 cones: one cone at (x, y); a cone is hit when the vehicle's footprint (a rectangle
-/// length x width about the CG with the heading yaw) covers it at any sample.
+#define MFT_SINE_DWELL_FREQUENCY 0.7                  /* Hz, S7.9.1 */
+#define MFT_SINE_DWELL_DWELL 0.5                      /* s, the pause at the second peak, S7.9.1 */
+#define MFT_SINE_DWELL_BOS_ANGLE 0.087266462599716478 /* 5 deg: beginning of steer, S7.11.6 */
+#define MFT_SINE_DWELL_RATIO_1S_MAX 0.35              /* S5.2.1 */
+#define MFT_SINE_DWELL_RATIO_175S_MAX 0.20            /* S5.2.2 */
+#define MFT_SINE_DWELL_DISP_MIN 1.83                  /* m, S5.3.1, GVWR <= 3500 kg */
+#define MFT_SINE_DWELL_DISP_MIN_HEAVY 1.52            /* m, S5.3.1, GVWR > 3500 kg */
+#define MFT_SINE_DWELL_DISP_TIME 1.07                 /* s after beginning of steer, S5.3.1 */
+
+/// The sine-with-dwell steering-wheel angle at time t after the start of the steer (rad):
+/// amplitude sin(2 pi f t) up to the second peak (t = 3/(4f), value -amplitude), held for
+/// `dwell` s, then the last quarter wave back to 0 at t = 1/f + dwell; 0 before and after.
+/// amplitude > 0 steers left first. The standard's input: frequency MFT_SINE_DWELL_FREQUENCY,
+/// dwell MFT_SINE_DWELL_DWELL.
+MFT_API double mft_sine_dwell_steer(double t, double amplitude, double frequency, double dwell);
+/// Duration of that steer, 1/f + dwell, s.
+MFT_API double mft_sine_dwell_duration(double frequency, double dwell);
+
+typedef struct mft_sine_dwell_result {
+    double t_bos;         /* beginning of steer: |steer| first reaches 5 deg, s */
+    double t_cos;         /* completion of steer: steer back to 0 after the second half-wave, s */
+    double yaw_rate_peak; /* first yaw-rate peak after the steer changes sign (signed), rad/s */
+    double t_peak;        /* its time, s */
+    double ratio_1s;      /* yaw rate at t_cos + 1.00 s over the peak, - */
+    double ratio_175s;    /* at t_cos + 1.75 s, - */
+    double lateral_disp;  /* CG displacement at t_bos + 1.07 s, perpendicular to the heading at
+                             t_bos, positive toward the first steer, m */
+    int pass_stability;   /* ratio_1s <= 0.35 and ratio_175s <= 0.20 */
+    int pass_responsiveness; /* lateral_disp >= disp_min */
+    int pass;                /* both */
+} mft_sine_dwell_result;
+/// From the recorded steering-wheel angle, yaw rate and CG path (x, y world, yaw heading).
+/// disp_min: MFT_SINE_DWELL_DISP_MIN (or _HEAVY); <= 0 means MFT_SINE_DWELL_DISP_MIN.
+/// MFT_ERR_VALUE when the steer never reaches 5 deg, has no second half-wave, the yaw rate
+/// no peak, or the record ends before t_cos + 1.75 s. err may be NULL.
+MFT_API mft_status mft_metric_sine_dwell(const double *t, const double *steer,
+                                         const double *yaw_rate, const double *x, const double *y,
+                                         const double *yaw, int n, double disp_min,
+                                         mft_sine_dwell_result *out, mft_error *err);
+
+/* ---- ISO 3888 lane changes ------------------------------------------------------------------- */
+
+/// A cone: its centre on the ground, m.
 typedef struct mft_cone {
     double x, y;
 } mft_cone;
-/// Counts the cones hit; hit[i] (may be NULL) gets 1 per cone hit.
+
+/// Track of ISO 3888-1 (double lane change) or ISO 3888-2 (obstacle avoidance): five sections;
+/// 1, 3, 5 are lanes bounded by cones, 2 and 4 free. Track axes: x along the track from the
+/// entry of section 1, y left, lane 1 centred on y = 0; side -1 mirrors it (change to the right).
+typedef struct mft_lane_layout {
+    int variant;          /* 1 or 2 */
+    int side;             /* +1: lane 3 to the left, -1: to the right */
+    double vehicle_width; /* m */
+    double x[6];          /* section k (0..4) spans x[k] .. x[k+1], m */
+    double width[5];      /* lane width of sections 0, 2, 4; 0 for the free sections 1, 3, m */
+    double y[5];          /* lane centre lines; NaN for the free sections, m */
+} mft_lane_layout;
+/// Fills the layout for a vehicle of overall width W (m, > 0). err may be NULL.
+MFT_API mft_status mft_iso3888_layout(int variant, double vehicle_width, int side,
+                                      mft_lane_layout *out, mft_error *err);
+/// Cones on both boundaries of the three lanes: at each lane's two ends and evenly between them
+/// no more than `spacing` m apart. Returns the number of cones of the layout; fills at most max
+/// (cones may be NULL with max 0 to count).
+MFT_API int mft_iso3888_cones(const mft_lane_layout *lay, double spacing, mft_cone *cones, int max);
+/// The lanes' centre line for a path follower: a polyline (x, y pairs) from x_before m before
+/// the entry to x_after m past the exit, a point every `step` m (and at every section end),
+/// straight in the lanes, a C1 cosine blend across the free sections. Returns the number of
+/// points; fills at most max points (2*max doubles).
+MFT_API int mft_iso3888_centre_path(const mft_lane_layout *lay, double step, double x_before,
+                                    double x_after, double *xy, int max);
+
+/// Counts the cones hit: a cone is hit when the vehicle's footprint, a rectangle length x width
+/// centred at (x, y) with the heading yaw, covers its centre at any sample (sample densely:
+/// a few cm of travel per sample). hit[i] (may be NULL) gets 1 for a cone hit, else 0.
 MFT_API int mft_metric_cones_hit(const mft_cone *cones, int n_cones, const double *x,
                                  const double *y, const double *yaw, int n, double length,
                                  double width, int *hit);
 
+/* ---- braking and acceleration ---------------------------------------------------------------- */
+
+#define MFT_STOP_SPEED 0.01 /* m/s: the vehicle counts as stopped at or below this speed */
+
+typedef struct mft_braking_result {
+    double t_brake;           /* brake application: first sample with brake > 0, s */
+    double v0;                /* speed then, m/s */
+    double t_stop;            /* speed first <= MFT_STOP_SPEED (interpolated), s */
+    double stopping_time;     /* t_stop - t_brake, s */
+    double stopping_distance; /* integral of the speed from t_brake to t_stop, m */
+    double mfdd;              /* ECE R13 mean fully developed deceleration, 0.8 v0 to 0.1 v0 */
+    double mean_decel;        /* v0 / stopping_time, m/s2 */
+} mft_braking_result;
+/// t, speed v (m/s, >= 0) and brake pedal (0..1; NULL: braking from the first sample). The
+/// distance is the trapezoidal integral of v (exact for a constant deceleration). MFT_ERR_VALUE
+/// when the brake is never applied or the vehicle does not stop. err may be NULL.
+MFT_API mft_status mft_metric_braking(const double *t, const double *v, const double *brake, int n,
+                                      mft_braking_result *out, mft_error *err);
+/// Time from t_start until v first reaches v_target (interpolated), s; NaN if it never does.
+MFT_API double mft_metric_time_to_speed(const double *t, const double *v, int n, double t_start,
+                                        double v_target);
+
+/* =============================================================================================
+ * 5. Recording (src/vehicle/record.c): the trajectory's columns, CSV and a small JSON writer.
+ * =========================================================================================== */
+
+/* Per-corner rows of MFT_SAMPLE_LIST: quantity q of mft_vehicle_corner, columns q_fl .. q_rr. */
+#define MFT_SAMPLE_CORNERS_(X, q, unit, doc)                                                       \
+    X(q##_fl, #q "_fl", unit, doc ", front left", corner[MFT_FL].q)                                \
+    X(q##_fr, #q "_fr", unit, doc ", front right", corner[MFT_FR].q)                               \
+    X(q##_rl, #q "_rl", unit, doc ", rear left", corner[MFT_RL].q)                                 \
+    X(q##_rr, #q "_rr", unit, doc ", rear right", corner[MFT_RR].q)
+
+/// The trajectory columns, in file order: X(field, CSV name, unit, doc, source), where source
+/// is the member of mft_vehicle_state the column is taken from.
+#define MFT_SAMPLE_LIST(X)                                                                         \
+    X(t, "t", "s", "simulated time", t)                                                            \
+    X(x, "x", "m", "sprung mass centre, world x", pos[0])                                          \
+    X(y, "y", "m", "sprung mass centre, world y", pos[1])                                          \
+    X(z, "z", "m", "sprung mass centre, world z", pos[2])                                          \
+    X(yaw, "yaw", "rad", "body yaw (heading), z-y-x Euler", yaw)                                   \
+    X(pitch, "pitch", "rad", "body pitch, z-y-x Euler (> 0 nose down)", pitch)                     \
+    X(roll, "roll", "rad", "body roll, z-y-x Euler (> 0 right side down)", roll)                   \
+    X(vx, "vx", "m/s", "mass-centre velocity, forward (intermediate axes)", vx)                    \
+    X(vy, "vy", "m/s", "mass-centre velocity, left (intermediate axes)", vy)                       \
+    X(ax, "ax", "m/s2", "mass-centre acceleration, forward (intermediate axes)", ax)               \
+    X(ay, "ay", "m/s2", "mass-centre acceleration, left (intermediate axes)", ay)                  \
+    X(yaw_rate, "yaw_rate", "rad/s", "yaw rate (> 0 turning left)", yaw_rate)                      \
+    X(steer, "steer", "rad", "steering-wheel angle as applied (> 0 left)", controls.steer)         \
+    X(throttle, "throttle", "-", "throttle pedal as applied, 0..1", controls.throttle)             \
+    X(brake, "brake", "-", "brake pedal as applied, 0..1", controls.brake)                         \
+    MFT_SAMPLE_CORNERS_(X, Fx, "N", "longitudinal tyre force (ISO-W)")                             \
+    MFT_SAMPLE_CORNERS_(X, Fy, "N", "lateral tyre force (ISO-W)")                                  \
+    MFT_SAMPLE_CORNERS_(X, Fz, "N", "vertical tyre load")                                          \
+    MFT_SAMPLE_CORNERS_(X, Mz, "N.m", "aligning moment (ISO-W)")                                   \
+    MFT_SAMPLE_CORNERS_(X, kappa, "-", "longitudinal slip")                                        \
+    MFT_SAMPLE_CORNERS_(X, alpha, "rad", "slip angle")                                             \
+    MFT_SAMPLE_CORNERS_(X, gamma, "rad", "inclination angle")                                      \
+    MFT_SAMPLE_CORNERS_(X, omega, "rad/s", "wheel spin speed")                                     \
+    MFT_SAMPLE_CORNERS_(X, travel, "m", "suspension travel from static ride (> 0 bump)")
+
+/// Column indices: MFT_SAMPLE_COL_t, MFT_SAMPLE_COL_Fx_fl, ...; MFT_SAMPLE_COLUMNS of them.
+/* clang-format off */
+typedef enum mft_sample_column_id {
+#define MFT_SAMPLE_ENUM_(field, name, unit, doc, src) MFT_SAMPLE_COL_##field,
+    MFT_SAMPLE_LIST(MFT_SAMPLE_ENUM_)
+#undef MFT_SAMPLE_ENUM_
+    MFT_SAMPLE_COLUMNS
+} mft_sample_column_id;
+/* clang-format on */
+
+/// One row of the trajectory: a double per column of MFT_SAMPLE_LIST (SI units).
+typedef struct mft_sample {
+#define MFT_SAMPLE_FIELD_(field, name, unit, doc, src) double field;
+    MFT_SAMPLE_LIST(MFT_SAMPLE_FIELD_)
+#undef MFT_SAMPLE_FIELD_
+} mft_sample;
+
+/// Name, unit and doc of one column (static strings).
+typedef struct mft_column_info {
+    const char *name, *unit, *doc;
+} mft_column_info;
+
+/// Column i (0 <= i < MFT_SAMPLE_COLUMNS), or NULL.
+MFT_API const mft_column_info *mft_sample_column(int i);
+/// Index of the column named name (exact), or -1.
+MFT_API int mft_sample_column_find(const char *name);
+/// Value of column i of s, NaN outside.
+MFT_API double mft_sample_value(const mft_sample *s, int i);
+/// Fills out from a vehicle state (the source members of MFT_SAMPLE_LIST).
+MFT_API void mft_sample_from_state(const mft_vehicle_state *st, mft_sample *out);
+
+#define MFT_CSV_DIGITS 9 /* significant digits of the trajectory CSV (9: float-exact) */
+
+/// Formats v with `digits` significant digits (1..17; 0 = MFT_CSV_DIGITS) as "%.*g", NaN as
+/// "nan" and infinities as "inf" / "-inf" (what strtod reads back; no "-nan"). Returns the
+/// length written (snprintf semantics).
+MFT_API int mft_format_number(char *buf, size_t size, double v, int digits);
+/// Writes the CSV header: the column names separated by commas, one line (units are in
+/// mft_sample_column and docs/mft-sim.md, not in the file). err may be NULL.
+MFT_API mft_status mft_sample_write_header(FILE *f, mft_error *err);
+/// Writes one CSV row of s with mft_format_number(digits). Same input, same bytes.
+MFT_API mft_status mft_sample_write_row(FILE *f, const mft_sample *s, int digits, mft_error *err);
+
+/// A streaming JSON writer (no allocation): begin/end objects and arrays, keys, values. Numbers
+/// are written with the fewest digits (<= 17) that read back exactly, NaN and infinities as
+/// null; strings are escaped (", \, control characters). indent: spaces per level (0: one
+/// line). Misuse (a value without a key in an object, unbalanced ends, too deep) is remembered
+/// and reported by mft_json_finish.
+#define MFT_JSON_DEPTH_MAX 32
+typedef struct mft_json {
+    FILE *f;
+    int indent;
+    int depth;
+    int count[MFT_JSON_DEPTH_MAX + 1]; /* values written at each level */
+    char kind[MFT_JSON_DEPTH_MAX + 1]; /* '{' or '[' per level ('\0' at the top) */
+    int have_key;                      /* a key was written and waits for its value */
+    int misuse;                        /* first misuse seen, 0 = none */
+} mft_json;
+MFT_API void mft_json_init(mft_json *j, FILE *f, int indent);
+MFT_API void mft_json_begin_object(mft_json *j);
+MFT_API void mft_json_end_object(mft_json *j);
+MFT_API void mft_json_begin_array(mft_json *j);
+MFT_API void mft_json_end_array(mft_json *j);
+MFT_API void mft_json_key(mft_json *j, const char *key);
+MFT_API void mft_json_number(mft_json *j, double v);
+MFT_API void mft_json_int(mft_json *j, long long v);
+MFT_API void mft_json_bool(mft_json *j, int b);
+MFT_API void mft_json_null(mft_json *j);
+MFT_API void mft_json_string(mft_json *j, const char *s);
+/// key + value in one call.
+MFT_API void mft_json_key_number(mft_json *j, const char *key, double v);
+MFT_API void mft_json_key_string(mft_json *j, const char *key, const char *s);
+/// Writes {"name": ..., "unit": ..., "doc": ...} for every trajectory column, as an array.
+MFT_API void mft_json_sample_columns(mft_json *j);
+/// Ends the document (a newline); MFT_ERR_ARGUMENT for misuse or unclosed levels, MFT_ERR_IO
+/// when the stream had an error. err may be NULL.
+MFT_API mft_status mft_json_finish(mft_json *j, mft_error *err);
 #ifdef __cplusplus
 }
 #endif

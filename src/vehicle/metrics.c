@@ -1,0 +1,609 @@
+/* metrics.c: handling metrics from recorded signals (ISO 4138, ISO 7401, FMVSS 126, ISO 3888,
+ * ECE R13). Pure functions on arrays: no ODE, no allocation, no state. docs/metrics.md gives
+ * each standard's definition and the choices made here. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+#include "mftyre/vehicle.h"
+
+#define PI 3.14159265358979323846
+
+/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): fill the
+ * caller's mft_error here. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void
+set_error(mft_error *err, mft_status code, const char *fmt, ...)
+{
+    if (!err)
+        return;
+    err->code = code;
+    err->line = 0;
+    err->file[0] = '\0';
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- signal helpers -------------------------------------------------------------------------- */
+
+/* Linear interpolation of v at time tq (t increasing); NaN outside [t[0], t[n-1]]. */
+static double interp(const double *t, const double *v, int n, double tq)
+{
+    if (n < 1 || !(tq >= t[0]) || !(tq <= t[n - 1]))
+        return NAN;
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (t[mid] <= tq)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    if (hi == lo || t[hi] == t[lo])
+        return v[lo];
+    double f = (tq - t[lo]) / (t[hi] - t[lo]);
+    return v[lo] + f * (v[hi] - v[lo]);
+}
+
+/* Same for an angle: the step between samples is taken modulo 2 pi (headings wrap at +-pi). */
+static double interp_angle(const double *t, const double *a, int n, double tq)
+{
+    if (n < 1 || !(tq >= t[0]) || !(tq <= t[n - 1]))
+        return NAN;
+    int i = 0;
+    while (i + 1 < n && t[i + 1] <= tq)
+        ++i;
+    if (i + 1 >= n || t[i + 1] == t[i])
+        return a[i];
+    double f = (tq - t[i]) / (t[i + 1] - t[i]);
+    return a[i] + f * remainder(a[i + 1] - a[i], 2.0 * PI);
+}
+
+/* First time from sample i0 on at which u = (v - v0)/scale reaches `level` from below, linear
+ * between samples; *index gets the first sample at or above it. NaN (index n) when never. */
+static double cross_up(const double *t, const double *v, int n, int i0, double v0, double scale,
+                       double level, int *index)
+{
+    for (int i = i0; i < n; ++i) {
+        double u = (v[i] - v0) / scale;
+        if (u >= level) {
+            if (index)
+                *index = i;
+            if (i == i0)
+                return t[i];
+            double up = (v[i - 1] - v0) / scale;
+            return t[i - 1] + (level - up) / (u - up) * (t[i] - t[i - 1]);
+        }
+    }
+    if (index)
+        *index = n;
+    return NAN;
+}
+
+/* Vertex of the parabola through samples i-1, i, i+1 of u (i a sample maximum): *tp, *up. Falls
+ * back to the sample itself at the ends or when the three points are collinear. */
+static void parabola_peak(const double *t, const double *u_raw, double u0, double scale, int n,
+                          int i, double *tp, double *up)
+{
+    double y1 = (u_raw[i] - u0) / scale;
+    *tp = t[i];
+    *up = y1;
+    if (i <= 0 || i >= n - 1)
+        return;
+    double t0 = t[i - 1] - t[i], t2 = t[i + 1] - t[i]; /* relative to t[i] */
+    double y0 = (u_raw[i - 1] - u0) / scale, y2 = (u_raw[i + 1] - u0) / scale;
+    /* y = y1 + b s + c s^2 through (t0, y0), (0, y1), (t2, y2) */
+    double d0 = (y0 - y1) / t0, d2 = (y2 - y1) / t2;
+    double c = (d2 - d0) / (t2 - t0);
+    double b = d0 - c * t0;
+    if (!(c < 0.0))
+        return;
+    double s = -b / (2.0 * c);
+    if (s < t0 || s > t2)
+        return;
+    *tp = t[i] + s;
+    *up = y1 + b * s + c * s * s;
+}
+
+/* ---- least squares -----------------------------------------------------------------------------
+ */
+
+/* Line fit of y = c1 y1 + c2 y2 (y2 may be NULL) against x over lo <= x <= hi, two-pass (centred
+ * sums: no cancellation for data far from the origin). Returns the points used; *xmin, *xmax the
+ * range used. */
+static int fit(const double *x, const double *y1, double c1, const double *y2, double c2, int n,
+               double lo, double hi, double *slope, double *intercept, double *xmin, double *xmax)
+{
+    int m = 0;
+    double sx = 0.0, sy = 0.0, x_lo = INFINITY, x_hi = -INFINITY;
+    for (int i = 0; i < n; ++i) {
+        double yi = c1 * y1[i] + (y2 ? c2 * y2[i] : 0.0);
+        if (!(x[i] >= lo && x[i] <= hi) || !isfinite(yi))
+            continue;
+        ++m;
+        sx += x[i];
+        sy += yi;
+        x_lo = fmin(x_lo, x[i]);
+        x_hi = fmax(x_hi, x[i]);
+    }
+    *slope = *intercept = NAN;
+    if (xmin)
+        *xmin = m ? x_lo : NAN;
+    if (xmax)
+        *xmax = m ? x_hi : NAN;
+    if (m < 2)
+        return m;
+    double xm = sx / m, ym = sy / m, sxx = 0.0, sxy = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double yi = c1 * y1[i] + (y2 ? c2 * y2[i] : 0.0);
+        if (!(x[i] >= lo && x[i] <= hi) || !isfinite(yi))
+            continue;
+        double dx = x[i] - xm;
+        sxx += dx * dx;
+        sxy += dx * (yi - ym);
+    }
+    if (!(sxx > 0.0))
+        return m;
+    *slope = sxy / sxx;
+    *intercept = ym - *slope * xm;
+    return m;
+}
+
+int mft_metric_line_fit(const double *x, const double *y, int n, double lo, double hi,
+                        double *slope, double *intercept)
+{
+    double s = NAN, c = NAN;
+    int m = (x && y && n > 0) ? fit(x, y, 1.0, NULL, 0.0, n, lo, hi, &s, &c, NULL, NULL) : 0;
+    if (m < 1)
+        s = c = NAN;
+    if (slope)
+        *slope = s;
+    if (intercept)
+        *intercept = c;
+    return m;
+}
+
+/* ---- ISO 4138
+ * ------------------------------------------------------------------------------------ */
+
+mft_status mft_metric_steady_gradients(const double *ay, const double *steer, const double *beta,
+                                       const double *roll, const double *curvature, int n,
+                                       double steering_ratio, double wheelbase, double ay_linear,
+                                       mft_steady_gradients *out, mft_error *err)
+{
+    if (!ay || !steer || !out || n < 0 || !(steering_ratio > 0.0) || !(ay_linear > 0.0) ||
+        (curvature && !(wheelbase > 0.0))) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_metric_steady_gradients: needs ay, steer, n >= 0, steering_ratio > 0, "
+                  "ay_linear > 0 (and wheelbase > 0 with curvature)");
+        return MFT_ERR_ARGUMENT;
+    }
+    out->ay_max = 0.0;
+    int left = 0, right = 0;
+    for (int i = 0; i < n; ++i) {
+        if (isfinite(ay[i]))
+            out->ay_max = fmax(out->ay_max, fabs(ay[i]));
+        if (fabs(ay[i]) <= ay_linear) {
+            left += ay[i] > 0.0;
+            right += ay[i] < 0.0;
+        }
+    }
+    if (!curvature && left && right) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_metric_steady_gradients: points of both turn directions need the path "
+                  "curvature (the Ackermann term L/R changes sign)");
+        return MFT_ERR_ARGUMENT;
+    }
+    double c;
+    /* ISO 4138: U = (1/i_s) d(delta_H)/d(ay) - d(L/R)/d(ay); with the signed curvature the
+     * Ackermann angle is L/R = L * curvature. */
+    out->points = fit(ay, steer, 1.0 / steering_ratio, curvature, -wheelbase, n, -ay_linear,
+                      ay_linear, &out->understeer, &c, &out->ay_from, &out->ay_to);
+    fit(ay, steer, 1.0, NULL, 0.0, n, -ay_linear, ay_linear, &out->steer_gradient, &c, NULL, NULL);
+    out->sideslip = out->roll = NAN;
+    if (beta)
+        fit(ay, beta, 1.0, NULL, 0.0, n, -ay_linear, ay_linear, &out->sideslip, &c, NULL, NULL);
+    if (roll)
+        fit(ay, roll, 1.0, NULL, 0.0, n, -ay_linear, ay_linear, &out->roll, &c, NULL, NULL);
+    if (!isfinite(out->understeer)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_steady_gradients: %d point(s) with |ay| <= %g m/s2: need 2 "
+                  "distinct ay in the linear range",
+                  out->points, ay_linear);
+        return MFT_ERR_VALUE;
+    }
+    return MFT_OK;
+}
+
+/* ---- ISO 7401
+ * -------------------------------------------------------------------------------------- */
+
+mft_status mft_metric_step_response(const double *t, const double *steer, const double *signal,
+                                    int n, double window, mft_step_response *out, mft_error *err)
+{
+    if (!t || !steer || !signal || !out || n < 3 || !(window > 0.0)) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_metric_step_response: needs t, steer, signal, n >= 3 and window > 0");
+        return MFT_ERR_ARGUMENT;
+    }
+    double t_window = t[n - 1] - window, ss = 0.0, rs = 0.0;
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+        if (t[i] >= t_window) {
+            ss += steer[i];
+            rs += signal[i];
+            ++k;
+        }
+    }
+    out->steer_steady = ss / k;
+    out->initial = signal[0];
+    out->steady = rs / k;
+    double ds = out->steer_steady - steer[0], dr = out->steady - out->initial;
+    out->gain = dr / ds;
+    out->t_ref = out->response_time = out->rise_time = out->peak_time = NAN;
+    out->peak = out->steady;
+    out->overshoot = 0.0;
+    if (!(fabs(ds) > 0.0) || !(fabs(dr) > 0.0) || !isfinite(ds) || !isfinite(dr)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_step_response: no change (steer %g rad, signal %g) between the "
+                  "first sample and the final window",
+                  ds, dr);
+        return MFT_ERR_VALUE;
+    }
+    /* ISO 7401: the time origin is where the steering-wheel angle has made 50 % of its change;
+     * response time to 90 % of the steady-state response, rise time from 10 % to 90 %. */
+    out->t_ref = cross_up(t, steer, n, 0, steer[0], ds, 0.5, NULL);
+    double t10 = cross_up(t, signal, n, 0, out->initial, dr, 0.1, NULL);
+    double t90 = cross_up(t, signal, n, 0, out->initial, dr, 0.9, NULL);
+    if (!isfinite(out->t_ref) || !isfinite(t10) || !isfinite(t90)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_step_response: the steer never reaches 50 %% or the signal never "
+                  "reaches 10 %% / 90 %% of its change");
+        return MFT_ERR_VALUE;
+    }
+    out->response_time = t90 - out->t_ref;
+    out->rise_time = t90 - t10;
+    /* Peak: the largest sample in the direction of the change. Inside the final window the
+     * response has not peaked before reaching its steady state: no overshoot. */
+    int imax = 0;
+    double umax = -INFINITY;
+    for (int i = 0; i < n; ++i) {
+        double u = (signal[i] - out->initial) / dr;
+        if (u > umax) {
+            umax = u;
+            imax = i;
+        }
+    }
+    if (t[imax] < t_window) {
+        double tp, up;
+        parabola_peak(t, signal, out->initial, dr, n, imax, &tp, &up);
+        out->peak_time = tp - out->t_ref;
+        out->peak = out->initial + up * dr;
+        out->overshoot = fmax(0.0, up - 1.0);
+    }
+    return MFT_OK;
+}
+
+/* ---- FMVSS 126 ----------------------------------------------------------------------------------
+ */
+
+double mft_sine_dwell_steer(double t, double amplitude, double frequency, double dwell)
+{
+    double w = 2.0 * PI * frequency, t_peak2 = 0.75 / frequency;
+    if (!(t > 0.0))
+        return 0.0;
+    if (t < t_peak2)
+        return amplitude * sin(w * t);
+    if (t < t_peak2 + dwell)
+        return -amplitude; /* the dwell at the second peak (S7.9.1) */
+    if (t < 1.0 / frequency + dwell)
+        return amplitude * sin(w * (t - dwell));
+    return 0.0;
+}
+
+double mft_sine_dwell_duration(double frequency, double dwell)
+{
+    return 1.0 / frequency + dwell;
+}
+
+mft_status mft_metric_sine_dwell(const double *t, const double *steer, const double *yaw_rate,
+                                 const double *x, const double *y, const double *yaw, int n,
+                                 double disp_min, mft_sine_dwell_result *out, mft_error *err)
+{
+    if (!t || !steer || !yaw_rate || !x || !y || !yaw || !out || n < 3) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_metric_sine_dwell: needs t, steer, yaw_rate, x, y, yaw and n >= 3");
+        return MFT_ERR_ARGUMENT;
+    }
+    if (!(disp_min > 0.0))
+        disp_min = MFT_SINE_DWELL_DISP_MIN;
+    out->t_bos = out->t_cos = out->yaw_rate_peak = out->t_peak = NAN;
+    out->ratio_1s = out->ratio_175s = out->lateral_disp = NAN;
+    out->pass_stability = out->pass_responsiveness = out->pass = 0;
+
+    /* Beginning of steer (S7.11.6): the first time |steer| reaches 5 deg; its sign is the
+     * direction of the first half-wave. */
+    int ib = 0;
+    while (ib < n && !(fabs(steer[ib]) >= MFT_SINE_DWELL_BOS_ANGLE))
+        ++ib;
+    if (ib == n) {
+        set_error(err, MFT_ERR_VALUE, "mft_metric_sine_dwell: the steer never reaches 5 deg");
+        return MFT_ERR_VALUE;
+    }
+    double s1 = steer[ib] > 0.0 ? 1.0 : -1.0;
+    out->t_bos =
+        cross_up(t, steer, n, ib > 0 ? ib - 1 : 0, 0.0, s1, MFT_SINE_DWELL_BOS_ANGLE, NULL);
+    /* The steer changes sign (between the first and second peaks), reaches the second
+     * half-wave (at least 5 deg the other way) and comes back to zero: completion of steer. */
+    int isc, i2, ic;
+    double t_sc = cross_up(t, steer, n, ib, 0.0, -s1, 0.0, &isc);
+    cross_up(t, steer, n, isc < n ? isc : n, 0.0, -s1, MFT_SINE_DWELL_BOS_ANGLE, &i2);
+    out->t_cos = cross_up(t, steer, n, i2 < n ? i2 : n, 0.0, s1, 0.0, &ic);
+    if (!isfinite(t_sc) || i2 >= n || !isfinite(out->t_cos)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_sine_dwell: no second half-wave of at least 5 deg returning to 0");
+        return MFT_ERR_VALUE;
+    }
+    /* Peak yaw rate (S5.2.1): the first peak after the steer changes sign, in the direction of
+     * the second half-wave. */
+    int ip = -1;
+    for (int i = isc > 0 ? isc : 1; i + 1 < n; ++i) {
+        double q = -s1 * yaw_rate[i];
+        if (q > 0.0 && q >= -s1 * yaw_rate[i - 1] && q > -s1 * yaw_rate[i + 1]) {
+            ip = i;
+            break;
+        }
+    }
+    if (ip < 0) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_sine_dwell: no yaw-rate peak after the steer changes sign");
+        return MFT_ERR_VALUE;
+    }
+    double qp;
+    parabola_peak(t, yaw_rate, 0.0, -s1, n, ip, &out->t_peak, &qp);
+    out->yaw_rate_peak = -s1 * qp;
+    double r1 = interp(t, yaw_rate, n, out->t_cos + 1.0);
+    double r175 = interp(t, yaw_rate, n, out->t_cos + 1.75);
+    double tb = out->t_bos, td = tb + MFT_SINE_DWELL_DISP_TIME;
+    if (!isfinite(r175) || !(td <= t[n - 1])) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_sine_dwell: the record ends at %g s, before completion of steer "
+                  "(%g s) + 1.75 s",
+                  t[n - 1], out->t_cos);
+        return MFT_ERR_VALUE;
+    }
+    out->ratio_1s = r1 / out->yaw_rate_peak;     /* S5.2.1 */
+    out->ratio_175s = r175 / out->yaw_rate_peak; /* S5.2.2 */
+    /* Lateral displacement (S5.3): CG displacement from its straight path at BOS, i.e.
+     * perpendicular to the heading at BOS, toward the first steer. */
+    double psi = interp_angle(t, yaw, n, tb);
+    double dx = interp(t, x, n, td) - interp(t, x, n, tb);
+    double dy = interp(t, y, n, td) - interp(t, y, n, tb);
+    out->lateral_disp = s1 * (-dx * sin(psi) + dy * cos(psi));
+    out->pass_stability = out->ratio_1s <= MFT_SINE_DWELL_RATIO_1S_MAX &&
+                          out->ratio_175s <= MFT_SINE_DWELL_RATIO_175S_MAX;
+    out->pass_responsiveness = out->lateral_disp >= disp_min;
+    out->pass = out->pass_stability && out->pass_responsiveness;
+    return MFT_OK;
+}
+
+/* ---- ISO 3888
+ * ------------------------------------------------------------------------------------ */
+
+/* Section lengths, m: ISO 3888-1 (double lane change) and ISO 3888-2 (obstacle avoidance). */
+static const double lane_length[2][5] = {{15.0, 30.0, 25.0, 25.0, 15.0},
+                                         {12.0, 13.5, 11.0, 12.5, 12.0}};
+#define ISO3888_1_OFFSET 3.5 /* m: lane 3's right boundary left of lane 1's (3888-1) */
+#define ISO3888_2_GAP 1.0    /* m: lane 1's left boundary to lane 3's right boundary (3888-2) */
+#define ISO3888_2_LANE5 3.0  /* m: width of the exit lane (3888-2) */
+
+mft_status mft_iso3888_layout(int variant, double vehicle_width, int side, mft_lane_layout *out,
+                              mft_error *err)
+{
+    if (!out || (variant != 1 && variant != 2) || (side != 1 && side != -1) ||
+        !(vehicle_width > 0.0) || !isfinite(vehicle_width)) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_iso3888_layout: variant 1 or 2, side +1 or -1, vehicle width > 0");
+        return MFT_ERR_ARGUMENT;
+    }
+    double W = vehicle_width;
+    out->variant = variant;
+    out->side = side;
+    out->vehicle_width = W;
+    out->x[0] = 0.0;
+    for (int k = 0; k < 5; ++k)
+        out->x[k + 1] = out->x[k] + lane_length[variant - 1][k];
+    double a = 1.1 * W + 0.25, b, c, y3;
+    if (variant == 1) {
+        b = 1.2 * W + 0.25;
+        c = 1.3 * W + 0.25;
+        y3 = -0.5 * a + ISO3888_1_OFFSET + 0.5 * b;
+    } else {
+        b = W + 1.0;
+        c = ISO3888_2_LANE5;
+        y3 = 0.5 * a + ISO3888_2_GAP + 0.5 * b;
+    }
+    /* The exit lane shares lane 1's right-hand boundary. */
+    double y5 = -0.5 * a + 0.5 * c;
+    double widths[5] = {a, 0.0, b, 0.0, c}, ys[5] = {0.0, NAN, y3, NAN, y5};
+    for (int k = 0; k < 5; ++k) {
+        out->width[k] = widths[k];
+        out->y[k] = side * ys[k];
+    }
+    return MFT_OK;
+}
+
+int mft_iso3888_cones(const mft_lane_layout *lay, double spacing, mft_cone *cones, int max)
+{
+    if (!lay || !(spacing > 0.0))
+        return 0;
+    int count = 0;
+    for (int k = 0; k < 5; k += 2) {
+        double len = lay->x[k + 1] - lay->x[k];
+        int m = (int)ceil(len / spacing - 1e-9);
+        if (m < 1)
+            m = 1;
+        for (int s = 1; s >= -1; s -= 2) { /* left boundary, then right */
+            double yb = lay->y[k] + 0.5 * s * lay->width[k];
+            for (int j = 0; j <= m; ++j, ++count) {
+                if (cones && count < max) {
+                    cones[count].x = lay->x[k] + len * j / m;
+                    cones[count].y = yb;
+                }
+            }
+        }
+    }
+    return count;
+}
+
+/* Lane centre at track position x: straight in the lanes, a cosine blend (C1) across the free
+ * sections 2 and 4. */
+static double centre_y(const mft_lane_layout *lay, double x)
+{
+    if (x <= lay->x[1])
+        return lay->y[0];
+    if (x < lay->x[2]) {
+        double s = (x - lay->x[1]) / (lay->x[2] - lay->x[1]);
+        return lay->y[0] + (lay->y[2] - lay->y[0]) * 0.5 * (1.0 - cos(PI * s));
+    }
+    if (x <= lay->x[3])
+        return lay->y[2];
+    if (x < lay->x[4]) {
+        double s = (x - lay->x[3]) / (lay->x[4] - lay->x[3]);
+        return lay->y[2] + (lay->y[4] - lay->y[2]) * 0.5 * (1.0 - cos(PI * s));
+    }
+    return lay->y[4];
+}
+
+int mft_iso3888_centre_path(const mft_lane_layout *lay, double step, double x_before,
+                            double x_after, double *xy, int max)
+{
+    if (!lay || !(step > 0.0))
+        return 0;
+    double knots[8] = {-fmax(x_before, 0.0)};
+    for (int k = 0; k < 6; ++k)
+        knots[k + 1] = lay->x[k];
+    knots[7] = lay->x[5] + fmax(x_after, 0.0);
+    int count = 0;
+    for (int k = 0; k < 7; ++k) {
+        double len = knots[k + 1] - knots[k];
+        if (!(len > 0.0) && !(k == 0 && count == 0))
+            continue;
+        int m = len > 0.0 ? (int)ceil(len / step - 1e-9) : 0;
+        for (int j = (count == 0 ? 0 : 1); j <= m; ++j, ++count) {
+            double xq = m ? knots[k] + len * j / m : knots[k];
+            if (xy && count < max) {
+                xy[2 * count] = xq;
+                xy[2 * count + 1] = centre_y(lay, xq);
+            }
+        }
+    }
+    return count;
+}
+
+int mft_metric_cones_hit(const mft_cone *cones, int n_cones, const double *x, const double *y,
+                         const double *yaw, int n, double length, double width, int *hit)
+{
+    int count = 0;
+    for (int c = 0; c < n_cones; ++c) {
+        int h = 0;
+        for (int i = 0; i < n && !h; ++i) {
+            double dx = cones[c].x - x[i], dy = cones[c].y - y[i];
+            double cs = cos(yaw[i]), sn = sin(yaw[i]);
+            double lx = dx * cs + dy * sn, ly = -dx * sn + dy * cs; /* in the vehicle's axes */
+            h = fabs(lx) <= 0.5 * length && fabs(ly) <= 0.5 * width;
+        }
+        count += h;
+        if (hit)
+            hit[c] = h;
+    }
+    return count;
+}
+
+/* ---- braking and acceleration
+ * --------------------------------------------------------------------- */
+
+/* First time from sample i0 on at which v falls to `level` (linear between samples), and the
+ * distance travelled from t[i0] to then (trapezoids: exact for a linear v). NaN when never. */
+static double fall_to(const double *t, const double *v, int n, int i0, double level, double *dist)
+{
+    double s = 0.0;
+    for (int i = i0 + 1; i < n; ++i) {
+        if (v[i] <= level) {
+            double f = v[i - 1] > level ? (v[i - 1] - level) / (v[i - 1] - v[i]) : 0.0;
+            double tc = t[i - 1] + f * (t[i] - t[i - 1]);
+            s += 0.5 * (v[i - 1] + fmin(level, v[i - 1])) * (tc - t[i - 1]);
+            *dist = s;
+            return tc;
+        }
+        s += 0.5 * (v[i - 1] + v[i]) * (t[i] - t[i - 1]);
+    }
+    *dist = NAN;
+    return NAN;
+}
+
+mft_status mft_metric_braking(const double *t, const double *v, const double *brake, int n,
+                              mft_braking_result *out, mft_error *err)
+{
+    if (!t || !v || !out || n < 2) {
+        set_error(err, MFT_ERR_ARGUMENT, "mft_metric_braking: needs t, v and n >= 2");
+        return MFT_ERR_ARGUMENT;
+    }
+    out->t_brake = out->v0 = out->t_stop = out->stopping_time = NAN;
+    out->stopping_distance = out->mfdd = out->mean_decel = NAN;
+    int k = 0;
+    if (brake)
+        while (k < n && !(brake[k] > 0.0))
+            ++k;
+    if (k == n || !(v[k] > MFT_STOP_SPEED)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_braking: the brake is never applied while the vehicle moves");
+        return MFT_ERR_VALUE;
+    }
+    out->t_brake = t[k];
+    out->v0 = v[k];
+    double s_stop, s_b, s_e;
+    out->t_stop = fall_to(t, v, n, k, MFT_STOP_SPEED, &s_stop);
+    if (!isfinite(out->t_stop)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_metric_braking: the vehicle does not stop (speed %g m/s at the end)",
+                  v[n - 1]);
+        return MFT_ERR_VALUE;
+    }
+    out->stopping_distance = s_stop;
+    out->stopping_time = out->t_stop - out->t_brake;
+    out->mean_decel = out->v0 / out->stopping_time;
+    /* ECE R13 Annex 4 (2.1.1): d_m = (v_b^2 - v_e^2) / (2 (s_e - s_b)), v_b = 0.8 v0 and
+     * v_e = 0.1 v0, s_b and s_e the distances travelled from v0 to them (SI form of the
+     * 25.92 km/h formula). */
+    double vb = 0.8 * out->v0, ve = 0.1 * out->v0;
+    fall_to(t, v, n, k, vb, &s_b);
+    fall_to(t, v, n, k, ve, &s_e);
+    out->mfdd = (vb * vb - ve * ve) / (2.0 * (s_e - s_b));
+    return MFT_OK;
+}
+
+double mft_metric_time_to_speed(const double *t, const double *v, int n, double t_start,
+                                double v_target)
+{
+    if (!t || !v || n < 1)
+        return NAN;
+    int i0 = 0;
+    while (i0 < n && t[i0] < t_start)
+        ++i0;
+    if (i0 == n)
+        return NAN;
+    if (v[i0] >= v_target)
+        return fmax(0.0, t[i0] - t_start);
+    for (int i = i0 + 1; i < n; ++i) {
+        if (v[i] >= v_target) {
+            double f = (v_target - v[i - 1]) / (v[i] - v[i - 1]);
+            return t[i - 1] + f * (t[i] - t[i - 1]) - t_start;
+        }
+    }
+    return NAN;
+}
