@@ -14,9 +14,16 @@ option(MFT_WITH_ODE "Build the ODE wheel binding (needs ODE, double precision)" 
 option(MFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MFT_TSAN "Build with ThreadSanitizer (not together with MFT_SANITIZE)" OFF)
 option(MFT_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(MFT_ASSERTS_DEFAULT ON)
+else()
+  set(MFT_ASSERTS_DEFAULT OFF)
+endif()
+option(MFT_ASSERTS "Check programming errors with MFT_ASSERT (file:line, abort)" ${MFT_ASSERTS_DEFAULT})
 option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 if(NOT MFT_TOP_LEVEL)
-  mark_as_advanced(MFT_BUILD_TESTS MFT_BUILD_DEMOS MFT_WITH_ODE MFT_SANITIZE MFT_TSAN MFT_FUZZ)
+  mark_as_advanced(MFT_BUILD_TESTS MFT_BUILD_DEMOS MFT_WITH_ODE MFT_SANITIZE MFT_TSAN MFT_FUZZ
+    MFT_ASSERTS)
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -39,6 +46,9 @@ target_compile_options(mft_warnings INTERFACE
 # Reproducible floating point: no fused multiply-add contraction (matches MFeval bit for bit
 # more often and gives the same numbers on every machine).
 target_compile_options(mft_warnings INTERFACE $<$<C_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off>)
+if(MFT_ASSERTS)
+  target_compile_definitions(mft_warnings INTERFACE MFT_ENABLE_ASSERT)
+endif()
 if(MFT_SANITIZE)
   target_compile_options(mft_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
