@@ -20,6 +20,7 @@
 
 #include "check.h"
 #include "mftyre/mftyre.h"
+#include "mftyre/propfile.h"
 
 /* Angles in degrees are multiplied by pi/180 (not exact in binary): the mm/deg file's values
  * were printed with 17 digits, so the two files agree to a few ulp; 1e-12 is the brief's bound. */
@@ -835,6 +836,47 @@ static void test_locale(void)
     setlocale(LC_NUMERIC, "C");
 }
 
+/* ---- the shared property-file reader ----------------------------------------------------------
+ */
+
+static mft_status count_items(void *user, const mft_propfile_item *item, mft_error *err)
+{
+    (void)item;
+    (void)err;
+    ++*(int *)user;
+    return MFT_OK;
+}
+
+static void test_propfile_reader(void)
+{
+    /* The format errors of a .tir are the property-file reader's, word for word and line. */
+    static const char *const bad[] = {HEAD "[VERTICAL\n", HEAD "TYRESIDE = 'LEFT\n",
+                                      HEAD "FN OMIN = 5\n", HEAD "[SHAPE]\n1.0 abc\n",
+                                      "A = 1\nB\0 = 2\n"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        size_t len = i == 4 ? 13 : strlen(bad[i]);
+        mft_params p;
+        mft_error e1, e2;
+        memset(&e1, 0, sizeof e1);
+        memset(&e2, 0, sizeof e2);
+        int n = 0;
+        mft_status s1 = mft_tir_parse(bad[i], len, "mem.tir", NULL, &p, &e1);
+        mft_status s2 = mft_propfile_parse(bad[i], len, "mem.tir", count_items, &n, &e2);
+        CHECK(s1 != MFT_OK && s1 == s2);
+        CHECK_INT(e1.line, e2.line);
+        CHECK(strcmp(e1.message, e2.message) == 0);
+    }
+    /* A non-zero coefficient that underflows to zero is read as 0, as the .tir reader always did
+     * (the vehicle reader refuses it), without a warning. */
+    warnings w;
+    mft_params p;
+    mft_error err;
+    memset(&w, 0, sizeof w);
+    CHECK_INT(parse_str(HEAD "PCX1 = 1e-999\n", &w, &p, &err), MFT_OK);
+    CHECK(p.PCX1 == 0 && p.given[MFT_P_PCX1]);
+    CHECK_INT(w.count, 0);
+}
+
 int main(void)
 {
     test_features();
@@ -847,5 +889,6 @@ int main(void)
     test_shared();
     test_writer();
     test_locale();
+    test_propfile_reader();
     return check_report("test_tir");
 }

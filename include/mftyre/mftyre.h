@@ -184,7 +184,8 @@ MFT_API int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_w
  * .tir reader and writer (src/core/tir.c)
  * ------------------------------------------------------------------------------------------- */
 
-/* What the reader accepts and does (details at the top of src/core/tir.c):
+/* What the reader accepts and does (details at the top of src/core/tir.c; the format itself is
+ * read by the property-file reader of mftyre/propfile.h, shared with the vehicle files):
  * - [SECTION], KEY = value, `$`/`!` comments (not inside quotes), '...' or "..." texts, LF/CRLF/
  *   CR, tables ({...} headers and rows of numbers) skipped; keys are case-insensitive and found
  *   in any section; MASS is the unit in [UNITS] and the tyre mass (MASS1) elsewhere.

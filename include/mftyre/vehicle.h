@@ -90,24 +90,33 @@ MFT_API double *mft_vehicle_param_ptr(mft_vehicle_params *vp, int id);
 MFT_API const double *mft_vehicle_param_cptr(const mft_vehicle_params *vp, int id);
 
 /// Reads a vehicle file (format of a .tir; [UNITS] honoured) into vp and checks it
-/// (mft_vehicle_check). Unknown keys and sections, out-of-range values and inconsistent sets
-/// are errors at their file:line. opts may be NULL (warnings dropped). err may be NULL.
+/// (mft_vehicle_check). Unknown keys and sections, duplicates, bad numbers, out-of-range values
+/// and inconsistent sets are errors at their file:line (docs/vehicle-file.md); a key in another
+/// section is a warning. Also checks that TYRE_F and TYRE_R can be opened (MFT_ERR_IO at the
+/// line of the key). On failure vp holds the defaults. opts may be NULL (warnings dropped).
+/// err may be NULL.
 MFT_API mft_status mft_vehicle_load(const char *path, const mft_tir_options *opts,
                                     mft_vehicle_params *vp, mft_error *err);
-/// Same from memory; name is used in messages and its directory becomes vp->dir.
+/// Same from memory (text need not be NUL-terminated); name (may be NULL) is used in messages
+/// and its directory becomes vp->dir. Opens no file (the tyre files are not checked).
 MFT_API mft_status mft_vehicle_parse(const char *text, size_t len, const char *name,
                                      const mft_tir_options *opts, mft_vehicle_params *vp,
                                      mft_error *err);
-/// One override "SECTION.KEY=VALUE" or "KEY=VALUE" (value in SI units, or a text for text keys),
-/// as mft-sim --set gives it; checked like a file value. err may be NULL.
+/// One override "SECTION.KEY=VALUE" or "KEY=VALUE" (value in SI units, or a text for text keys,
+/// quoted or not), as mft-sim --set gives it; checked like a file value (range, relations). On
+/// failure vp is unchanged and err->file is "--set <assignment>". err may be NULL.
 MFT_API mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_error *err);
 /// Ranges of vehicle.def and the relations between keys (CG_TO_FRONT < WHEELBASE, WHEEL_MASS <
 /// UNSPRUNG_MASS, WIDTH >= track, ...). err may be NULL.
 MFT_API mft_status mft_vehicle_check(const mft_vehicle_params *vp, mft_error *err);
-/// Loads TYRE_F and TYRE_R (relative to vp->dir) into tyres[0] (front) and tyres[1] (rear).
+/// Loads TYRE_F and TYRE_R (relative to vp->dir unless absolute) into tyres[0] (front) and
+/// tyres[1] (rear) with mft_tir_load; on failure err is the tyre file's, its message prefixed
+/// with the key ("TYRE_R: ..."). err may be NULL.
 MFT_API mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_options *opts,
                                           mft_params tyres[2], mft_error *err);
-/// Writes vp as a vehicle file in SI units (every key); parse(write(vp)) == vp.
+/// Writes vp as a vehicle file in SI units (every key, "%.17g"); parse(write(vp)) == vp, bit
+/// for bit (texts as they are: relative tyre paths stay relative). MFT_ERR_VALUE for a
+/// non-finite number or a text with both quote characters or a line break. err may be NULL.
 MFT_API mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp,
                                      mft_error *err);
 
@@ -259,6 +268,8 @@ typedef struct mft_steady_wheel {
     double drive_torque;            /* drive torque on this wheel (open differential), N.m */
     double pos[3];  /* contact point relative to the mass centre, vehicle axes, m */
     double force[3]; /* tyre force in vehicle axes (x forward, y left, z up), N */
+    double moment[3]; /* tyre moment (Mx, My, Mz of the ISO-W frame) in vehicle axes, N.m */
+    double centre[3]; /* wheel centre relative to the mass centre, vehicle axes, m */
 } mft_steady_wheel;
 
 typedef struct mft_steady_point {
@@ -279,6 +290,8 @@ typedef struct mft_steady_point {
     double heave;       /* rise of the body reference point (ground under the sprung mass centre
                            at static ride) above its static height, m */
     double cg_height;   /* mass centre of the whole vehicle above the ground, m */
+    double cg[3];       /* mass centre relative to the body reference point's static place
+                           (ground under the sprung mass centre), vehicle axes, m */
     double drag;        /* aerodynamic drag, N */
     double downforce[2];/* aerodynamic downforce front, rear axle, N */
     double gyro[3];     /* inertial moment of the spinning wheels and the yawing body (-dH/dt),
@@ -287,8 +300,8 @@ typedef struct mft_steady_point {
 
 /// Options of the steady solver. Start from mft_steady_options_default().
 enum {
-    MFT_STEADY_NO_MZ = 1 /* leave the tyres' aligning moments out of the yaw balance (for the
-                            side-force-only bicycle comparison; not a physical vehicle) */
+    MFT_STEADY_NO_MZ = 1 /* take the tyres' aligning moments as 0 (yaw balance and wheel spin):
+                            the side-force-only bicycle comparison; not a physical vehicle */
 };
 typedef struct mft_steady_options {
     unsigned flags; /* MFT_STEADY_* bits, default 0 */
@@ -392,12 +405,18 @@ typedef struct mft_vehicle_def {
     int cookie_;           /* set by mft_vehicle_def_default; do not touch */
 } mft_vehicle_def;
 
+/// Defaults: mode 111, linear slip dynamics, mu_road 1, speed 0, position 0, yaw 0; params,
+/// tyres, world and ground unset. A def not made by it is refused.
 MFT_API mft_vehicle_def mft_vehicle_def_default(void);
-/// Builds the chassis, four carriers and four wheels with their joints in def->world, at static
-/// ride on the ground below def->position. NULL with err on failure. err may be NULL.
+/// Builds the chassis, four carriers (sliders along the roll-centre lines) and four wheels
+/// (hinge2: steer, spin) in def->world, at static ride (mft_vehicle_static_compute) on the ground
+/// below def->position, moving at def->speed with free-rolling wheels. Checks the params
+/// (mft_vehicle_check). NULL with err on failure (MFT_ERR_ARGUMENT: missing or bad field or a
+/// def not from mft_vehicle_def_default; MFT_ERR_MODEL: a tyre without a model). err may be NULL.
 MFT_API mft_vehicle *mft_vehicle_create(const mft_vehicle_def *def, mft_error *err);
 /// Removes the vehicle's bodies and joints from the world and frees it. NULL is allowed.
 MFT_API void mft_vehicle_destroy(mft_vehicle *v);
+/// Sets the driver inputs for the next steps (pedals clamped to [0, 1], a NaN taken as 0).
 MFT_API void mft_vehicle_set_controls(mft_vehicle *v, const mft_vehicle_controls *c);
 /// Everything before dWorldStep: steering, tyres, suspension, anti-roll, drive, brakes, aero
 /// forces. For a host that steps its own world. dt in [MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX].
@@ -405,10 +424,15 @@ MFT_API mft_status mft_vehicle_prestep(mft_vehicle *v, double dt, mft_error *err
 /// After the host's dWorldStep: updates the state (accelerations, time).
 MFT_API void mft_vehicle_poststep(mft_vehicle *v, double dt);
 /// prestep, dWorldStep(world, dt), poststep; then checks the state (MFT_ERR_INPUT with the
-/// reason when it is not finite or a wheel is below the road).
+/// reason, "t = 12.345 s: wheel RL below the road", when it is not finite or a wheel centre is
+/// below the road; what the caller recorded stays valid). MFT_ERR_ARGUMENT for dt outside
+/// [MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX]. No allocation.
 MFT_API mft_status mft_vehicle_step(mft_vehicle *v, double dt, mft_error *err);
+/// State after the last step (after create: the initial state, t = 0). Valid until destroy.
 MFT_API const mft_vehicle_state *mft_vehicle_get_state(const mft_vehicle *v);
+/// The chassis (sprung mass) body.
 MFT_API dBodyID mft_vehicle_get_body(const mft_vehicle *v);
+/// The tyre of a corner (MFT_FL ...), NULL for another index. Owned by the vehicle.
 MFT_API mft_ode_wheel *mft_vehicle_get_wheel(const mft_vehicle *v, int corner);
 
 #endif /* MFTYRE_ODE_H */
@@ -480,8 +504,8 @@ typedef struct mft_path_follower {
     int last_index;        /* state: last polyline segment */
 } mft_path_follower;
 MFT_API mft_path_follower mft_path_follower_default(void);
-/// Sets wheelbase, cg_to_rear, steering_ratio and understeer (with the aligning moments) from a
-/// static analysis.
+/// Sets wheelbase, cg_to_rear, steering_ratio and understeer (understeer_gradient_lin_mz, or
+/// understeer_gradient_mz when that is 0) from a static analysis.
 MFT_API void mft_path_follower_set_vehicle(mft_path_follower *pf, const mft_vehicle_static *st);
 /// Steering-wheel angle (rad) for the vehicle in state s (pos, yaw, vx, vy, yaw rate are used),
 /// integrating over dt (s; 0 = no integration).

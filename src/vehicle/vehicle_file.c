@@ -1,0 +1,952 @@
+/* vehicle_file.c: the vehicle property file (.veh): reader, --set overrides, checks, tyre
+ * loading and writer (vehicle.h section 1). The key table is vehicle.def; docs/vehicle-file.md
+ * describes the format for people.
+ *
+ * The file has the format of a .tir and is read by the same property-file reader
+ * (mftyre/propfile.h: lines, sections, comments, quotes, numbers) with the same units
+ * (units.c: [UNITS] LENGTH, FORCE, ANGLE, MASS, TIME, PRESSURE). Unlike a .tir, which must accept
+ * what other tools write, a vehicle file is ours and strict (DEVELOPERS: "Unknown keys and
+ * out-of-range values are errors with file:line; every absent key has a documented default or
+ * is an error"):
+ *   - an unknown section or key, a table, a unit key outside [UNITS]: MFT_ERR_SYNTAX;
+ *   - a key given twice: MFT_ERR_VALUE (a vehicle file must be unambiguous);
+ *   - a bad number (text, empty, not a number, too long, beyond a double, or a non-zero literal
+ *     that underflows to zero such as 1e-999) or a value outside [min, max] of vehicle.def:
+ *     MFT_ERR_VALUE naming the key, the value as written, the unit and the range;
+ *   - an unknown unit, or [UNITS] after a value it would convert: MFT_ERR_UNIT;
+ *   - relations between keys (mft_vehicle_check): MFT_ERR_VALUE at the line of the later key;
+ *   - a key in another section than its own: a warning (the key is read).
+ * Every key not in the file keeps its default (the passenger car of demos/vehicles).
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mftyre/propfile.h"
+#include "mftyre/vehicle.h"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define VEH_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define VEH_PRINTF(a, b)
+#endif
+
+/* Largest vehicle file read: a real one has a few kB; this stops a mistaken path. */
+#define VEH_MAX_FILE_BYTES ((size_t)1 << 20)
+/* Longest key name compared with the table (the longest in vehicle.def has 20 characters). */
+#define VEH_KEY_MAX 64
+/* Name used in messages when mft_vehicle_parse gets none. */
+#define VEH_MEMORY_NAME "<memory>"
+/* Column of the writer's '=' (as in TNO's files). */
+#define VEH_KEY_WIDTH 20
+/* Longest path mft_vehicle_load_tyres builds: directory, '/', tyre path. */
+#define VEH_PATH_MAX (2 * MFT_VEH_STR_MAX + 2)
+
+typedef mft_span span;
+
+/* The text keys' sections, names and docs (vehicle_params.c has the numeric ones). */
+static const struct str_info {
+    const char *section, *name, *doc;
+} str_info[MFT_VEHICLE_STR_COUNT] = {
+#define MFT_VEH_STR(section, name, def, doc) {#section, #name, doc},
+#include "mftyre/vehicle.def"
+#undef MFT_VEH_STR
+};
+
+/* Where each text key lives in mft_vehicle_params. */
+static const size_t str_offset[MFT_VEHICLE_STR_COUNT] = {
+#define MFT_VEH_STR(section, name, def, doc) offsetof(mft_vehicle_params, name),
+#include "mftyre/vehicle.def"
+#undef MFT_VEH_STR
+};
+
+static char *str_ptr(mft_vehicle_params *vp, int sid)
+{
+    return (char *)vp + str_offset[sid];
+}
+
+static const char *str_cptr(const mft_vehicle_params *vp, int sid)
+{
+    return (const char *)vp + str_offset[sid];
+}
+
+/* The [UNITS] text key of each dimension of units.c. */
+static const int unit_str_id[MFT_DIM_COUNT] = {MFT_VS_LENGTH, MFT_VS_FORCE, MFT_VS_ANGLE,
+                                               MFT_VS_MASS,   MFT_VS_TIME,  MFT_VS_PRESSURE};
+
+/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): this library
+ * fills the caller's mft_error itself. */
+static void set_err(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
+                    ...) VEH_PRINTF(5, 6);
+static void set_err(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
+                    ...)
+{
+    if (!err)
+        return;
+    err->code = code;
+    err->line = line;
+    snprintf(err->file, sizeof err->file, "%s", file ? file : "");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+}
+
+static size_t bounded_len(const char *s, size_t max)
+{
+    size_t n = 0;
+    while (n < max && s[n])
+        ++n;
+    return n;
+}
+
+static int quote_len(span t)
+{
+    return (int)(t.n > MFT_PROPFILE_QUOTE_MAX ? MFT_PROPFILE_QUOTE_MAX : t.n);
+}
+
+static span span_of(const char *s)
+{
+    return (span){s, strlen(s)};
+}
+
+/* ---- sections -------------------------------------------------------------------------------- */
+
+static int is_known_section(span name)
+{
+    for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i)
+        if (mft_span_ieq(name, str_info[i].section))
+            return 1;
+    for (int i = 0; i < MFT_VEHICLE_PARAM_COUNT; ++i)
+        if (mft_span_ieq(name, mft_vehicle_param_info_get(i)->section))
+            return 1;
+    return 0;
+}
+
+/* The section names of vehicle.def in table order, "[A], [B], ...", for messages. */
+static void section_list(char *out, size_t size)
+{
+    const char *done[MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT];
+    int ndone = 0;
+    size_t k = 0;
+    out[0] = '\0';
+    for (int row = 0; row < MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT; ++row) {
+        const char *sec = row < MFT_VEHICLE_STR_COUNT
+                              ? str_info[row].section
+                              : mft_vehicle_param_info_get(row - MFT_VEHICLE_STR_COUNT)->section;
+        int seen = 0;
+        for (int j = 0; j < ndone && !seen; ++j)
+            seen = strcmp(done[j], sec) == 0;
+        if (seen)
+            continue;
+        done[ndone++] = sec;
+        int n = snprintf(out + k, size - k, "%s[%s]", k ? ", " : "", sec);
+        if (n < 0 || (size_t)n >= size - k)
+            return;
+        k += (size_t)n;
+    }
+}
+
+/* ---- relations between keys ------------------------------------------------------------------ */
+
+/* A violated relation: the keys involved (numeric ids, -1 = none) and the message. */
+typedef struct relation {
+    int id[3];
+    char msg[200];
+} relation;
+
+static int fail_rel(relation *r, int a, int b, int c, const char *fmt, ...) VEH_PRINTF(5, 6);
+static int fail_rel(relation *r, int a, int b, int c, const char *fmt, ...)
+{
+    r->id[0] = a;
+    r->id[1] = b;
+    r->id[2] = c;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->msg, sizeof r->msg, fmt, ap);
+    va_end(ap);
+    return 1;
+}
+
+/* 1 and r filled when a relation of the values is violated (the ranges hold already). */
+static int check_relations(const mft_vehicle_params *vp, relation *r)
+{
+    if (!(vp->CG_TO_FRONT < vp->WHEELBASE))
+        return fail_rel(r, MFT_V_CG_TO_FRONT, MFT_V_WHEELBASE, -1,
+                        "CG_TO_FRONT = %g m must be less than WHEELBASE = %g m (the sprung mass "
+                        "centre lies between the axles)",
+                        vp->CG_TO_FRONT, vp->WHEELBASE);
+    if (!(vp->WHEEL_MASS_F < vp->UNSPRUNG_MASS_F))
+        return fail_rel(r, MFT_V_WHEEL_MASS_F, MFT_V_UNSPRUNG_MASS_F, -1,
+                        "WHEEL_MASS_F = %g kg must be less than UNSPRUNG_MASS_F = %g kg (the wheel "
+                        "is part of the unsprung mass; its carrier needs a mass too)",
+                        vp->WHEEL_MASS_F, vp->UNSPRUNG_MASS_F);
+    if (!(vp->WHEEL_MASS_R < vp->UNSPRUNG_MASS_R))
+        return fail_rel(r, MFT_V_WHEEL_MASS_R, MFT_V_UNSPRUNG_MASS_R, -1,
+                        "WHEEL_MASS_R = %g kg must be less than UNSPRUNG_MASS_R = %g kg (the wheel "
+                        "is part of the unsprung mass; its carrier needs a mass too)",
+                        vp->WHEEL_MASS_R, vp->UNSPRUNG_MASS_R);
+    int wide_id = vp->TRACK_F >= vp->TRACK_R ? MFT_V_TRACK_F : MFT_V_TRACK_R;
+    double wide = vp->TRACK_F >= vp->TRACK_R ? vp->TRACK_F : vp->TRACK_R;
+    if (!(vp->WIDTH >= wide))
+        return fail_rel(r, MFT_V_WIDTH, wide_id, -1,
+                        "WIDTH = %g m must be at least the widest track, %s = %g m", vp->WIDTH,
+                        mft_vehicle_param_info_get(wide_id)->name, wide);
+    if (!(vp->BUMPSTOP_LENGTH <= vp->TRAVEL_BUMP_F))
+        return fail_rel(r, MFT_V_BUMPSTOP_LENGTH, MFT_V_TRAVEL_BUMP_F, -1,
+                        "BUMPSTOP_LENGTH = %g m must not exceed TRAVEL_BUMP_F = %g m (the bump "
+                        "stop acts within the bump travel)",
+                        vp->BUMPSTOP_LENGTH, vp->TRAVEL_BUMP_F);
+    if (!(vp->BUMPSTOP_LENGTH <= vp->TRAVEL_BUMP_R))
+        return fail_rel(r, MFT_V_BUMPSTOP_LENGTH, MFT_V_TRAVEL_BUMP_R, -1,
+                        "BUMPSTOP_LENGTH = %g m must not exceed TRAVEL_BUMP_R = %g m (the bump "
+                        "stop acts within the bump travel)",
+                        vp->BUMPSTOP_LENGTH, vp->TRAVEL_BUMP_R);
+    /* Principal moments of inertia of a rigid body obey the triangle inequality
+     * (Ixx = integral of y^2 + z^2 <= Iyy + Izz = integral of x^2 + y^2 + 2 z^2 ...). */
+    const double I[3] = {vp->SPRUNG_IXX, vp->SPRUNG_IYY, vp->SPRUNG_IZZ};
+    const int Iid[3] = {MFT_V_SPRUNG_IXX, MFT_V_SPRUNG_IYY, MFT_V_SPRUNG_IZZ};
+    for (int k = 0; k < 3; ++k) {
+        int a = (k + 1) % 3, b = (k + 2) % 3;
+        if (!(I[k] <= I[a] + I[b]))
+            return fail_rel(r, Iid[k], Iid[a], Iid[b],
+                            "%s = %g kg.m2 exceeds %s + %s = %g kg.m2: no rigid body has these "
+                            "principal inertias",
+                            mft_vehicle_param_info_get(Iid[k])->name, I[k],
+                            mft_vehicle_param_info_get(Iid[a])->name,
+                            mft_vehicle_param_info_get(Iid[b])->name, I[a] + I[b]);
+    }
+    return 0;
+}
+
+/* 1 and the message in msg when v is outside the range of key id. as_written (may be NULL) is
+ * the value as the file or --set wrote it. */
+static int out_of_range(int id, double v, const span *as_written, char *msg, size_t size)
+{
+    const mft_vehicle_param_info *info = mft_vehicle_param_info_get(id);
+    if (v >= info->min && v <= info->max)
+        return 0;
+    int dimless = strcmp(info->unit, "-") == 0;
+    const char *us = dimless ? "" : " ", *un = dimless ? "" : info->unit;
+    if (as_written && as_written->n) {
+        double written = NAN;
+        mft_propfile_number(*as_written, 0, &written);
+        if (written == v)
+            snprintf(msg, size, "%s = %.*s%s is out of its range [%g, %g]%s%s", info->name,
+                     MFT_SPAN_QUOTE(*as_written), info->min, info->max, us, un);
+        else
+            snprintf(msg, size, "%s = %.*s%s (%.9g%s%s) is out of its range [%g, %g]%s%s",
+                     info->name, MFT_SPAN_QUOTE(*as_written), v, us, un, info->min, info->max, us,
+                     un);
+    } else {
+        snprintf(msg, size, "%s = %.9g%s%s is out of its range [%g, %g]%s%s", info->name, v, us, un,
+                 info->min, info->max, us, un);
+    }
+    return 1;
+}
+
+/* Checks what mft_vehicle_check checks except the relations; msg and *id (numeric, or
+ * MFT_VEHICLE_PARAM_COUNT + text id) name the first problem. */
+static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t size, int *id)
+{
+    for (int i = 0; i < MFT_VEHICLE_PARAM_COUNT; ++i) {
+        const double v = *mft_vehicle_param_cptr(vp, i);
+        if (out_of_range(i, v, NULL, msg, size)) {
+            *id = i;
+            return MFT_ERR_VALUE;
+        }
+    }
+    for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
+        const char *s = str_cptr(vp, i);
+        size_t n = bounded_len(s, MFT_VEH_STR_MAX);
+        if (n == MFT_VEH_STR_MAX) {
+            snprintf(msg, size, "%s is not NUL-terminated within %d bytes", str_info[i].name,
+                     MFT_VEH_STR_MAX);
+            *id = MFT_VEHICLE_PARAM_COUNT + i;
+            return MFT_ERR_VALUE;
+        }
+        if ((i == MFT_VS_TYRE_F || i == MFT_VS_TYRE_R) && n == 0) {
+            snprintf(msg, size, "%s is empty: the vehicle needs a tyre property file",
+                     str_info[i].name);
+            *id = MFT_VEHICLE_PARAM_COUNT + i;
+            return MFT_ERR_VALUE;
+        }
+    }
+    if (bounded_len(vp->dir, sizeof vp->dir) == sizeof vp->dir) {
+        snprintf(msg, size, "dir is not NUL-terminated within %d bytes", MFT_VEH_STR_MAX);
+        *id = -1;
+        return MFT_ERR_VALUE;
+    }
+    return MFT_OK;
+}
+
+mft_status mft_vehicle_check(const mft_vehicle_params *vp, mft_error *err)
+{
+    if (!vp) {
+        set_err(err, MFT_ERR_ARGUMENT, "", 0, "no vehicle parameters");
+        return MFT_ERR_ARGUMENT;
+    }
+    char msg[256];
+    int id = -1;
+    mft_status st = check_values(vp, msg, sizeof msg, &id);
+    if (st != MFT_OK) {
+        set_err(err, st, "", 0, "%s", msg);
+        return st;
+    }
+    relation r;
+    if (check_relations(vp, &r)) {
+        set_err(err, MFT_ERR_VALUE, "", 0, "%s", r.msg);
+        return MFT_ERR_VALUE;
+    }
+    return MFT_OK;
+}
+
+/* ---- tyre paths ------------------------------------------------------------------------------ */
+
+static int is_absolute(const char *p)
+{
+    return p[0] == '/' || p[0] == '\\' || (isalpha((unsigned char)p[0]) && p[1] == ':');
+}
+
+/* TYRE_F or TYRE_R relative to vp->dir (absolute paths kept): 0 when it does not fit. */
+static int tyre_path(const mft_vehicle_params *vp, int sid, char *out, size_t size)
+{
+    const char *t = str_cptr(vp, sid);
+    size_t dn = bounded_len(vp->dir, sizeof vp->dir);
+    int n;
+    if (is_absolute(t) || dn == 0)
+        n = snprintf(out, size, "%s", t);
+    else
+        n = snprintf(out, size, "%.*s%s%s", (int)dn, vp->dir,
+                     (vp->dir[dn - 1] == '/' || vp->dir[dn - 1] == '\\') ? "" : "/", t);
+    return n >= 0 && (size_t)n < size;
+}
+
+/* ---- the reader ------------------------------------------------------------------------------ */
+
+typedef struct veh_parser {
+    const char *name;
+    const mft_tir_options *opts;
+    mft_vehicle_params *vp;
+    mft_error *err;
+    int line;
+    span section;
+    int in_units;
+    mft_units units;
+    int first_dim_line, first_dim_id; /* first value with a unit (0 = none yet) */
+    int seen[MFT_VEHICLE_PARAM_COUNT];
+    int seen_str[MFT_VEHICLE_STR_COUNT];
+} veh_parser;
+
+static void warnf(veh_parser *ps, int line, const char *fmt, ...) VEH_PRINTF(3, 4);
+static void warnf(veh_parser *ps, int line, const char *fmt, ...)
+{
+    if (!ps->opts || !ps->opts->warn)
+        return;
+    char msg[384];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    ps->opts->warn(ps->opts->warn_user, ps->name, line, msg);
+}
+
+static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
+    VEH_PRINTF(4, 5);
+static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
+{
+    if (ps->err) {
+        char msg[sizeof ps->err->message];
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(msg, sizeof msg, fmt, ap);
+        va_end(ap);
+        set_err(ps->err, code, ps->name, line, "%s", msg);
+    }
+    return code;
+}
+
+/* A key given twice is an error: which of two values was meant is not ours to guess. */
+static mft_status note_seen(veh_parser *ps, int *seen_line, const char *key)
+{
+    if (*seen_line)
+        return fail(ps, MFT_ERR_VALUE, ps->line,
+                    "%s given twice (lines %d and %d): a vehicle file must be unambiguous", key,
+                    *seen_line, ps->line);
+    *seen_line = ps->line;
+    return MFT_OK;
+}
+
+/* The key's own section; a warning when it is found in another one. */
+static void check_section(veh_parser *ps, const char *key, const char *section)
+{
+    if (ps->section.n == 0)
+        warnf(ps, ps->line, "%s before any section (it belongs in [%s]): read anyway", key,
+              section);
+    else if (!mft_span_ieq(ps->section, section))
+        warnf(ps, ps->line, "%s belongs in [%s], not in [%.*s]: read anyway", key, section,
+              quote_len(ps->section), ps->section.s);
+}
+
+/* The message for a value that is not a usable number. */
+static void number_message(mft_number_status ns, const char *key, span v, const char *unit,
+                           char *out, size_t size)
+{
+    switch (ns) {
+    case MFT_NUMBER_EMPTY:
+        snprintf(out, size, "%s has no value (a number is expected)", key);
+        break;
+    case MFT_NUMBER_LONG:
+        snprintf(out, size, "%s: a value of %zu characters is too long for a number (limit %d)",
+                 key, v.n, MFT_PROPFILE_NUMBER_MAX);
+        break;
+    case MFT_NUMBER_OVERFLOW:
+        snprintf(out, size, "%s = %.*s%s is out of the range of a double (in %s)", key,
+                 MFT_SPAN_QUOTE(v), unit);
+        break;
+    case MFT_NUMBER_UNDERFLOW:
+        snprintf(out, size, "%s = %.*s%s underflows to zero (in %s): write 0 if zero is meant", key,
+                 MFT_SPAN_QUOTE(v), unit);
+        break;
+    case MFT_NUMBER_SYNTAX:
+    case MFT_NUMBER_OK:
+    default:
+        snprintf(out, size, "%s = %.*s%s is not a number", key, MFT_SPAN_QUOTE(v));
+        break;
+    }
+}
+
+static mft_status set_number(veh_parser *ps, int id, span value, int quoted)
+{
+    const mft_vehicle_param_info *info = mft_vehicle_param_info_get(id);
+    mft_status st = note_seen(ps, &ps->seen[id], info->name);
+    if (st != MFT_OK)
+        return st;
+    check_section(ps, info->name, info->section);
+    if (quoted)
+        return fail(ps, MFT_ERR_VALUE, ps->line, "%s = '%.*s%s' is text, a number is expected",
+                    info->name, MFT_SPAN_QUOTE(value));
+    mft_unit_factor f;
+    if (!mft_units_factor(&ps->units, info->unit, &f))
+        return fail(ps, MFT_ERR_UNIT, ps->line,
+                    "%s: unit '%s' of vehicle.def is not known to the reader", info->name,
+                    info->unit);
+    double v = 0;
+    mft_number_status ns = mft_units_convert(&f, value, &v);
+    char msg[256];
+    if (ns != MFT_NUMBER_OK) {
+        number_message(ns, info->name, value, info->unit, msg, sizeof msg);
+        return fail(ps, MFT_ERR_VALUE, ps->line, "%s", msg);
+    }
+    if (out_of_range(id, v, &value, msg, sizeof msg))
+        return fail(ps, MFT_ERR_VALUE, ps->line, "%s", msg);
+    if (strcmp(info->unit, "-") != 0 && !ps->first_dim_line) {
+        ps->first_dim_line = ps->line;
+        ps->first_dim_id = id;
+    }
+    *mft_vehicle_param_ptr(ps->vp, id) = v;
+    ps->vp->given[id] = 1;
+    return MFT_OK;
+}
+
+/* Stores a text key's value after its own checks (length; FILE_TYPE says "veh"). */
+static mft_status store_text(mft_vehicle_params *vp, int sid, span v, char *msg, size_t size)
+{
+    const char *key = str_info[sid].name;
+    if (v.n > MFT_VEH_STR_MAX - 1) {
+        snprintf(msg, size, "%s: a text of %zu bytes is longer than the %d kept", key, v.n,
+                 MFT_VEH_STR_MAX - 1);
+        return MFT_ERR_VALUE;
+    }
+    if (sid == MFT_VS_FILE_TYPE && !mft_span_ieq(v, "veh")) {
+        snprintf(msg, size, "FILE_TYPE = '%.*s%s': not a vehicle file (FILE_TYPE = 'veh')",
+                 MFT_SPAN_QUOTE(v));
+        return MFT_ERR_VALUE;
+    }
+    char *field = str_ptr(vp, sid);
+    memcpy(field, v.s, v.n);
+    field[v.n] = '\0';
+    vp->given_str[sid] = 1;
+    return MFT_OK;
+}
+
+static mft_status set_unit(veh_parser *ps, int dim, span value)
+{
+    int sid = unit_str_id[dim];
+    const char *kname = str_info[sid].name;
+    if (ps->first_dim_line)
+        return fail(ps, MFT_ERR_UNIT, ps->line,
+                    "%s in [UNITS] comes after a value it would apply to (%s at line %d): "
+                    "[UNITS] must come before the values",
+                    kname, mft_vehicle_param_info_get(ps->first_dim_id)->name, ps->first_dim_line);
+    mft_status st = note_seen(ps, &ps->seen_str[sid], kname);
+    if (st != MFT_OK)
+        return st;
+    mft_units trial = ps->units;
+    if (!mft_units_set(&trial, dim, value))
+        return fail(ps, MFT_ERR_UNIT, ps->line, "unknown unit of %s: '%.*s%s' (known: %s)", kname,
+                    MFT_SPAN_QUOTE(value), mft_units_known(dim));
+    char msg[256];
+    st = store_text(ps->vp, sid, value, msg, sizeof msg);
+    if (st != MFT_OK)
+        return fail(ps, st, ps->line, "%s", msg);
+    ps->units = trial;
+    return MFT_OK;
+}
+
+static mft_status on_key(veh_parser *ps, span key, span value, int quoted)
+{
+    char kbuf[VEH_KEY_MAX];
+    int key_fits = key.n < sizeof kbuf;
+    size_t kn = key_fits ? key.n : sizeof kbuf - 1;
+    memcpy(kbuf, key.s, kn);
+    kbuf[kn] = '\0';
+
+    int dim = mft_units_dim(key);
+    if (dim >= 0) {
+        if (!ps->in_units)
+            return fail(ps, MFT_ERR_SYNTAX, ps->line,
+                        "%s is a unit of the file: it belongs in [UNITS]", kbuf);
+        return set_unit(ps, dim, value);
+    }
+    int id = key_fits ? mft_vehicle_param_find(kbuf) : -1;
+    if (id >= 0)
+        return set_number(ps, id, value, quoted);
+    int sid = key_fits ? mft_vehicle_str_find(kbuf) : -1;
+    if (sid >= 0) {
+        mft_status st = note_seen(ps, &ps->seen_str[sid], str_info[sid].name);
+        if (st != MFT_OK)
+            return st;
+        check_section(ps, str_info[sid].name, str_info[sid].section);
+        char msg[256];
+        st = store_text(ps->vp, sid, value, msg, sizeof msg);
+        return st == MFT_OK ? st : fail(ps, st, ps->line, "%s", msg);
+    }
+    if (ps->section.n == 0)
+        return fail(ps, MFT_ERR_SYNTAX, ps->line,
+                    "unknown key %s%s (before any section): not a key of a vehicle file", kbuf,
+                    key_fits ? "" : "...");
+    return fail(ps, MFT_ERR_SYNTAX, ps->line, "unknown key %s%s in [%.*s%s]", kbuf,
+                key_fits ? "" : "...", MFT_SPAN_QUOTE(ps->section));
+}
+
+static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *err)
+{
+    veh_parser *ps = user;
+    (void)err; /* the same as ps->err */
+    ps->line = it->line;
+    switch (it->kind) {
+    case MFT_PROP_SECTION:
+        if (!is_known_section(it->section)) {
+            char list[256];
+            section_list(list, sizeof list);
+            return fail(ps, MFT_ERR_SYNTAX, ps->line,
+                        "unknown section [%.*s%s] (a vehicle file has %s)",
+                        MFT_SPAN_QUOTE(it->section), list);
+        }
+        ps->section = it->section;
+        ps->in_units = mft_span_ieq(it->section, "UNITS");
+        return MFT_OK;
+    case MFT_PROP_KEY:
+        return on_key(ps, it->key, it->value, it->quoted);
+    case MFT_PROP_TABLE:
+    case MFT_PROP_ROW:
+    default:
+        return fail(ps, MFT_ERR_SYNTAX, ps->line, "'%.*s%s': a vehicle file has no tables",
+                    MFT_SPAN_QUOTE(it->value));
+    }
+}
+
+/* The later line of the keys of a violated relation (0 when none was in the file). */
+static int relation_line(const veh_parser *ps, const relation *r)
+{
+    int line = 0;
+    for (int k = 0; k < 3; ++k)
+        if (r->id[k] >= 0 && ps->seen[r->id[k]] > line)
+            line = ps->seen[r->id[k]];
+    return line;
+}
+
+/* After the last line: the relations between keys, the texts, and (load only) the tyre files. */
+static mft_status finish(veh_parser *ps, int check_files)
+{
+    char msg[256];
+    int id = -1;
+    mft_status st = check_values(ps->vp, msg, sizeof msg, &id);
+    if (st != MFT_OK) {
+        int line = id >= MFT_VEHICLE_PARAM_COUNT ? ps->seen_str[id - MFT_VEHICLE_PARAM_COUNT]
+                   : id >= 0                     ? ps->seen[id]
+                                                 : 0;
+        return fail(ps, st, line, "%s", msg);
+    }
+    relation r;
+    if (check_relations(ps->vp, &r))
+        return fail(ps, MFT_ERR_VALUE, relation_line(ps, &r), "%s", r.msg);
+    if (!check_files)
+        return MFT_OK;
+    const int tyre_ids[2] = {MFT_VS_TYRE_F, MFT_VS_TYRE_R};
+    for (int k = 0; k < 2; ++k) {
+        int sid = tyre_ids[k];
+        char path[VEH_PATH_MAX];
+        if (!tyre_path(ps->vp, sid, path, sizeof path))
+            return fail(ps, MFT_ERR_VALUE, ps->seen_str[sid], "%s: path too long",
+                        str_info[sid].name);
+        FILE *f = fopen(path, "rb");
+        if (!f)
+            return fail(ps, MFT_ERR_IO, ps->seen_str[sid], "%s%s: cannot open the tyre file '%s'",
+                        str_info[sid].name, ps->seen_str[sid] ? "" : " (default)", path);
+        fclose(f);
+    }
+    return MFT_OK;
+}
+
+/* The directory part of a file name ("" when it has none): vp->dir. */
+static int set_dir(mft_vehicle_params *vp, const char *name)
+{
+    size_t n = name ? strlen(name) : 0, cut = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (name[i] == '/' || name[i] == '\\')
+            cut = i + 1;
+    if (cut > 1) /* "a/b.veh" -> "a"; "/b.veh" keeps "/" */
+        --cut;
+    if (cut >= sizeof vp->dir)
+        return 0;
+    memcpy(vp->dir, name, cut);
+    vp->dir[cut] = '\0';
+    return 1;
+}
+
+static mft_status parse_impl(const char *text, size_t len, const char *name,
+                             const mft_tir_options *opts, mft_vehicle_params *vp, mft_error *err,
+                             int check_files)
+{
+    const char *nm = (name && name[0]) ? name : VEH_MEMORY_NAME;
+    if (!vp || (!text && len)) {
+        set_err(err, MFT_ERR_ARGUMENT, nm, 0, "%s", !vp ? "no vehicle parameters" : "no text");
+        if (vp)
+            mft_vehicle_params_default(vp);
+        return MFT_ERR_ARGUMENT;
+    }
+    mft_vehicle_params_default(vp);
+    if (name && !set_dir(vp, name)) {
+        set_err(err, MFT_ERR_ARGUMENT, nm, 0, "directory name longer than %d bytes",
+                MFT_VEH_STR_MAX - 1);
+        return MFT_ERR_ARGUMENT;
+    }
+    veh_parser ps;
+    memset(&ps, 0, sizeof ps);
+    ps.name = nm;
+    ps.opts = opts;
+    ps.vp = vp;
+    ps.err = err;
+    ps.section = (span){"", 0};
+    mft_units_init(&ps.units);
+    mft_status st = mft_propfile_parse(text, len, nm, on_item, &ps, err);
+    if (st == MFT_OK)
+        st = finish(&ps, check_files);
+    if (st != MFT_OK)
+        mft_vehicle_params_default(vp);
+    return st;
+}
+
+mft_status mft_vehicle_parse(const char *text, size_t len, const char *name,
+                             const mft_tir_options *opts, mft_vehicle_params *vp, mft_error *err)
+{
+    return parse_impl(text, len, name, opts, vp, err, 0);
+}
+
+mft_status mft_vehicle_load(const char *path, const mft_tir_options *opts, mft_vehicle_params *vp,
+                            mft_error *err)
+{
+    if (!path || !vp) {
+        set_err(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
+                !vp ? "no vehicle parameters" : "no file name");
+        if (vp)
+            mft_vehicle_params_default(vp);
+        return MFT_ERR_ARGUMENT;
+    }
+    mft_vehicle_params_default(vp);
+    char *buf = NULL;
+    size_t len = 0;
+    mft_status st = mft_propfile_read(path, VEH_MAX_FILE_BYTES, "vehicle file", &buf, &len, err);
+    if (st == MFT_OK)
+        st = parse_impl(buf, len, path, opts, vp, err, 1);
+    mft_propfile_free(buf);
+    return st;
+}
+
+/* ---- --set ----------------------------------------------------------------------------------- */
+
+mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_error *err)
+{
+    char where[sizeof err->file];
+    snprintf(where, sizeof where, "--set %s", assignment ? assignment : "");
+    if (!vp || !assignment) {
+        set_err(err, MFT_ERR_ARGUMENT, where, 0, "%s",
+                !vp ? "no vehicle parameters" : "no assignment");
+        return MFT_ERR_ARGUMENT;
+    }
+    const char *eq = strchr(assignment, '=');
+    if (!eq) {
+        set_err(err, MFT_ERR_SYNTAX, where, 0, "expected KEY=VALUE or SECTION.KEY=VALUE");
+        return MFT_ERR_SYNTAX;
+    }
+    span key = mft_span_trim((span){assignment, (size_t)(eq - assignment)});
+    span value = mft_span_trim(span_of(eq + 1));
+    int quoted = 0;
+    if (value.n >= 2 && (value.s[0] == '\'' || value.s[0] == '"') &&
+        value.s[value.n - 1] == value.s[0]) {
+        value = mft_span_trim((span){value.s + 1, value.n - 2});
+        quoted = 1;
+    }
+    span section = {"", 0};
+    for (size_t i = key.n; i > 0; --i)
+        if (key.s[i - 1] == '.') {
+            section = mft_span_trim((span){key.s, i - 1});
+            key = mft_span_trim((span){key.s + i, key.n - i});
+            break;
+        }
+    char kbuf[VEH_KEY_MAX];
+    if (key.n == 0 || key.n >= sizeof kbuf) {
+        set_err(err, MFT_ERR_SYNTAX, where, 0, "'%.*s%s' is not a key of a vehicle file",
+                MFT_SPAN_QUOTE(key));
+        return MFT_ERR_SYNTAX;
+    }
+    memcpy(kbuf, key.s, key.n);
+    kbuf[key.n] = '\0';
+    if (mft_units_dim(key) >= 0) {
+        set_err(err, MFT_ERR_SYNTAX, where, 0,
+                "%s is a unit of a file; --set values are in SI units already", kbuf);
+        return MFT_ERR_SYNTAX;
+    }
+    int id = mft_vehicle_param_find(kbuf);
+    int sid = id < 0 ? mft_vehicle_str_find(kbuf) : -1;
+    if (id < 0 && sid < 0) {
+        set_err(err, MFT_ERR_SYNTAX, where, 0, "unknown key %s", kbuf);
+        return MFT_ERR_SYNTAX;
+    }
+    const char *own = id >= 0 ? mft_vehicle_param_info_get(id)->section : str_info[sid].section;
+    const char *kname = id >= 0 ? mft_vehicle_param_info_get(id)->name : str_info[sid].name;
+    if (section.n && !mft_span_ieq(section, own)) {
+        set_err(err, MFT_ERR_SYNTAX, where, 0, "%s is in [%s], not in [%.*s%s]", kname, own,
+                MFT_SPAN_QUOTE(section));
+        return MFT_ERR_SYNTAX;
+    }
+    char msg[256];
+    if (sid >= 0) {
+        char old[MFT_VEH_STR_MAX];
+        unsigned char old_given = vp->given_str[sid];
+        memcpy(old, str_ptr(vp, sid), sizeof old);
+        mft_status st = store_text(vp, sid, value, msg, sizeof msg);
+        if (st == MFT_OK && (st = mft_vehicle_check(vp, NULL)) != MFT_OK)
+            mft_vehicle_check(vp, err);
+        else if (st != MFT_OK)
+            set_err(err, st, where, 0, "%s", msg);
+        if (st != MFT_OK) {
+            memcpy(str_ptr(vp, sid), old, sizeof old);
+            vp->given_str[sid] = old_given;
+            if (err)
+                snprintf(err->file, sizeof err->file, "%s", where);
+        }
+        return st;
+    }
+    if (quoted) {
+        set_err(err, MFT_ERR_VALUE, where, 0, "%s = '%.*s%s' is text, a number is expected", kname,
+                MFT_SPAN_QUOTE(value));
+        return MFT_ERR_VALUE;
+    }
+    double v = 0;
+    mft_number_status ns = mft_propfile_number(value, 0, &v);
+    if (ns != MFT_NUMBER_OK) {
+        number_message(ns, kname, value, mft_vehicle_param_info_get(id)->unit, msg, sizeof msg);
+        set_err(err, MFT_ERR_VALUE, where, 0, "%s", msg);
+        return MFT_ERR_VALUE;
+    }
+    if (out_of_range(id, v, &value, msg, sizeof msg)) {
+        set_err(err, MFT_ERR_VALUE, where, 0, "%s", msg);
+        return MFT_ERR_VALUE;
+    }
+    double *field = mft_vehicle_param_ptr(vp, id);
+    double old = *field;
+    *field = v;
+    relation r;
+    if (check_relations(vp, &r)) {
+        *field = old;
+        set_err(err, MFT_ERR_VALUE, where, 0, "%s", r.msg);
+        return MFT_ERR_VALUE;
+    }
+    vp->given[id] = 1;
+    return MFT_OK;
+}
+
+/* ---- tyres ----------------------------------------------------------------------------------- */
+
+mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_options *opts,
+                                  mft_params tyres[2], mft_error *err)
+{
+    if (!vp || !tyres) {
+        set_err(err, MFT_ERR_ARGUMENT, "", 0, "%s", !vp ? "no vehicle parameters" : "no tyres");
+        return MFT_ERR_ARGUMENT;
+    }
+    const int ids[2] = {MFT_VS_TYRE_F, MFT_VS_TYRE_R};
+    char path[2][VEH_PATH_MAX];
+    for (int k = 0; k < 2; ++k) {
+        const char *t = str_cptr(vp, ids[k]);
+        if (bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
+            !tyre_path(vp, ids[k], path[k], sizeof path[k])) {
+            set_err(err, MFT_ERR_VALUE, "", 0, "%s: %s", str_info[ids[k]].name,
+                    t[0] ? "path too long" : "no tyre file given");
+            return MFT_ERR_VALUE;
+        }
+        if (k == 1 && strcmp(path[0], path[1]) == 0) { /* the same file: read it once */
+            tyres[1] = tyres[0];
+            break;
+        }
+        mft_status st = mft_tir_load(path[k], opts, &tyres[k], err);
+        if (st != MFT_OK) {
+            if (err) { /* say which tyre: "TYRE_R: <the tyre reader's message>" */
+                char m[sizeof err->message + VEH_KEY_MAX];
+                snprintf(m, sizeof m, "%s: %s", str_info[ids[k]].name, err->message);
+                size_t n = strlen(m);
+                if (n >= sizeof err->message)
+                    n = sizeof err->message - 1;
+                memcpy(err->message, m, n);
+                err->message[n] = '\0';
+            }
+            return st;
+        }
+    }
+    return MFT_OK;
+}
+
+/* ---- the writer ------------------------------------------------------------------------------ */
+
+typedef struct emitter {
+    char *buf;
+    size_t size, len;
+} emitter;
+
+static void emit(emitter *em, const char *fmt, ...) VEH_PRINTF(2, 3);
+static void emit(emitter *em, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int room = em->len < em->size;
+    int n = vsnprintf(room ? em->buf + em->len : NULL, room ? em->size - em->len : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0)
+        em->len += (size_t)n;
+}
+
+static mft_status emit_text(emitter *em, const char *key, const char *s, size_t n, const char *doc,
+                            mft_error *err)
+{
+    int has_single = memchr(s, '\'', n) != NULL, has_double = memchr(s, '"', n) != NULL;
+    if ((has_single && has_double) || memchr(s, '\n', n) || memchr(s, '\r', n)) {
+        set_err(err, MFT_ERR_VALUE, "", 0,
+                "%s: text with both quote characters or a line break cannot be written", key);
+        return MFT_ERR_VALUE;
+    }
+    char q = has_single ? '"' : '\'';
+    emit(em, "%-*s = %c%.*s%c  $ %s\n", VEH_KEY_WIDTH, key, q, (int)n, s, q, doc);
+    return MFT_OK;
+}
+
+static mft_status format_all(const mft_vehicle_params *vp, emitter *em, mft_error *err)
+{
+    emit(em,
+         "$ Vehicle property file written by mftyre %d.%d.%d: SI units, every key of "
+         "vehicle.def\n",
+         MFT_VERSION_MAJOR, MFT_VERSION_MINOR, MFT_VERSION_PATCH);
+    const char *done[MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT];
+    int ndone = 0;
+    for (int row = 0; row < MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT; ++row) {
+        const char *sec = row < MFT_VEHICLE_STR_COUNT
+                              ? str_info[row].section
+                              : mft_vehicle_param_info_get(row - MFT_VEHICLE_STR_COUNT)->section;
+        int seen = 0;
+        for (int k = 0; k < ndone && !seen; ++k)
+            seen = strcmp(done[k], sec) == 0;
+        if (seen)
+            continue;
+        done[ndone++] = sec;
+        emit(em, "[%s]\n", sec);
+        for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
+            if (strcmp(str_info[i].section, sec) != 0)
+                continue;
+            const char *s = str_cptr(vp, i);
+            size_t n = bounded_len(s, MFT_VEH_STR_MAX);
+            for (int d = 0; d < MFT_DIM_COUNT; ++d)
+                if (unit_str_id[d] == i && !mft_units_is_si(d, mft_span_trim((span){s, n}))) {
+                    s = mft_units_si_name(d); /* the numbers are SI whatever the file was in */
+                    n = strlen(s);
+                }
+            mft_status st = emit_text(em, str_info[i].name, s, n, str_info[i].doc, err);
+            if (st != MFT_OK)
+                return st;
+        }
+        for (int i = 0; i < MFT_VEHICLE_PARAM_COUNT; ++i) {
+            const mft_vehicle_param_info *info = mft_vehicle_param_info_get(i);
+            if (strcmp(info->section, sec) != 0)
+                continue;
+            double v = *mft_vehicle_param_cptr(vp, i);
+            if (!isfinite(v)) {
+                set_err(err, MFT_ERR_VALUE, "", 0, "%s = %g is not finite and cannot be written",
+                        info->name, v);
+                return MFT_ERR_VALUE;
+            }
+            char num[64];
+            mft_propfile_format_double(v, num, sizeof num);
+            emit(em, "%-*s = %-22s $ %s: %s\n", VEH_KEY_WIDTH, info->name, num, info->unit,
+                 info->doc);
+        }
+    }
+    return MFT_OK;
+}
+
+mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft_error *err)
+{
+    if (!path || !vp) {
+        set_err(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
+                !vp ? "no vehicle parameters" : "no file name");
+        return MFT_ERR_ARGUMENT;
+    }
+    emitter em = {NULL, 0, 0};
+    mft_status st = format_all(vp, &em, err);
+    if (st != MFT_OK) {
+        if (err)
+            snprintf(err->file, sizeof err->file, "%s", path);
+        return st;
+    }
+    char *buf = malloc(em.len + 1);
+    if (!buf) {
+        set_err(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", em.len + 1);
+        return MFT_ERR_NOMEM;
+    }
+    size_t len = em.len;
+    em = (emitter){buf, len + 1, 0};
+    format_all(vp, &em, err);
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        set_err(err, MFT_ERR_IO, path, 0, "cannot create: %s", strerror(errno));
+        free(buf);
+        return MFT_ERR_IO;
+    }
+    int bad = fwrite(buf, 1, len, f) != len || ferror(f);
+    int write_errno = errno;
+    if (fclose(f) != 0 && !bad) {
+        bad = 1;
+        write_errno = errno;
+    }
+    free(buf);
+    if (bad) {
+        set_err(err, MFT_ERR_IO, path, 0, "cannot write: %s", strerror(write_errno));
+        return MFT_ERR_IO;
+    }
+    return MFT_OK;
+}
