@@ -13,3 +13,26 @@ if(TARGET mft-bench AND MFT_HAVE_ODE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benc
   target_link_libraries(mft-bench PRIVATE mftyre_ode)
   target_compile_definitions(mft-bench PRIVATE MFT_BENCH_WHEEL=1)
 endif()
+# mft-sim: the manoeuvres and the steady-state solver from the command line (needs the vehicle
+# library). It finds the demo vehicles in the source tree, else where they are installed.
+if(TARGET mftyre_vehicle AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mft_sim.c)
+  add_executable(mft-sim mft_sim.c sim_plot.c sim_compare.c)
+  target_link_libraries(mft-sim PRIVATE mftyre_vehicle mft_warnings)
+  # Installed, the vehicles are found relative to the program (a relocated prefix works too).
+  file(RELATIVE_PATH MFT_SIM_BIN_TO_DATA ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR})
+  target_compile_definitions(mft-sim PRIVATE
+    MFT_SIM_SOURCE_VEHICLES="${CMAKE_CURRENT_SOURCE_DIR}/vehicles"
+    MFT_SIM_INSTALLED_VEHICLES="${CMAKE_INSTALL_FULL_DATADIR}/mftyre/demos/vehicles"
+    MFT_SIM_BIN_TO_VEHICLES="${MFT_SIM_BIN_TO_DATA}/mftyre/demos/vehicles")
+  install(TARGETS mft-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # Installed as share/mftyre/demos/vehicles so that their tyre paths (../../tyres/...) reach
+  # share/mftyre/tyres, where the tyres are installed.
+  install(DIRECTORY vehicles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mftyre/demos/vehicles
+    FILES_MATCHING PATTERN "*.veh")
+endif()
+# mft-bench times the whole vehicle step too (demos/bench_vehicle.c).
+if(TARGET mft-bench AND TARGET mftyre_vehicle AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_vehicle.c)
+  target_sources(mft-bench PRIVATE bench_vehicle.c)
+  target_link_libraries(mft-bench PRIVATE mftyre_vehicle)
+  target_compile_definitions(mft-bench PRIVATE MFT_BENCH_VEHICLE=1)
+endif()

@@ -5,6 +5,10 @@
  * with nothing else. full / floor says how much of the time is the model's own arithmetic
  * and branching. Each figure is the median of REPEATS runs of at least RUN_NS each.
  *
+ * With the ODE binding it also times the wheel step (bench_wheel.c), and with the vehicle library
+ * the full vehicle step against a bare dWorldStep and the real-time factor of a 60 s skidpad
+ * (bench_vehicle.c).
+ *
  * usage: mft-bench [--tyres DIR]   (DIR defaults to "tyres": run it from the source tree)
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
@@ -22,6 +26,11 @@
 #ifdef MFT_BENCH_WHEEL
 /// Times the ODE wheel step (demos/bench_wheel.c) and reports it as (name, ns per step).
 void mft_bench_wheel(void (*report)(const char *name, double ns));
+#endif
+#ifdef MFT_BENCH_VEHICLE
+/// Times the vehicle step against a bare dWorldStep and a 60 s skidpad (demos/bench_vehicle.c).
+void mft_bench_vehicle(const char *tyre_dir, void (*report)(const char *name, double value,
+                                                            const char *unit, const char *note));
 #endif
 
 #define NPOINTS 1024
@@ -209,6 +218,13 @@ static void report_wheel(const char *name, double ns)
     printf("%s: %.1f ns\n", name, ns);
 }
 #endif
+#ifdef MFT_BENCH_VEHICLE
+static void report_vehicle(const char *name, double value, const char *unit, const char *note)
+{
+    printf("%s: %.2f%s%s (%s)\n", name, value, *unit ? " " : "", unit, note);
+    fflush(stdout);
+}
+#endif
 
 int main(int argc, char **argv)
 {
@@ -275,6 +291,9 @@ int main(int argc, char **argv)
 
 #ifdef MFT_BENCH_WHEEL
     mft_bench_wheel(report_wheel);
+#endif
+#ifdef MFT_BENCH_VEHICLE
+    mft_bench_vehicle(dir, report_vehicle);
 #endif
     return 0;
 }

@@ -48,3 +48,11 @@ target_link_libraries(docs_example PRIVATE mftyre mft_warnings)
 add_test(NAME docs_example COMMAND docs_example tyres/MagicFormula61_Paramerters.tir
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_example PROPERTIES PASS_REGULAR_EXPRESSION "^Fx -?[0-9.]+ N  Fy")
+
+# test_veh_sim_cli runs the mft-sim binary; it needs the program's path and a scratch directory.
+if(TARGET test_veh_sim_cli AND TARGET mft-sim)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-tmp)
+  target_compile_definitions(test_veh_sim_cli PRIVATE MFT_SIM_EXE="$<TARGET_FILE:mft-sim>"
+    MFT_SIM_TMP="${CMAKE_CURRENT_BINARY_DIR}/sim-cli-tmp")
+  add_dependencies(test_veh_sim_cli mft-sim)
+endif()

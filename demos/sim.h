@@ -1,0 +1,93 @@
+/* sim.h: the parts of mft-sim (demos/mft_sim.c, sim_plot.c, sim_compare.c) shared between its
+ * files. Not installed: mft-sim is a program, this is its internal interface. */
+#ifndef MFT_SIM_H
+#define MFT_SIM_H
+
+#include <stdio.h>
+
+#include "mftyre/manoeuvre.h"
+#include "mftyre/vehicle.h"
+
+/* Exit codes (also listed in --help and docs/mft-sim.md). */
+enum {
+    SIM_EXIT_OK = 0,
+    SIM_EXIT_FAIL = 1,    /* unreadable or bad vehicle/tyre file, cannot write the outputs */
+    SIM_EXIT_USAGE = 2,   /* bad command line: option, number, --set, --param */
+    SIM_EXIT_BLOWUP = 3,  /* the run stopped early (blow-up); the partial trajectory is kept */
+    SIM_EXIT_NOSTEADY = 4 /* steady: no equilibrium at the requested point */
+};
+
+/* The "manoeuvre" that is the quasi-static solver alone (mft-sim steady). */
+#define SIM_KIND_STEADY (-1)
+
+#define SIM_MAX_LIST 64   /* most --set / --param options of one run */
+#define SIM_MAX_TABLES 8  /* most tables one manoeuvre writes */
+#define SIM_MAX_COLS 160  /* most columns of one table */
+#define SIM_NAME_MAX 48   /* longest column or table name kept */
+#define SIM_PATH_MAX 1024 /* longest path built */
+
+/// One run's command line, parsed (no file read yet).
+typedef struct sim_config {
+    int kind;                 /* mft_manoeuvre_kind, or SIM_KIND_STEADY */
+    const char *vehicle_path; /* as given, or the default passenger car */
+    const char *tyre_f, *tyre_r;
+    const char *set[SIM_MAX_LIST];
+    int n_set;
+    const char *param[SIM_MAX_LIST];
+    int n_param;
+    double dt, sample_interval, mu_road;
+    int turn; /* +1 left, -1 right */
+    int mode_code;
+    mft_dynamics dynamics;
+    const char *out;
+    int no_plots, quiet;
+    /* steady only */
+    double radius, speed, ay_step, ay_linear;
+} sim_config;
+
+/// What a table's columns are called and measured in (copied from the manoeuvre's callback).
+typedef struct sim_table {
+    char name[SIM_NAME_MAX];
+    FILE *f;
+    int ncols;
+    char col[SIM_MAX_COLS][SIM_NAME_MAX];
+    char unit[SIM_MAX_COLS][SIM_NAME_MAX];
+    long rows;
+} sim_table;
+
+/// Index of column `name` in table t, or -1.
+int sim_table_col(const sim_table *t, const char *name);
+
+/// Writes DIR/plots.gp for the run and runs gnuplot on it in DIR. Returns 0 when the plots
+/// were drawn, 1 when gnuplot is missing or failed (said on stderr: the data stay).
+int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
+              const sim_table *tables, int n_tables, const char *const *traj_cols, int n_traj);
+
+/// Runs gnuplot on `script` (a file name relative to dir) with dir as its working directory.
+/// 0 on success; 1 (said on stderr) when gnuplot cannot be run or fails.
+int sim_run_gnuplot(const char *dir, const char *script);
+
+/// mft-sim compare ...: argv[0] is the program, argv[1] "compare". Returns the exit code.
+int sim_compare_main(int argc, char **argv);
+
+/// Parses the options of one run from argv[first..argc-1] (argv[first - 1] names the
+/// manoeuvre). 0 on success; else a message in msg and SIM_EXIT_USAGE.
+int sim_parse(int argc, char **argv, int first, sim_config *cfg, char *msg, size_t msg_size);
+
+/// Loads and checks everything the run of cfg needs (vehicle, --set, tyres, static analysis,
+/// --param) without running it; 0, or the exit code with the message on stderr.
+int sim_check_config(const sim_config *cfg);
+
+/// Default vehicle file: the source tree's demos/vehicles/passenger.veh, else the installed one.
+const char *sim_default_vehicle(void);
+
+/// Copies src into dst (size bytes, always NUL-terminated, cut if longer); returns strlen(src).
+int sim_copy(char *dst, size_t size, const char *src);
+
+/// mkdir -p; 0 on success, else -1 with a message on stderr.
+int sim_mkdir_p(const char *path);
+
+/// Seconds of wall time (monotonic clock).
+double sim_wall(void);
+
+#endif

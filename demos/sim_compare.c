@@ -1,0 +1,532 @@
+/* sim_compare.c: `mft-sim compare MANOEUVRE ...`: one manoeuvre, several configurations, each
+ * run by a child mft-sim process (fork/exec of this program, at most --jobs at a time) into
+ * DIR/run-N/, then one table of their metrics (DIR/compare.csv, DIR/compare.md) and one plot
+ * of their main curves overlaid (DIR/compare.png from DIR/compare.gp).
+ *
+ * Configurations: options before the first --case are common; `--case NAME` starts one whose
+ * options follow it. Without --case, several --tyre (or --vehicle) values make one
+ * configuration each, named after the file. */
+#define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, readlink, sysconf */
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sim.h"
+
+#define MAX_CASES 64
+#define MAX_ARGS 256 /* most arguments of one child */
+#define MAX_METRICS 96
+#define LINE_MAX_LEN 4096
+
+typedef struct cmp_case {
+    char label[SIM_NAME_MAX];
+    const char *arg[MAX_ARGS];
+    int n_arg;
+    char dir[SIM_PATH_MAX];
+    int exit_code;
+    pid_t pid;
+    /* metrics read back from run-N/metrics.csv, in the order of the union list */
+    char value[MAX_METRICS][32];
+    int has[MAX_METRICS];
+} cmp_case;
+
+typedef struct cmp_state {
+    const char *manoeuvre;
+    const char *out;
+    int jobs, no_plots, quiet;
+    const char *common[MAX_ARGS];
+    int n_common;
+    cmp_case cases[MAX_CASES];
+    int n_cases;
+    char metric[MAX_METRICS][SIM_NAME_MAX];
+    char unit[MAX_METRICS][SIM_NAME_MAX];
+    int n_metrics;
+} cmp_state;
+
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+static void label_from_file(char *dst, size_t size, const char *path)
+{
+    sim_copy(dst, size, base_name(path));
+    char *dot = strrchr(dst, '.');
+    if (dot && dot != dst)
+        *dot = '\0';
+}
+
+static int add_arg(const char **list, int *n, const char *a)
+{
+    if (*n >= MAX_ARGS - 8) {
+        fprintf(stderr, "mft-sim: compare: too many arguments\n");
+        return -1;
+    }
+    list[(*n)++] = a;
+    return 0;
+}
+
+/* Splits the command line into the parent's options, the common ones and the cases. */
+static int parse(cmp_state *s, int argc, char **argv)
+{
+    if (argc < 3 || strncmp(argv[2], "--", 2) == 0) {
+        fprintf(stderr, "mft-sim: compare: which manoeuvre? (mft-sim compare skidpad ...)\n");
+        return SIM_EXIT_USAGE;
+    }
+    s->manoeuvre = argv[2];
+    s->jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    if (s->jobs < 1)
+        s->jobs = 1;
+    cmp_case *cur = NULL;
+    static const char *const flags[] = {"--no-plots", "--quiet"};
+    for (int i = 3; i < argc; ++i) {
+        const char *a = argv[i];
+        int is_flag = strcmp(a, flags[0]) == 0 || strcmp(a, flags[1]) == 0;
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!is_flag && !v) {
+            fprintf(stderr, "mft-sim: compare: %s: missing value\n", a);
+            return SIM_EXIT_USAGE;
+        }
+        if (strcmp(a, "--jobs") == 0) {
+            char *end;
+            long j = strtol(v, &end, 10);
+            if (*end || end == v || j < 1 || j > 1024) {
+                fprintf(stderr, "mft-sim: compare: --jobs %s: expected 1..1024\n", v);
+                return SIM_EXIT_USAGE;
+            }
+            s->jobs = (int)j;
+            ++i;
+        } else if (strcmp(a, "--out") == 0) {
+            s->out = v;
+            ++i;
+        } else if (strcmp(a, "--case") == 0) {
+            if (s->n_cases >= MAX_CASES) {
+                fprintf(stderr, "mft-sim: compare: more than %d cases\n", MAX_CASES);
+                return SIM_EXIT_USAGE;
+            }
+            cur = &s->cases[s->n_cases++];
+            sim_copy(cur->label, sizeof cur->label, v);
+            ++i;
+        } else {
+            if (strcmp(a, "--no-plots") == 0)
+                s->no_plots = 1;
+            if (strcmp(a, "--quiet") == 0)
+                s->quiet = 1;
+            const char **list = cur ? cur->arg : s->common;
+            int *n = cur ? &cur->n_arg : &s->n_common;
+            if (add_arg(list, n, a))
+                return SIM_EXIT_USAGE;
+            if (!is_flag) {
+                if (add_arg(list, n, v))
+                    return SIM_EXIT_USAGE;
+                ++i;
+            }
+        }
+    }
+    if (!s->out) {
+        fprintf(stderr, "mft-sim: compare: --out DIR is required\n");
+        return SIM_EXIT_USAGE;
+    }
+    if (s->n_cases == 0) {
+        /* Several --tyre or --vehicle values: one configuration each. */
+        int nt = 0, nv = 0;
+        for (int i = 0; i + 1 < s->n_common; ++i) {
+            nt += strcmp(s->common[i], "--tyre") == 0;
+            nv += strcmp(s->common[i], "--vehicle") == 0;
+        }
+        if (nt > 1 && nv > 1) {
+            fprintf(stderr, "mft-sim: compare: several --tyre and several --vehicle: use --case "
+                            "NAME to say which goes with which\n");
+            return SIM_EXIT_USAGE;
+        }
+        const char *key = nt > 1 ? "--tyre" : nv > 1 ? "--vehicle" : NULL;
+        if (!key) {
+            fprintf(stderr, "mft-sim: compare: nothing to compare: give several --tyre or "
+                            "--vehicle, or --case NAME [options] per configuration\n");
+            return SIM_EXIT_USAGE;
+        }
+        const char *keep[MAX_ARGS];
+        int nk = 0;
+        for (int i = 0; i < s->n_common;) {
+            int pair = i + 1 < s->n_common && strncmp(s->common[i], "--", 2) == 0 &&
+                       strcmp(s->common[i], "--no-plots") != 0 &&
+                       strcmp(s->common[i], "--quiet") != 0;
+            if (pair && strcmp(s->common[i], key) == 0) {
+                cmp_case *c = &s->cases[s->n_cases++];
+                label_from_file(c->label, sizeof c->label, s->common[i + 1]);
+                c->arg[c->n_arg++] = key;
+                c->arg[c->n_arg++] = s->common[i + 1];
+            } else {
+                keep[nk++] = s->common[i];
+                if (pair)
+                    keep[nk++] = s->common[i + 1];
+            }
+            i += pair ? 2 : 1;
+        }
+        memcpy(s->common, keep, sizeof keep[0] * (size_t)nk);
+        s->n_common = nk;
+    }
+    return 0;
+}
+
+/* The child's argument vector: self, manoeuvre, common, case, --out DIR/run-N, --quiet. */
+static int child_argv(const cmp_state *s, const cmp_case *c, const char *self, char **argv)
+{
+    int n = 0;
+    argv[n++] = (char *)self;
+    argv[n++] = (char *)s->manoeuvre;
+    for (int i = 0; i < s->n_common; ++i)
+        argv[n++] = (char *)s->common[i];
+    for (int i = 0; i < c->n_arg; ++i)
+        argv[n++] = (char *)c->arg[i];
+    argv[n++] = "--out";
+    argv[n++] = (char *)c->dir;
+    argv[n++] = "--quiet";
+    argv[n] = NULL;
+    return n;
+}
+
+static pid_t spawn(const char *self, char **argv, const char *log_path)
+{
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    int fd = open(log_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+    }
+    execv(self, argv);
+    fprintf(stderr, "mft-sim: cannot run %s: %s\n", self, strerror(errno));
+    _exit(SIM_EXIT_FAIL);
+}
+
+/* Reads run-N/metrics.csv (name,value,unit) into the case and the union list of metrics. */
+static void read_metrics(cmp_state *s, cmp_case *c)
+{
+    char path[SIM_PATH_MAX + 16], line[LINE_MAX_LEN];
+    snprintf(path, sizeof path, "%s/metrics.csv", c->dir);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return;
+    int first = 1;
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (first) {
+            first = 0;
+            continue;
+        }
+        char *c1 = strchr(line, ',');
+        char *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
+        if (!c2)
+            continue;
+        *c1 = *c2 = '\0';
+        int k = 0;
+        while (k < s->n_metrics && strcmp(s->metric[k], line) != 0)
+            ++k;
+        if (k == s->n_metrics) {
+            if (k >= MAX_METRICS)
+                continue;
+            sim_copy(s->metric[k], SIM_NAME_MAX, line);
+            sim_copy(s->unit[k], SIM_NAME_MAX, c2 + 1);
+            s->n_metrics++;
+        }
+        sim_copy(c->value[k], sizeof c->value[k], c1 + 1);
+        c->has[k] = 1;
+    }
+    fclose(f);
+}
+
+static void csv_field(FILE *f, const char *s)
+{
+    if (strpbrk(s, ",\"\n")) {
+        fputc('"', f);
+        for (; *s; ++s) {
+            if (*s == '"')
+                fputc('"', f);
+            fputc(*s, f);
+        }
+        fputc('"', f);
+    } else {
+        fputs(s, f);
+    }
+}
+
+static void case_options(const cmp_case *c, char *buf, size_t size)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < c->n_arg && n + 1 < size; ++i)
+        n += (size_t)snprintf(buf + n, size - n, "%s%s", i ? " " : "", c->arg[i]);
+}
+
+static const char *status_word(int code)
+{
+    switch (code) {
+    case SIM_EXIT_OK:
+        return "ok";
+    case SIM_EXIT_BLOWUP:
+        return "aborted";
+    case SIM_EXIT_USAGE:
+        return "bad options";
+    case SIM_EXIT_NOSTEADY:
+        return "no equilibrium";
+    default:
+        return "failed";
+    }
+}
+
+static int write_tables(const cmp_state *s)
+{
+    char path[SIM_PATH_MAX + 16], opts[2048];
+    snprintf(path, sizeof path, "%s/compare.csv", s->out);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "mft-sim: cannot write %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    fputs("run,label,status,options", f);
+    for (int k = 0; k < s->n_metrics; ++k)
+        fprintf(f, ",%s", s->metric[k]);
+    fputc('\n', f);
+    for (int i = 0; i < s->n_cases; ++i) {
+        const cmp_case *c = &s->cases[i];
+        case_options(c, opts, sizeof opts);
+        fprintf(f, "run-%d,", i + 1);
+        csv_field(f, c->label);
+        fprintf(f, ",%s,", status_word(c->exit_code));
+        csv_field(f, opts);
+        for (int k = 0; k < s->n_metrics; ++k)
+            fprintf(f, ",%s", c->has[k] ? c->value[k] : "");
+        fputc('\n', f);
+    }
+    int bad = ferror(f) | fclose(f);
+
+    snprintf(path, sizeof path, "%s/compare.md", s->out);
+    f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "mft-sim: cannot write %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    fprintf(f, "# mft-sim compare: %s\n\nCommon options:", s->manoeuvre);
+    for (int i = 0; i < s->n_common; ++i) {
+        /* An option and its value in one code span. */
+        int pair = i + 1 < s->n_common && strncmp(s->common[i + 1], "--", 2) != 0;
+        fprintf(f, " `%s%s%s`", s->common[i], pair ? " " : "", pair ? s->common[i + 1] : "");
+        i += pair;
+    }
+    fputs(s->n_common ? "\n\n" : " none\n\n", f);
+    for (int i = 0; i < s->n_cases; ++i) {
+        case_options(&s->cases[i], opts, sizeof opts);
+        if (opts[0])
+            fprintf(f, "- run-%d, **%s**: `%s` (%s)\n", i + 1, s->cases[i].label, opts,
+                    status_word(s->cases[i].exit_code));
+        else
+            fprintf(f, "- run-%d, **%s**: the common options only (%s)\n", i + 1, s->cases[i].label,
+                    status_word(s->cases[i].exit_code));
+    }
+    fputs("\n| metric | unit |", f);
+    for (int i = 0; i < s->n_cases; ++i)
+        fprintf(f, " %s |", s->cases[i].label);
+    fputs("\n|---|---|", f);
+    for (int i = 0; i < s->n_cases; ++i)
+        fputs("---:|", f);
+    fputc('\n', f);
+    for (int k = 0; k < s->n_metrics; ++k) {
+        fprintf(f, "| %s | %s |", s->metric[k], s->unit[k]);
+        for (int i = 0; i < s->n_cases; ++i) {
+            const cmp_case *c = &s->cases[i];
+            char *end = NULL;
+            double v = c->has[k] ? strtod(c->value[k], &end) : NAN;
+            if (c->has[k] && end && *end == '\0' && isfinite(v))
+                fprintf(f, " %.4g |", v);
+            else
+                fputs(" - |", f);
+        }
+        fputc('\n', f);
+    }
+    bad |= ferror(f) | fclose(f);
+    if (bad)
+        fprintf(stderr, "mft-sim: error while writing %s/compare.*\n", s->out);
+    return bad != 0;
+}
+
+/* 1 when the first line of file (a CSV header) names column col. */
+static int csv_has_column(const char *file, const char *col)
+{
+    char line[LINE_MAX_LEN * 4];
+    FILE *f = fopen(file, "r");
+    if (!f)
+        return 0;
+    int found = 0;
+    if (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        for (char *tok = strtok(line, ","); tok && !found; tok = strtok(NULL, ","))
+            found = strcmp(tok, col) == 0;
+    }
+    fclose(f);
+    return found;
+}
+
+static int write_plot(const cmp_state *s)
+{
+    int kind =
+        strcmp(s->manoeuvre, "steady") == 0 ? SIM_KIND_STEADY : mft_manoeuvre_find(s->manoeuvre);
+    /* The main curve of each manoeuvre: file, x, y expression, labels. */
+    const char *file = "trajectory.csv", *x = "t", *y = "(column(\"yaw_rate\")*deg)";
+    const char *xl = "t (s)", *yl = "yaw rate (deg/s)", *qs = NULL;
+    if (kind == SIM_KIND_STEADY || kind == MFT_MAN_SKIDPAD) {
+        file = "steady.csv", x = "ay", y = "(column(\"steer\")*deg)";
+        xl = "lateral acceleration ay (m/s2)", yl = "steering-wheel angle (deg)";
+        qs = "(column(\"qs_steer\")*deg)";
+    } else if (kind == MFT_MAN_LANE_CHANGE) {
+        x = "x", y = "\"y\"", xl = "x (m)", yl = "y (m)";
+    } else if (kind == MFT_MAN_BRAKING || kind == MFT_MAN_ACCELERATION) {
+        y = "(sqrt(column(\"vx\")**2+column(\"vy\")**2))", yl = "speed (m/s)";
+    }
+    char path[SIM_PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/compare.gp", s->out);
+    FILE *g = fopen(path, "w");
+    if (!g) {
+        fprintf(stderr, "mft-sim: cannot write %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    fprintf(g, "# compare.gp: mft-sim compare %s; redraw with `gnuplot compare.gp` here.\n",
+            s->manoeuvre);
+    fprintf(g,
+            "set datafile separator \",\"\n"
+            "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
+            "    set terminal pngcairo size 1000,700 noenhanced font \"sans,10\"\n"
+            "} else {\n"
+            "    set terminal png size 1000,700 noenhanced\n"
+            "}\n"
+            "set output \"compare.png\"\nset grid\nset key top left\ndeg = 180.0/pi\n"
+            "set title \"mft-sim compare %s: %s per configuration\"\nset xlabel \"%s\"\n"
+            "set ylabel \"%s\"\nplot ",
+            s->manoeuvre, yl, xl, yl);
+    int n = 0;
+    for (int i = 0; i < s->n_cases; ++i) {
+        char data[SIM_PATH_MAX + 32], rel[64];
+        snprintf(rel, sizeof rel, "run-%d/%s", i + 1, file);
+        snprintf(data, sizeof data, "%s/%s", s->out, rel);
+        if (access(data, R_OK) != 0)
+            continue;
+        fprintf(g, "%s\"%s\" using \"%s\":%s with lines lw 2 lc %d title \"%s\"",
+                n++ ? ", \\\n     " : "", rel, x, y, i + 1, s->cases[i].label);
+        if (qs && csv_has_column(data, "qs_steer"))
+            fprintf(g,
+                    ", \\\n     \"%s\" using \"%s\":%s with lines dt 2 lc %d title \"%s "
+                    "(quasi-static)\"",
+                    rel, x, qs, i + 1, s->cases[i].label);
+    }
+    if (n == 0)
+        fputs("0 notitle", g);
+    fputc('\n', g);
+    if ((ferror(g) | fclose(g)) != 0)
+        return 1;
+    if (s->no_plots)
+        return 0;
+    return sim_run_gnuplot(s->out, "compare.gp");
+}
+
+int sim_compare_main(int argc, char **argv)
+{
+    static cmp_state s;
+    memset(&s, 0, sizeof s);
+    int rc = parse(&s, argc, argv);
+    if (rc)
+        return rc;
+    if (strcmp(s.manoeuvre, "steady") != 0 && mft_manoeuvre_find(s.manoeuvre) < 0) {
+        fprintf(stderr, "mft-sim: compare: unknown manoeuvre '%s' (mft-sim --help lists them)\n",
+                s.manoeuvre);
+        return SIM_EXIT_USAGE;
+    }
+    static char self[SIM_PATH_MAX];
+    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (len > 0)
+        self[len] = '\0';
+    else
+        sim_copy(self, sizeof self, argv[0]);
+
+    /* Every configuration is checked here first (options, files, --set, --param), so that a
+     * typo fails at once and not after the other runs. */
+    for (int i = 0; i < s.n_cases; ++i) {
+        cmp_case *c = &s.cases[i];
+        snprintf(c->dir, sizeof c->dir, "%s/run-%d", s.out, i + 1);
+        char *av[MAX_ARGS * 2 + 8];
+        int n = child_argv(&s, c, self, av);
+        static sim_config cfg;
+        char msg[700];
+        if (sim_parse(n, av, 2, &cfg, msg, sizeof msg)) {
+            fprintf(stderr, "mft-sim: compare: %s: %s\n", c->label, msg);
+            return SIM_EXIT_USAGE;
+        }
+        int bad = sim_check_config(&cfg);
+        if (bad) {
+            fprintf(stderr, "mft-sim: compare: configuration %s is wrong (above): no run started\n",
+                    c->label);
+            return bad;
+        }
+    }
+    if (sim_mkdir_p(s.out) != 0)
+        return SIM_EXIT_FAIL;
+    double t0 = sim_wall();
+    int next = 0, running = 0, worst = 0;
+    while (next < s.n_cases || running > 0) {
+        while (next < s.n_cases && running < s.jobs) {
+            cmp_case *c = &s.cases[next++];
+            if (sim_mkdir_p(c->dir) != 0)
+                return SIM_EXIT_FAIL;
+            char *av[MAX_ARGS * 2 + 8], log_path[SIM_PATH_MAX + 16];
+            child_argv(&s, c, self, av);
+            snprintf(log_path, sizeof log_path, "%s/log.txt", c->dir);
+            c->pid = spawn(self, av, log_path);
+            if (c->pid < 0) {
+                fprintf(stderr, "mft-sim: compare: fork: %s\n", strerror(errno));
+                c->exit_code = SIM_EXIT_FAIL;
+                continue;
+            }
+            running++;
+        }
+        int status;
+        pid_t pid = wait(&status);
+        if (pid < 0) {
+            if (errno == EINTR)
+                continue;
+            break;
+        }
+        for (int i = 0; i < s.n_cases; ++i) {
+            cmp_case *c = &s.cases[i];
+            if (c->pid != pid)
+                continue;
+            running--;
+            c->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : SIM_EXIT_FAIL;
+            if (!s.quiet || c->exit_code)
+                fprintf(stderr, "mft-sim: compare: run-%d (%s): %s after %.1f s%s%s%s\n", i + 1,
+                        c->label, status_word(c->exit_code), sim_wall() - t0,
+                        c->exit_code ? " (see " : "", c->exit_code ? c->dir : "",
+                        c->exit_code ? "/log.txt)" : "");
+        }
+    }
+    for (int i = 0; i < s.n_cases; ++i) {
+        read_metrics(&s, &s.cases[i]);
+        if (s.cases[i].exit_code > worst)
+            worst = s.cases[i].exit_code;
+    }
+    int bad = write_tables(&s);
+    write_plot(&s);
+    if (!s.quiet)
+        fprintf(stderr, "mft-sim: compare: %d runs in %.1f s wall, %d at a time: %s/compare.md\n",
+                s.n_cases, sim_wall() - t0, s.jobs, s.out);
+    return bad && worst == 0 ? SIM_EXIT_FAIL : worst;
+}

@@ -1,0 +1,253 @@
+/* sim_plot.c: mft-sim's plots. One gnuplot script per run (DIR/plots.gp, kept beside the PNGs
+ * so that a user can edit and redraw), written from what the run produced: a curve is drawn
+ * only when its columns exist. Angles are drawn in degrees, everything else in SI. gnuplot
+ * (Debian: gnuplot-nox) is run in DIR; without it the data stay and stderr says so. */
+#define _POSIX_C_SOURCE 200809L /* fork, execvp, waitpid */
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sim.h"
+
+#define EXEC_FAILED 127 /* the shell's code for "command not found" */
+
+int sim_run_gnuplot(const char *dir, const char *script)
+{
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "mft-sim: cannot run gnuplot (fork: %s): no plots\n", strerror(errno));
+        return 1;
+    }
+    if (pid == 0) {
+        int null = open("/dev/null", O_WRONLY);
+        if (null >= 0)
+            dup2(null, STDOUT_FILENO);
+        if (chdir(dir) != 0)
+            _exit(EXEC_FAILED + 1);
+        char *args[] = {"gnuplot", (char *)script, NULL};
+        execvp(args[0], args);
+        _exit(EXEC_FAILED);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        return 0;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == EXEC_FAILED)
+        fprintf(stderr,
+                "mft-sim: gnuplot not found (Debian: apt-get install gnuplot-nox): data written, "
+                "no plots; %s/%s draws them later\n",
+                dir, script);
+    else
+        fprintf(stderr, "mft-sim: gnuplot failed on %s/%s: some plots may be missing\n", dir,
+                script);
+    return 1;
+}
+
+static int has(const char *const *cols, int n, const char *name)
+{
+    for (int i = 0; i < n; ++i)
+        if (strcmp(cols[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+static const sim_table *find_table(const sim_table *t, int n, const char *name)
+{
+    for (int i = 0; i < n; ++i)
+        if (strcmp(t[i].name, name) == 0)
+            return &t[i];
+    return NULL;
+}
+
+static int tcol(const sim_table *t, const char *name)
+{
+    return t && sim_table_col(t, name) >= 0;
+}
+
+static double param(const mft_manoeuvre *m, const char *name, double fallback)
+{
+    int n = mft_manoeuvre_param_count(m->kind);
+    for (int i = 0; i < n && i < m->n_param; ++i)
+        if (strcmp(mft_manoeuvre_param_info(m->kind, i)->name, name) == 0)
+            return m->param[i];
+    return fallback;
+}
+
+/* One panel: y columns of a table against an x column, with the quasi-static qs_<y> overlaid
+ * when the table has it. deg = 1: x and y are angles in rad drawn in deg (x only if xdeg). */
+static void steady_panel(FILE *g, const sim_table *t, const char *file, const char *y,
+                         const char *label)
+{
+    char qs[SIM_NAME_MAX + 4];
+    snprintf(qs, sizeof qs, "qs_%s", y);
+    fprintf(g, "set xlabel \"lateral acceleration ay (m/s2)\"\nset ylabel \"%s (deg)\"\n", label);
+    fprintf(g,
+            "plot \"%s\" using \"ay\":(column(\"%s\")*deg) with linespoints pt 7 ps 0.6 "
+            "title \"%s\"",
+            file, y,
+            strcmp(t->name, "steady") == 0 && !tcol(t, qs) ? "steady solver" : "ODE vehicle");
+    if (tcol(t, qs))
+        fprintf(g,
+                ", \\\n     \"%s\" using \"ay\":(column(\"%s\")*deg) with lines dt 2 lw 2 "
+                "title \"quasi-static solver\"",
+                file, qs);
+    fputc('\n', g);
+}
+
+int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
+              const sim_table *tables, int n_tables, const char *const *tc, int ntc)
+{
+    char path[SIM_PATH_MAX];
+    snprintf(path, sizeof path, "%s/plots.gp", dir);
+    FILE *g = fopen(path, "w");
+    if (!g) {
+        fprintf(stderr, "mft-sim: cannot write %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    const char *name = m ? mft_manoeuvre_name(m->kind) : "steady";
+    int kind = m ? (int)m->kind : SIM_KIND_STEADY;
+    fprintf(g,
+            "# plots.gp: the plots of this mft-sim %s run; redraw with `gnuplot plots.gp` in\n"
+            "# this directory. Data: trajectory.csv and the tables (docs/mft-sim.md).\n",
+            name);
+    fputs("set datafile separator \",\"\n"
+          "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
+          "    set terminal pngcairo size 1000,750 noenhanced font \"sans,10\"\n"
+          "} else {\n"
+          "    set terminal png size 1000,750 noenhanced\n"
+          "}\n"
+          "set grid\nset key top left\ndeg = 180.0/pi\n",
+          g);
+
+    int traj = tc && has(tc, ntc, "t");
+    const sim_table *steady = find_table(tables, n_tables, "steady");
+    const sim_table *cones = find_table(tables, n_tables, "cones");
+
+    /* The path, with the circle or the cones. */
+    if (traj && has(tc, ntc, "x") && has(tc, ntc, "y")) {
+        /* True aspect for the circle; the straight manoeuvres are far longer than wide. */
+        fprintf(g,
+                "\nset output \"path.png\"\nset title \"%s: path of the mass centre\"\n"
+                "%sset xlabel \"x (m)\"\nset ylabel \"y (m)\"\n",
+                name, kind == MFT_MAN_SKIDPAD ? "set size ratio -1\n" : "");
+        fputs("plot \"trajectory.csv\" using \"x\":\"y\" with lines lw 2 title \"mass centre\"", g);
+        if (kind == MFT_MAN_SKIDPAD) {
+            /* The manoeuvre's circle: from the start point (the origin, heading +x), centre on
+             * the side of the turn. */
+            double R = param(m, "radius", 40.0);
+            fprintf(g,
+                    ", \\\n     [0:2*pi] '+' using (%.17g*sin($1)):(%.17g*(1-cos($1))) "
+                    "with lines dt 2 lc rgb \"gray40\" title \"circle R = %g m\"",
+                    R, cfg->turn * R, R);
+        }
+        if (cones && tcol(cones, "x") && tcol(cones, "y")) {
+            fputs(", \\\n     \"cones.csv\" using \"x\":\"y\" with points pt 9 ps 1.2 lc rgb "
+                  "\"orange\" title \"cones\"",
+                  g);
+            if (tcol(cones, "hit"))
+                fputs(", \\\n     \"cones.csv\" using \"x\":(column(\"hit\") > 0 ? column(\"y\") "
+                      ": NaN) with points pt 6 ps 2 lc rgb \"red\" title \"hit\"",
+                      g);
+        }
+        fputs("\nset size noratio\nset title\n", g);
+    }
+
+    /* The standard's characteristic curves. */
+    if ((kind == MFT_MAN_SKIDPAD || kind == SIM_KIND_STEADY) && steady && steady->rows > 0 &&
+        tcol(steady, "ay")) {
+        double R = m ? param(m, "radius", NAN) : cfg->radius;
+        fprintf(g,
+                "\nset output \"steady.png\"\nset multiplot layout 3,1 title \"%s: steady "
+                "state on R = %g m, %s turn (ISO 4138)\"\n",
+                name, R, cfg->turn > 0 ? "left" : "right");
+        /* The curves run up or down to the right depending on the turn: keys beside them. */
+        fputs("set key outside right top\n", g);
+        if (tcol(steady, "steer"))
+            steady_panel(g, steady, "steady.csv", "steer", "steering-wheel angle");
+        if (tcol(steady, "beta"))
+            steady_panel(g, steady, "steady.csv", "beta", "sideslip angle");
+        if (tcol(steady, "roll"))
+            steady_panel(g, steady, "steady.csv", "roll", "roll angle");
+        fputs("unset multiplot\nset key inside top left\n", g);
+    }
+    if (traj && kind == MFT_MAN_STEP_STEER) {
+        fputs("\nset output \"step_response.png\"\nset multiplot layout 2,2 title \"step-steer: "
+              "responses over time (ISO 7401)\"\nset xlabel \"t (s)\"\n",
+              g);
+        if (has(tc, ntc, "steer"))
+            fputs("set ylabel \"steering-wheel angle (deg)\"\nplot \"trajectory.csv\" using "
+                  "\"t\":(column(\"steer\")*deg) with lines lw 2 title \"steer\"\n",
+                  g);
+        if (has(tc, ntc, "yaw_rate"))
+            fputs("set ylabel \"yaw rate (deg/s)\"\nplot \"trajectory.csv\" using "
+                  "\"t\":(column(\"yaw_rate\")*deg) with lines lw 2 title \"yaw rate\"\n",
+                  g);
+        if (has(tc, ntc, "ay"))
+            fputs("set ylabel \"ay (m/s2)\"\nplot \"trajectory.csv\" using \"t\":\"ay\" with "
+                  "lines lw 2 title \"lateral acceleration\"\n",
+                  g);
+        if (has(tc, ntc, "vx") && has(tc, ntc, "vy") && has(tc, ntc, "roll"))
+            fputs("set ylabel \"angle (deg)\"\nplot \"trajectory.csv\" using "
+                  "\"t\":(atan2(column(\"vy\"),column(\"vx\"))*deg) with lines lw 2 title "
+                  "\"sideslip\", \\\n     \"trajectory.csv\" using \"t\":(column(\"roll\")*deg) "
+                  "with lines lw 2 title \"roll\"\n",
+                  g);
+        fputs("unset multiplot\n", g);
+    }
+    if (traj && kind == MFT_MAN_SINE_DWELL && has(tc, ntc, "yaw_rate") && has(tc, ntc, "steer")) {
+        fputs("\nset output \"sine_dwell.png\"\nset title \"sine-dwell: yaw rate and steering "
+              "(FMVSS 126)\"\nset xlabel \"t (s)\"\nset ylabel \"yaw rate (deg/s)\"\n"
+              "set y2label \"steering-wheel angle (deg)\"\nset y2tics\nset ytics nomirror\n"
+              "plot \"trajectory.csv\" using \"t\":(column(\"yaw_rate\")*deg) with lines lw 2 "
+              "title \"yaw rate\", \\\n     \"trajectory.csv\" using "
+              "\"t\":(column(\"steer\")*deg) axes x1y2 with lines title \"steering-wheel "
+              "angle\"\nunset y2tics\nunset y2label\nset ytics mirror\nset title\n",
+              g);
+    }
+    if (traj && kind == MFT_MAN_LANE_CHANGE && has(tc, ntc, "x")) {
+        fputs("\nset output \"lane_change.png\"\nset multiplot layout 2,1 title \"lane-change: "
+              "over distance (ISO 3888)\"\nset xlabel \"x (m)\"\n",
+              g);
+        if (has(tc, ntc, "ay"))
+            fputs("set ylabel \"ay (m/s2)\"\nplot \"trajectory.csv\" using \"x\":\"ay\" with "
+                  "lines lw 2 title \"lateral acceleration\"\n",
+                  g);
+        if (has(tc, ntc, "steer"))
+            fputs("set ylabel \"steering-wheel angle (deg)\"\nplot \"trajectory.csv\" using "
+                  "\"x\":(column(\"steer\")*deg) with lines lw 2 title \"steer\"\n",
+                  g);
+        fputs("unset multiplot\n", g);
+    }
+    if (traj && (kind == MFT_MAN_BRAKING || kind == MFT_MAN_ACCELERATION) && has(tc, ntc, "vx") &&
+        has(tc, ntc, "vy") && has(tc, ntc, "x")) {
+        fprintf(g,
+                "\nset output \"%s.png\"\nset multiplot layout 2,1 title \"%s: speed and "
+                "distance over time\"\nset xlabel \"t (s)\"\n",
+                name, name);
+        fputs("set ylabel \"speed (m/s)\"\nplot \"trajectory.csv\" using "
+              "\"t\":(sqrt(column(\"vx\")**2+column(\"vy\")**2)) with lines lw 2 title "
+              "\"speed\"\n",
+              g);
+        fputs("set ylabel \"distance (m)\"\nplot \"trajectory.csv\" using \"t\":\"x\" with lines "
+              "lw 2 title \"x\"\n",
+              g);
+        fputs("unset multiplot\n", g);
+    }
+    int bad = ferror(g) | fclose(g);
+    if (bad) {
+        fprintf(stderr, "mft-sim: error while writing %s\n", path);
+        return 1;
+    }
+    if (cfg->no_plots)
+        return 0;
+    return sim_run_gnuplot(dir, "plots.gp");
+}
