@@ -6,7 +6,12 @@
  * reports through callbacks: every recorded sample (the trajectory), every row of the
  * manoeuvre's own tables (skidpad "steady": one row per steady point; sine-dwell "runs": one
  * row per amplitude ...), progress. The scalar metrics come back in mft_manoeuvre_result.
- * No file I/O here: mft-sim writes the files.
+ * No file I/O here: mft-sim writes the files. docs/manoeuvres.md describes each procedure.
+ *
+ * Changes from the first skeleton (F1): MFT_MAN_PARAM rows have a range (kind, name, default,
+ * unit, min, max, doc) and mft_man_item_info has min and max. Manoeuvres of several runs
+ * (sine-dwell: one vehicle per run) deliver their samples with the time running on from run to
+ * run (state->t is the manoeuvre's time, not the vehicle's).
  */
 #ifndef MFTYRE_MANOEUVRE_H
 #define MFTYRE_MANOEUVRE_H
@@ -36,7 +41,8 @@ typedef struct mft_manoeuvre {
 
 typedef struct mft_man_item_info {
     const char *name, *unit, *doc;
-    double def; /* parameters only */
+    double def;      /* parameters only */
+    double min, max; /* parameters only: accepted closed range */
 } mft_man_item_info;
 
 /// Name of a kind ("skidpad"), or NULL; kind by name, or -1.
@@ -92,6 +98,9 @@ typedef struct mft_manoeuvre_result {
 
 /// Runs the manoeuvre. MFT_OK, or an error with its reason (a blow-up: non-finite state or a
 /// wheel through the road, with the simulated time) after the samples so far were delivered.
+/// Brackets the run with dInitODE2(0) / dCloseODE() (ODE counts them, so a caller's own
+/// initialisation stays); runs in parallel belong in processes, or in threads of a program that
+/// initialised ODE for them itself. The callbacks are called from inside the run.
 MFT_API mft_status mft_manoeuvre_run(const mft_manoeuvre *m, const mft_sim_setup *setup,
                                      mft_manoeuvre_result *result, mft_error *err);
 

@@ -169,38 +169,38 @@ MFT_API mft_status mft_vehicle_write(const char *path, const mft_vehicle_params 
     X(understeer_gradient_mz, "understeer_gradient_mz", "rad/(m/s2)",                              \
       "linear bicycle-model understeer gradient with the aligning moments (pneumatic trail)")      \
     X(characteristic_speed, "characteristic_speed", "m/s",                                         \
-      "sqrt(L/K) with K = understeer_gradient_mz when > 0, else 0 (neutral or oversteer)")        \
+      "sqrt(L/K) with K = understeer_gradient_mz when > 0, else 0 (neutral or oversteer)")         \
     X(steering_ratio, "steering_ratio", "-", "steering-wheel over mean road-wheel angle")          \
     X(width, "width", "m", "overall width")                                                        \
-    /* --- the rest of the set-up, so that the steady state can be rebuilt from this block --- */ \
+    /* --- the rest of the set-up, so that the steady state can be rebuilt from this block --- */  \
     X(gravity, "gravity", "m/s2", "gravitational acceleration used (9.80665)")                     \
-    X(sprung_cg_to_front, "sprung_cg_to_front", "m", "front axle to the sprung mass centre")      \
-    X(sprung_ixx, "sprung_ixx", "kg.m2", "sprung roll inertia about its mass centre")             \
-    X(sprung_iyy, "sprung_iyy", "kg.m2", "sprung pitch inertia about its mass centre")            \
-    X(sprung_izz, "sprung_izz", "kg.m2", "sprung yaw inertia about its mass centre")              \
-    X(wheel_inertia_f, "wheel_inertia_f", "kg.m2", "spin inertia of a front wheel")               \
-    X(wheel_inertia_r, "wheel_inertia_r", "kg.m2", "spin inertia of a rear wheel")                \
-    X(tyre_pressure_f, "tyre_pressure_f", "Pa", "front inflation pressure used")                  \
-    X(tyre_pressure_r, "tyre_pressure_r", "Pa", "rear inflation pressure used")                   \
-    X(free_radius_f, "free_radius_f", "m", "front free tyre radius R_omega at rest")              \
-    X(free_radius_r, "free_radius_r", "m", "rear free tyre radius at rest")                       \
+    X(sprung_cg_to_front, "sprung_cg_to_front", "m", "front axle to the sprung mass centre")       \
+    X(sprung_ixx, "sprung_ixx", "kg.m2", "sprung roll inertia about its mass centre")              \
+    X(sprung_iyy, "sprung_iyy", "kg.m2", "sprung pitch inertia about its mass centre")             \
+    X(sprung_izz, "sprung_izz", "kg.m2", "sprung yaw inertia about its mass centre")               \
+    X(wheel_inertia_f, "wheel_inertia_f", "kg.m2", "spin inertia of a front wheel")                \
+    X(wheel_inertia_r, "wheel_inertia_r", "kg.m2", "spin inertia of a rear wheel")                 \
+    X(tyre_pressure_f, "tyre_pressure_f", "Pa", "front inflation pressure used")                   \
+    X(tyre_pressure_r, "tyre_pressure_r", "Pa", "rear inflation pressure used")                    \
+    X(free_radius_f, "free_radius_f", "m", "front free tyre radius R_omega at rest")               \
+    X(free_radius_r, "free_radius_r", "m", "rear free tyre radius at rest")                        \
     X(loaded_radius_f, "loaded_radius_f", "m",                                                     \
       "front loaded radius at the static load (in the wheel plane, R_omega - rho)")                \
-    X(loaded_radius_r, "loaded_radius_r", "m", "rear loaded radius at the static load")           \
-    X(effective_radius_f, "effective_radius_f", "m", "front effective rolling radius, static load") \
-    X(effective_radius_r, "effective_radius_r", "m", "rear effective rolling radius, static load")  \
-    X(spring_f, "spring_f", "N/m", "front spring rate along the suspension line")                 \
-    X(spring_r, "spring_r", "N/m", "rear spring rate along the suspension line")                  \
-    X(arb_f, "arb_f", "N.m/rad", "front anti-roll bar key ARB_F (bar rate ARB_F/track^2)")       \
+    X(loaded_radius_r, "loaded_radius_r", "m", "rear loaded radius at the static load")            \
+    X(effective_radius_f, "effective_radius_f", "m", "front effective rolling radius, static")     \
+    X(effective_radius_r, "effective_radius_r", "m", "rear effective rolling radius, static")      \
+    X(spring_f, "spring_f", "N/m", "front spring rate along the suspension line")                  \
+    X(spring_r, "spring_r", "N/m", "rear spring rate along the suspension line")                   \
+    X(arb_f, "arb_f", "N.m/rad", "front anti-roll bar key ARB_F (bar rate ARB_F/track^2)")         \
     X(arb_r, "arb_r", "N.m/rad", "rear anti-roll bar key ARB_R")                                   \
     X(line_angle_f, "line_angle_f", "rad",                                                         \
       "front suspension line lean theta, tan(theta) = 2 h_rc / track (top outward > 0)")           \
-    X(line_angle_r, "line_angle_r", "rad", "rear suspension line lean")                           \
+    X(line_angle_r, "line_angle_r", "rad", "rear suspension line lean")                            \
     X(spring_preload_f, "spring_preload_f", "N",                                                   \
       "front spring force along the line at static ride: (Fz - m_u g) cos(theta)")                 \
-    X(spring_preload_r, "spring_preload_r", "N", "rear spring force along the line at static ride") \
-    X(wheel_rate_f, "wheel_rate_f", "N/m", "front vertical wheel rate SPRING / cos^2(theta)")     \
-    X(wheel_rate_r, "wheel_rate_r", "N/m", "rear vertical wheel rate")                            \
+    X(spring_preload_r, "spring_preload_r", "N", "rear spring force along the line, static")       \
+    X(wheel_rate_f, "wheel_rate_f", "N/m", "front vertical wheel rate SPRING / cos^2(theta)")      \
+    X(wheel_rate_r, "wheel_rate_r", "N/m", "rear vertical wheel rate")                             \
     X(camber_f, "camber_f", "rad", "front static camber (< 0 top inward; ISO-W gamma left = -it)") \
     X(camber_r, "camber_r", "rad", "rear static camber")                                           \
     X(toe_f, "toe_f", "rad", "front static toe per wheel (> 0 toe-in)")                            \
@@ -215,19 +215,19 @@ MFT_API mft_status mft_vehicle_write(const char *path, const mft_vehicle_params 
     X(drag_height, "drag_height", "m", "height of the drag force")                                 \
     X(camber_stiffness_f, "camber_stiffness_f", "N/rad",                                           \
       "front axle camber stiffness 2 dFy/dgamma at zero slip (ISO-W, per unit roll)")              \
-    X(camber_stiffness_r, "camber_stiffness_r", "N/rad", "rear axle camber stiffness")            \
+    X(camber_stiffness_r, "camber_stiffness_r", "N/rad", "rear axle camber stiffness")             \
     X(camber_moment_stiffness_f, "camber_moment_stiffness_f", "N.m/rad",                           \
       "front axle 2 dMz/dgamma at zero slip (ISO-W)")                                              \
     X(camber_moment_stiffness_r, "camber_moment_stiffness_r", "N.m/rad",                           \
       "rear axle 2 dMz/dgamma at zero slip")                                                       \
     X(offset_force_load_f, "offset_force_load_f", "N/N",                                           \
       "front d(Fy_right - Fy_left)/dFz at the static toe and camber (load transfer on them)")      \
-    X(offset_force_load_r, "offset_force_load_r", "N/N", "rear d(Fy_right - Fy_left)/dFz")        \
-    X(offset_moment_load_f, "offset_moment_load_f", "N.m/N", "front d(Mz_right - Mz_left)/dFz")   \
-    X(offset_moment_load_r, "offset_moment_load_r", "N.m/N", "rear d(Mz_right - Mz_left)/dFz")    \
+    X(offset_force_load_r, "offset_force_load_r", "N/N", "rear d(Fy_right - Fy_left)/dFz")         \
+    X(offset_moment_load_f, "offset_moment_load_f", "N.m/N", "front d(Mz_right - Mz_left)/dFz")    \
+    X(offset_moment_load_r, "offset_moment_load_r", "N.m/N", "rear d(Mz_right - Mz_left)/dFz")     \
     X(rolling_resistance_f, "rolling_resistance_f", "-",                                           \
       "front -dMy/dFz / Rl at LONGVL (rolling resistance coefficient)")                            \
-    X(rolling_resistance_r, "rolling_resistance_r", "-", "rear -dMy/dFz / Rl")                    \
+    X(rolling_resistance_r, "rolling_resistance_r", "-", "rear -dMy/dFz / Rl")                     \
     X(understeer_gradient_lin, "understeer_gradient_lin", "rad/(m/s2)",                            \
       "understeer_gradient plus roll camber, load transfer on toe/camber forces and rolling "      \
       "resistance (no Mz)")                                                                        \
@@ -266,10 +266,10 @@ typedef struct mft_steady_wheel {
     double Re, Rl;                  /* effective rolling and loaded radius, m */
     double travel;                  /* suspension travel along the line from static ride, m */
     double drive_torque;            /* drive torque on this wheel (open differential), N.m */
-    double pos[3];  /* contact point relative to the mass centre, vehicle axes, m */
-    double force[3]; /* tyre force in vehicle axes (x forward, y left, z up), N */
-    double moment[3]; /* tyre moment (Mx, My, Mz of the ISO-W frame) in vehicle axes, N.m */
-    double centre[3]; /* wheel centre relative to the mass centre, vehicle axes, m */
+    double pos[3];                  /* contact point relative to the mass centre, vehicle axes, m */
+    double force[3];                /* tyre force in vehicle axes (x forward, y left, z up), N */
+    double moment[3];               /* tyre moment (Mx, My, Mz of ISO-W) in vehicle axes, N.m */
+    double centre[3];               /* wheel centre relative to the mass centre, vehicle axes, m */
 } mft_steady_wheel;
 
 typedef struct mft_steady_point {
@@ -296,6 +296,12 @@ typedef struct mft_steady_point {
     double downforce[2];/* aerodynamic downforce front, rear axle, N */
     double gyro[3];     /* inertial moment of the spinning wheels and the yawing body (-dH/dt),
                            vehicle axes, N.m */
+    /* The same motion seen at the sprung mass centre (the ODE chassis body, whose velocity
+     * mft_vehicle_state reports): it is off the total mass centre by the unsprung masses. */
+    double sprung_R;    /* path radius of the sprung mass centre, m */
+    double sprung_V;    /* its speed, m/s */
+    double sprung_beta; /* its sideslip atan2(vy, vx), rad */
+    double sprung_ay;   /* its centripetal acceleration sprung_V^2 / sprung_R, signed, m/s2 */
 } mft_steady_point;
 
 /// Options of the steady solver. Start from mft_steady_options_default().

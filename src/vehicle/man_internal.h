@@ -1,0 +1,71 @@
+/* man_internal.h: what the manoeuvres (man_*.c) share: the run context (one ODE world and
+ * vehicle at a time, sample delivery, errors with the simulated time), parameter and metric
+ * access by name. Not installed. */
+#ifndef MFTYRE_MAN_INTERNAL_H
+#define MFTYRE_MAN_INTERNAL_H
+
+#include <stdarg.h>
+
+#include "mftyre/ode.h"
+
+#include "mftyre/manoeuvre.h"
+#include "mftyre/vehicle.h"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define MAN_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define MAN_PRINTF(a, b)
+#endif
+
+#define MAN_PI 3.14159265358979323846
+#define MAN_DEG (MAN_PI / 180)
+
+typedef struct man_ctx {
+    const mft_manoeuvre *m;
+    const mft_sim_setup *setup;
+    mft_manoeuvre_result *res;
+    mft_error *err;
+    mft_vehicle_static st; /* static analysis of the vehicle */
+    double g;              /* gravity of the static loads (the world gets the same), m/s2 */
+    int turn;              /* +1 left, -1 right */
+    double dt;             /* vehicle step, s */
+    /* The vehicle of the current run. */
+    dWorldID world;
+    mft_vehicle *veh;
+    double t_offset;    /* manoeuvre time at the creation of the current vehicle, s */
+    double next_sample; /* manoeuvre time of the next recorded sample, s */
+} man_ctx;
+
+/// Parameter `name` of the manoeuvre (an assert-level error if the table has no such row).
+double man_param(const man_ctx *c, const char *name);
+/// Sets metric `name` of the result.
+void man_metric(man_ctx *c, const char *name, double value);
+/// Creates a world (flat road, the vehicle's gravity) and the vehicle at ground point (x, y)
+/// with heading yaw and forward speed. Any previous vehicle is closed first.
+mft_status man_open(man_ctx *c, double x, double y, double yaw, double speed);
+void man_close(man_ctx *c);
+/// One vehicle step with controls u; records a sample when due. On a blow-up: err filled with
+/// the manoeuvre time and the vehicle's reason, res->aborted = 1.
+mft_status man_step(man_ctx *c, const mft_vehicle_controls *u);
+const mft_vehicle_state *man_state(const man_ctx *c);
+/// Manoeuvre time of the current vehicle's state, s.
+double man_time(const man_ctx *c);
+void man_table(man_ctx *c, const char *table, int ncols, const char *const *names,
+               const char *const *units, const double *values);
+void man_progress(man_ctx *c, double fraction, const char *fmt, ...) MAN_PRINTF(3, 4);
+void man_error(mft_error *err, mft_status code, const char *fmt, ...) MAN_PRINTF(3, 4);
+/// A speed PI (defaults) whose integral starts at the throttle that holds speed V on a straight
+/// (drag and rolling resistance over the drive limit), so that a run starting at V keeps it.
+mft_speed_pi man_speed_pi(const man_ctx *c, double V);
+/// Quasi-static steady state on radius R at speed V, turn c->turn.
+mft_status man_steady(const man_ctx *c, double R, double V, const mft_steady_point *guess,
+                      mft_steady_point *out);
+
+mft_status man_run_skidpad(man_ctx *c);
+mft_status man_run_step_steer(man_ctx *c);
+mft_status man_run_sine_dwell(man_ctx *c);
+mft_status man_run_lane_change(man_ctx *c);
+mft_status man_run_braking(man_ctx *c);
+mft_status man_run_acceleration(man_ctx *c);
+
+#endif

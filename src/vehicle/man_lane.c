@@ -1,0 +1,114 @@
+/* man_lane.c: ISO 3888-1 double lane change and ISO 3888-2 obstacle avoidance, closed loop: the
+ * path follower on the lanes' centre line (mft_iso3888_centre_path), the cone layout from the
+ * vehicle's WIDTH (mft_iso3888_layout). ISO 3888-1 holds the entry speed through the course;
+ * ISO 3888-2 releases the throttle at the entry. Cones hit from the footprint (length x WIDTH)
+ * at every step. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "man_internal.h"
+
+#define PATH_STEP 0.5 /* m between the centre line's points */
+#define RECORD_SLACK 16
+/* Longest run: this many times the time the course takes at the entry speed (a coasting
+ * ISO 3888-2 run slows down), s per s. */
+#define TIME_FACTOR 3
+
+mft_status man_run_lane_change(man_ctx *c)
+{
+    const int variant = man_param(c, "variant") > 1.5 ? 2 : 1;
+    const double V = man_param(c, "speed"), length = man_param(c, "length");
+    const double run_in = man_param(c, "run_in"), run_out = man_param(c, "run_out");
+    const double spacing = man_param(c, "cone_spacing");
+    const double width = c->setup->vehicle->WIDTH;
+    mft_lane_layout lay;
+    mft_status st = mft_iso3888_layout(variant, width, c->turn, &lay, c->err);
+    if (st != MFT_OK)
+        return st;
+    const double x_entry = lay.x[0], x_exit = lay.x[5];
+    int n_cones = mft_iso3888_cones(&lay, spacing, NULL, 0);
+    int max_pts = (int)((run_in + (x_exit - x_entry) + run_out) / PATH_STEP) + 64;
+    double t_max = TIME_FACTOR * (run_in + (x_exit - x_entry) + run_out) / V;
+    int cap = (int)(t_max / c->dt) + RECORD_SLACK;
+    size_t bytes = (size_t)n_cones * (sizeof(mft_cone) + sizeof(int)) +
+                   2 * (size_t)max_pts * sizeof(double) + 3 * (size_t)cap * sizeof(double);
+    char *mem = malloc(bytes);
+    if (!mem) {
+        man_error(c->err, MFT_ERR_NOMEM, "lane-change: out of memory");
+        return MFT_ERR_NOMEM;
+    }
+    double *xy = (double *)mem, *rx = xy + 2 * max_pts, *ry = rx + cap, *ryaw = ry + cap;
+    mft_cone *cones = (mft_cone *)(ryaw + cap);
+    int *hit = (int *)(cones + n_cones);
+    mft_iso3888_cones(&lay, spacing, cones, n_cones);
+    mft_path path = {0};
+    path.xy = xy;
+    path.n = mft_iso3888_centre_path(&lay, PATH_STEP, run_in, run_out, xy, max_pts);
+    if (path.n > max_pts)
+        path.n = max_pts; /* it counts every point; it filled max_pts of them */
+
+    mft_path_follower pf = mft_path_follower_default();
+    mft_path_follower_set_vehicle(&pf, &c->st);
+    pf.preview_time = man_param(c, "preview_time");
+    pf.ff_curvature = man_param(c, "ff_curvature");
+    mft_speed_pi pi = man_speed_pi(c, V);
+    mft_vehicle_controls u = {0};
+    double ay_peak = 0, r_peak = 0, sw_peak = 0, rate_peak = 0, err_max = 0;
+    double v_entry = NAN, v_exit = NAN, prev_steer = 0, prev_x = x_entry - run_in, prev_v = V;
+    int n = 0;
+    man_progress(c, 0, "ISO 3888-%d at %.2f m/s", variant, V);
+    st = man_open(c, x_entry - run_in, 0, 0, V);
+    while (st == MFT_OK && n < cap) {
+        const mft_vehicle_state *s = man_state(c);
+        u.steer = mft_path_follower_steer(&pf, &path, s, c->dt);
+        if (variant == 2 && s->pos[0] >= x_entry) {
+            u.throttle = u.brake = 0; /* ISO 3888-2: throttle released at the entry */
+        } else {
+            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
+                               &u.brake);
+        }
+        st = man_step(c, &u);
+        s = man_state(c);
+        rx[n] = s->pos[0];
+        ry[n] = s->pos[1];
+        ryaw[n] = s->yaw;
+        ++n;
+        double xs = s->pos[0];
+        if (isnan(v_entry) && xs >= x_entry)
+            v_entry = prev_v + (s->speed - prev_v) * (x_entry - prev_x) / (xs - prev_x);
+        if (isnan(v_exit) && xs >= x_exit)
+            v_exit = prev_v + (s->speed - prev_v) * (x_exit - prev_x) / (xs - prev_x);
+        if (xs >= x_entry && xs <= x_exit) {
+            ay_peak = fmax(ay_peak, fabs(s->ay));
+            r_peak = fmax(r_peak, fabs(s->yaw_rate));
+            sw_peak = fmax(sw_peak, fabs(s->controls.steer));
+            rate_peak = fmax(rate_peak, fabs(s->controls.steer - prev_steer) / c->dt);
+            err_max = fmax(err_max, fabs(mft_path_offset(&path, xs, s->pos[1])));
+        }
+        prev_steer = s->controls.steer;
+        prev_x = xs;
+        prev_v = s->speed;
+        if (xs >= x_exit + run_out || s->speed < MFT_STOP_SPEED)
+            break;
+    }
+    if (st == MFT_OK) {
+        int nh = mft_metric_cones_hit(cones, n_cones, rx, ry, ryaw, n, length, width, hit);
+        for (int i = 0; i < n_cones; ++i) {
+            static const char *const names[] = {"x", "y", "hit"};
+            static const char *const units[] = {"m", "m", "-"};
+            double row[3] = {cones[i].x, cones[i].y, hit[i]};
+            man_table(c, "cones", 3, names, units, row);
+        }
+        man_metric(c, "cones_hit", nh);
+        man_metric(c, "cones", n_cones);
+        man_metric(c, "ay_peak", ay_peak);
+        man_metric(c, "yaw_rate_peak", r_peak);
+        man_metric(c, "steer_peak", sw_peak);
+        man_metric(c, "steer_rate_peak", rate_peak);
+        man_metric(c, "path_error_max", err_max);
+        man_metric(c, "speed_entry", v_entry);
+        man_metric(c, "speed_exit", v_exit);
+    }
+    free(mem);
+    return st;
+}

@@ -1,0 +1,313 @@
+/* man_step.c: the open-loop steering manoeuvres: ISO 7401 step steer and FMVSS 126 sine with
+ * dwell (with its slowly increasing steer that finds A). The driver holds the speed with the PI
+ * before the steering input; during it the throttle is fixed (ISO 7401) or released (FMVSS 126:
+ * coasting). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "man_internal.h"
+
+#define RECORD_SLACK 16
+/* Samples before the steering input that go into the records (the straight run the step
+ * response's changes are taken from), s. */
+#define PRE_RECORD 0.5
+
+/* ---- ISO 7401 step steer ------------------------------------------------------------------------
+ */
+
+mft_status man_run_step_steer(man_ctx *c)
+{
+    const double V = man_param(c, "speed"), ay_target = man_param(c, "ay_target");
+    const double ramp = man_param(c, "ramp_time"), t_before = man_param(c, "t_before");
+    const double t_after = man_param(c, "t_after"), window = man_param(c, "window");
+    double steer = c->turn * man_param(c, "steer");
+    mft_steady_point qs;
+    if (steer == 0) {
+        /* ISO 7401: the steering-wheel angle that gives ay_target in the steady state, here from
+         * the steady solver on R = V^2 / ay_target. */
+        if (man_steady(c, V * V / ay_target, V, NULL, &qs) != MFT_OK) {
+            man_error(c->err, MFT_ERR_VALUE,
+                      "step-steer: no steady state at %g m/s on R = %g m (ay_target %g m/s2)", V,
+                      V * V / ay_target, ay_target);
+            return MFT_ERR_VALUE;
+        }
+        steer = qs.steer;
+    }
+    int cap = (int)((PRE_RECORD + t_after) / c->dt) + RECORD_SLACK, n = 0;
+    double *rec = malloc(5 * (size_t)cap * sizeof *rec);
+    if (!rec) {
+        man_error(c->err, MFT_ERR_NOMEM, "step-steer: out of memory");
+        return MFT_ERR_NOMEM;
+    }
+    double *t = rec, *sw = rec + cap, *r = rec + 2 * cap, *ay = rec + 3 * cap, *v = rec + 4 * cap;
+    mft_status st = man_open(c, 0, 0, 0, V);
+    mft_speed_pi pi = man_speed_pi(c, V);
+    mft_vehicle_controls u = {0};
+    man_progress(c, 0, "step steer %.4f rad at %.2f m/s", steer, V);
+    while (st == MFT_OK && n < cap) {
+        const mft_vehicle_state *s = man_state(c);
+        if (s->t < t_before) {
+            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
+                               &u.brake);
+        } else {
+            /* Throttle (and brake) fixed at their last values; the steering ramp. */
+            double w = (s->t - t_before) / ramp;
+            u.steer = steer * (w < 1 ? w : 1);
+        }
+        st = man_step(c, &u);
+        s = man_state(c);
+        if (s->t >= t_before - PRE_RECORD) {
+            t[n] = s->t;
+            sw[n] = s->controls.steer;
+            r[n] = s->yaw_rate;
+            ay[n] = s->ay;
+            v[n] = s->speed;
+            ++n;
+        }
+        if (s->t >= t_before + t_after)
+            break;
+    }
+    if (st == MFT_OK) {
+        mft_step_response yr, ar;
+        man_metric(c, "steer", steer);
+        if (mft_metric_step_response(t, sw, r, n, window, &yr, NULL) == MFT_OK) {
+            man_metric(c, "yaw_rate_steady", yr.steady);
+            man_metric(c, "yaw_rate_gain", yr.gain);
+            man_metric(c, "yaw_rate_response_time", yr.response_time);
+            man_metric(c, "yaw_rate_rise_time", yr.rise_time);
+            man_metric(c, "yaw_rate_peak_time", yr.peak_time);
+            man_metric(c, "yaw_rate_overshoot", yr.overshoot);
+        }
+        if (mft_metric_step_response(t, sw, ay, n, window, &ar, NULL) == MFT_OK) {
+            man_metric(c, "ay_steady", ar.steady);
+            man_metric(c, "ay_gain", ar.gain);
+            man_metric(c, "ay_response_time", ar.response_time);
+            man_metric(c, "ay_rise_time", ar.rise_time);
+            man_metric(c, "ay_peak_time", ar.peak_time);
+            man_metric(c, "ay_overshoot", ar.overshoot);
+            /* The steady solver at the final speed and lateral acceleration. */
+            double vs = 0;
+            int nw = 0;
+            for (int i = 0; i < n; ++i)
+                if (t[i] >= t[n - 1] - window) {
+                    vs += v[i];
+                    ++nw;
+                }
+            vs /= nw;
+            man_metric(c, "speed_end", vs);
+            if (fabs(ar.steady) > 0 &&
+                man_steady(c, vs * vs / fabs(ar.steady), vs, NULL, &qs) == MFT_OK) {
+                man_metric(c, "qs_steer", qs.steer);
+                man_metric(c, "qs_yaw_rate_gain", qs.yaw_rate / qs.steer);
+                man_metric(c, "qs_ay_gain", qs.ay / qs.steer);
+            }
+        }
+    }
+    free(rec);
+    return st;
+}
+
+/* ---- FMVSS 126 sine with dwell ------------------------------------------------------------------
+ */
+
+/* Steering-wheel angle the slowly increasing steer may reach before A counts as not found: the
+ * standard's largest amplitude, 270 deg (S7.9.4). */
+#define SIS_STEER_MAX (270 * MAN_DEG)
+/* The slowly increasing steer goes on this far past the regression's upper end (so its last
+ * point is inside), m/s2. */
+#define SIS_AY_MARGIN 0.3
+/* S7.6: A is rounded to the nearest 0.1 deg. */
+#define A_ROUND (0.1 * MAN_DEG)
+#define MAX_RUNS 64
+
+/* Slowly increasing steer in direction dir (+1 counter-clockwise): A by least squares of ay on
+ * the steering-wheel angle over sis_ay_from .. sis_ay_to, at sis_ay_A. */
+static mft_status sis_run(man_ctx *c, int dir, double *A)
+{
+    const double V = man_param(c, "speed"), rate = man_param(c, "sis_rate");
+    const double ay_from = man_param(c, "sis_ay_from"), ay_to = man_param(c, "sis_ay_to");
+    const double ay_A = man_param(c, "sis_ay_A"), t_before = man_param(c, "t_before");
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    long n = 0;
+    mft_status st = man_open(c, 0, 0, 0, V);
+    mft_speed_pi pi = man_speed_pi(c, V);
+    mft_vehicle_controls u = {0};
+    *A = NAN;
+    while (st == MFT_OK) {
+        const mft_vehicle_state *s = man_state(c);
+        mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle, &u.brake);
+        u.steer = s->t > t_before ? dir * rate * (s->t - t_before) : 0;
+        st = man_step(c, &u);
+        s = man_state(c);
+        double x = dir * s->controls.steer, y = dir * s->ay;
+        if (y >= ay_from && y <= ay_to) {
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            ++n;
+        }
+        if (y > ay_to + SIS_AY_MARGIN || x > SIS_STEER_MAX)
+            break;
+    }
+    if (st != MFT_OK)
+        return st;
+    double det = n * sxx - sx * sx;
+    if (n < 2 || !(det > 0)) {
+        man_error(c->err, MFT_ERR_VALUE,
+                  "sine-dwell: the slowly increasing steer did not reach %g m/s2 below %g deg",
+                  ay_to, SIS_STEER_MAX / MAN_DEG);
+        return MFT_ERR_VALUE;
+    }
+    double slope = (n * sxy - sx * sy) / det, icpt = (sy - slope * sx) / n;
+    *A = (ay_A - icpt) / slope;
+    return MFT_OK;
+}
+
+/* The amplitudes of S7.9.4: from amp_start A in steps of amp_step A up to the greater of
+ * amp_end A and amp_final, none above amp_cap. */
+static int amplitudes(man_ctx *c, double A, double *amp, double *factor)
+{
+    const double start = man_param(c, "amp_start"), step = man_param(c, "amp_step");
+    const double end = man_param(c, "amp_end"), final_min = man_param(c, "amp_final");
+    const double cap = man_param(c, "amp_cap");
+    double final_amp = fmax(end * A, final_min);
+    int n = 0;
+    for (double f = start; n < MAX_RUNS; f += step) {
+        double a = f * A;
+        int last = a >= final_amp * (1 - 1e-12);
+        if (last)
+            a = final_amp;
+        if (a >= cap) {
+            a = cap;
+            last = 1;
+        }
+        amp[n] = a;
+        factor[n] = a / A;
+        ++n;
+        if (last)
+            break;
+    }
+    return n;
+}
+
+static const char *const run_names[] = {
+    "direction",  "amplitude",    "amplitude_A",    "yaw_rate_peak",       "ratio_1s",
+    "ratio_175s", "lateral_disp", "pass_stability", "pass_responsiveness", "pass"};
+static const char *const run_units[] = {"-", "rad", "-", "rad/s", "-", "-", "m", "-", "-", "-"};
+#define RUN_COLS ((int)(sizeof run_names / sizeof run_names[0]))
+
+mft_status man_run_sine_dwell(man_ctx *c)
+{
+    const double V = man_param(c, "speed"), freq = man_param(c, "frequency");
+    const double dwell = man_param(c, "dwell"), t_before = man_param(c, "t_before");
+    const double t_after = man_param(c, "t_after"), disp_from = man_param(c, "disp_from");
+    const double disp_min = man_param(c, "disp_min");
+    const int runs_max = (int)man_param(c, "runs_max");
+    const int ndir = man_param(c, "both_directions") > 0.5 ? 2 : 1;
+    const int dirs[2] = {c->turn, -c->turn};
+    double A_dir[2] = {NAN, NAN};
+    mft_status st = MFT_OK;
+
+    for (int d = 0; d < ndir && st == MFT_OK; ++d) {
+        man_progress(c, 0.05 * d, "slowly increasing steer, direction %+d", dirs[d]);
+        st = sis_run(c, dirs[d], &A_dir[d]);
+    }
+    if (st != MFT_OK)
+        return st;
+    double A = ndir == 2 ? 0.5 * (A_dir[0] + A_dir[1]) : A_dir[0];
+    A = A_ROUND * floor(A / A_ROUND + 0.5);
+    man_metric(c, "A", A);
+    man_metric(c, "A_first", A_dir[0]);
+    man_metric(c, "A_second", A_dir[1]);
+
+    double amp[MAX_RUNS], factor[MAX_RUNS];
+    int namp = amplitudes(c, A, amp, factor);
+    if (runs_max > 0 && namp > runs_max)
+        namp = runs_max;
+    const double t_steer = mft_sine_dwell_duration(freq, dwell);
+    int cap = (int)((PRE_RECORD + t_steer + t_after) / c->dt) + RECORD_SLACK;
+    double *rec = malloc(6 * (size_t)cap * sizeof *rec);
+    if (!rec) {
+        man_error(c->err, MFT_ERR_NOMEM, "sine-dwell: out of memory");
+        return MFT_ERR_NOMEM;
+    }
+    double *t = rec, *sw = rec + cap, *r = rec + 2 * cap, *x = rec + 3 * cap, *y = rec + 4 * cap,
+           *yaw = rec + 5 * cap;
+    double r1_max = NAN, r175_max = NAN, disp_worst = NAN, amp_max = NAN;
+    int runs = 0, pass_all = 1;
+    for (int d = 0; d < ndir && st == MFT_OK; ++d) {
+        for (int k = 0; k < namp && st == MFT_OK; ++k) {
+            man_progress(c, 0.1 + 0.9 * (d * namp + k) / (ndir * namp),
+                         "direction %+d, amplitude %.1f deg (%.2f A)", dirs[d], amp[k] / MAN_DEG,
+                         factor[k]);
+            st = man_open(c, 0, 0, 0, V);
+            mft_speed_pi pi = man_speed_pi(c, V);
+            mft_vehicle_controls u = {0};
+            int n = 0;
+            while (st == MFT_OK && n < cap) {
+                const mft_vehicle_state *s = man_state(c);
+                if (s->t < t_before) {
+                    mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
+                                       &u.brake);
+                } else {
+                    /* Coasting: both pedals released at the beginning of the steer. */
+                    u.throttle = u.brake = 0;
+                    u.steer = mft_sine_dwell_steer(s->t - t_before, dirs[d] * amp[k], freq, dwell);
+                }
+                st = man_step(c, &u);
+                s = man_state(c);
+                if (s->t >= t_before - PRE_RECORD) {
+                    t[n] = s->t;
+                    sw[n] = s->controls.steer;
+                    r[n] = s->yaw_rate;
+                    x[n] = s->pos[0];
+                    y[n] = s->pos[1];
+                    yaw[n] = s->yaw;
+                    ++n;
+                }
+                if (s->t >= t_before + t_steer + t_after)
+                    break;
+            }
+            if (st != MFT_OK)
+                break;
+            mft_sine_dwell_result sd;
+            double row[RUN_COLS];
+            int ok = mft_metric_sine_dwell(t, sw, r, x, y, yaw, n, disp_min, &sd, NULL) == MFT_OK;
+            int counts_disp = factor[k] >= disp_from - 1e-9;
+            int pass = ok && sd.pass_stability && (!counts_disp || sd.pass_responsiveness);
+            row[0] = dirs[d];
+            row[1] = amp[k];
+            row[2] = factor[k];
+            row[3] = ok ? sd.yaw_rate_peak : NAN;
+            row[4] = ok ? sd.ratio_1s : NAN;
+            row[5] = ok ? sd.ratio_175s : NAN;
+            row[6] = ok ? sd.lateral_disp : NAN;
+            row[7] = ok ? sd.pass_stability : 0;
+            row[8] = ok ? sd.pass_responsiveness : 0;
+            row[9] = pass;
+            man_table(c, "runs", RUN_COLS, run_names, run_units, row);
+            ++runs;
+            pass_all &= pass;
+            amp_max = isnan(amp_max) ? amp[k] : fmax(amp_max, amp[k]);
+            if (ok) {
+                r1_max = isnan(r1_max) ? sd.ratio_1s : fmax(r1_max, sd.ratio_1s);
+                r175_max = isnan(r175_max) ? sd.ratio_175s : fmax(r175_max, sd.ratio_175s);
+                if (counts_disp)
+                    disp_worst =
+                        isnan(disp_worst) ? sd.lateral_disp : fmin(disp_worst, sd.lateral_disp);
+            }
+        }
+    }
+    if (st == MFT_OK) {
+        man_metric(c, "runs", runs);
+        man_metric(c, "amplitude_max", amp_max);
+        man_metric(c, "ratio_1s_max", r1_max);
+        man_metric(c, "ratio_175s_max", r175_max);
+        man_metric(c, "lateral_disp_min", disp_worst);
+        man_metric(c, "pass", runs > 0 && pass_all);
+    }
+    free(rec);
+    return st;
+}

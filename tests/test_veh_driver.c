@@ -1,0 +1,259 @@
+/* test_veh_driver.c: the drivers alone, on plants simple enough to be solved by hand: the speed
+ * PI on a first-order longitudinal plant, the path follower on a kinematic bicycle (circle,
+ * both turns; a smooth lane-change path), path offsets and tables. */
+#include <math.h>
+#include <stdio.h>
+
+#include "check.h"
+#include "mftyre/vehicle.h"
+
+#define PI_ 3.14159265358979323846
+
+/* ---- speed PI ---------------------------------------------------------------------------------
+ * Plant: dv/dt = A_DRIVE throttle - A_BRAKE brake - v / TAU_DRAG (linear drag). Around a steady
+ * speed the loop with kp = 0.5, ki = 0.2 has s^2 + A kp s + A ki = s^2 + 2 s + 0.8 (poles -0.55,
+ * -1.45): overdamped, so the linear loop does not overshoot; what overshoot there is comes from
+ * the saturated start, which the anti-windup keeps small. */
+#define A_DRIVE 4.0   /* m/s2 at full throttle (passenger car, low gear) */
+#define A_BRAKE 9.81  /* m/s2 at full pedal */
+#define TAU_DRAG 50.0 /* s */
+#define PI_DT 0.001
+/* Overshoot bound: 2 % of the target. The linear loop has none, but it leaves saturation with
+ * the plant decelerating at full rate (an initial error rate the overdamped loop cannot absorb
+ * without passing the target): measured 0.5 % on throttle, 1.7 % on the brake. */
+#define PI_OVERSHOOT_REL 0.02
+/* Steady error after 20 s: the integral removes it; 1 mm/s is far below any metric's need. */
+#define PI_STEADY_TOL 1e-3
+
+static void speed_pi(void)
+{
+    mft_speed_pi pi = mft_speed_pi_default();
+    double v = 0, vmax = 0, vmin = 1e9;
+    double target = 20;
+    for (int i = 0; i < 40000; ++i) {
+        double th, br;
+        double u = mft_speed_pi_update(&pi, target, v, PI_DT);
+        CHECK(u >= -1 && u <= 1);
+        mft_speed_pi_split(&pi, u, &th, &br);
+        CHECK(th == 0 || br == 0);
+        v += PI_DT * (A_DRIVE * th - A_BRAKE * br - v / TAU_DRAG);
+        if (i < 20000)
+            vmax = fmax(vmax, v);
+        if (i == 19999) {
+            CHECK_NEAR(v, 20, PI_STEADY_TOL, 0);
+            target = 10; /* step down: the brake acts */
+        }
+        if (i >= 20000)
+            vmin = fmin(vmin, v);
+    }
+    printf("speed PI: 0 -> 20 m/s peak %.4f m/s, 20 -> 10 m/s lowest %.4f m/s, end %.6f\n", vmax,
+           vmin, v);
+    CHECK(vmax <= 20 + PI_OVERSHOOT_REL * 20);
+    CHECK(vmin >= 10 - PI_OVERSHOOT_REL * 10);
+    CHECK_NEAR(v, 10, PI_STEADY_TOL, 0);
+
+    /* Anti-windup: held at zero speed (a blocked plant) for 100 s at full error, the integral
+     * stays bounded (ki * integral <= 1), so the output leaves saturation as soon as the error
+     * changes sign. */
+    pi = mft_speed_pi_default();
+    for (int i = 0; i < 100000; ++i)
+        mft_speed_pi_update(&pi, 20, 0, PI_DT);
+    CHECK(pi.ki * pi.integral <= 1 + 1e-12);
+    CHECK(mft_speed_pi_update(&pi, 20, 25, PI_DT) < 1);
+
+    /* Pedal split: dead band and brake gain. */
+    double th, br;
+    pi = mft_speed_pi_default();
+    mft_speed_pi_split(&pi, 0.01, &th, &br);
+    CHECK(th == 0 && br == 0);
+    mft_speed_pi_split(&pi, 1, &th, &br);
+    CHECK_NEAR(th, 1, 1e-15, 0);
+    mft_speed_pi_split(&pi, -1, &th, &br);
+    CHECK_NEAR(br, pi.brake_gain, 1e-15, 0);
+    CHECK(th == 0);
+}
+
+/* ---- kinematic bicycle ------------------------------------------------------------------------
+ * Mass centre P at b ahead of the rear axle, speed V along the velocity direction yaw + beta with
+ * tan(beta) = b tan(delta)/L, yaw rate V cos(beta) tan(delta)/L (no slip: the follower's
+ * curvature-to-steer inversion is exact for it). The steering follows the command through a
+ * first-order lag of STEER_LAG (an actuator) and the ratio. */
+#define BIKE_L 2.7
+#define BIKE_B 1.6
+#define BIKE_RATIO 16.0
+#define STEER_LAG 0.05 /* s */
+#define BIKE_DT 0.001
+
+typedef struct bike {
+    double x, y, yaw, delta, t;
+} bike;
+
+static void bike_state(const bike *b, double v, mft_vehicle_state *s)
+{
+    double beta = atan(BIKE_B * tan(b->delta) / BIKE_L);
+    s->pos[0] = b->x;
+    s->pos[1] = b->y;
+    s->pos[2] = 0;
+    s->yaw = b->yaw;
+    s->vx = v * cos(beta);
+    s->vy = v * sin(beta);
+    s->yaw_rate = v * cos(beta) * tan(b->delta) / BIKE_L;
+    s->speed = v;
+    s->t = b->t;
+}
+
+static void bike_step(bike *b, double v, double steer_cmd)
+{
+    double beta = atan(BIKE_B * tan(b->delta) / BIKE_L);
+    b->x += BIKE_DT * v * cos(b->yaw + beta);
+    b->y += BIKE_DT * v * sin(b->yaw + beta);
+    b->yaw += BIKE_DT * v * cos(beta) * tan(b->delta) / BIKE_L;
+    b->delta += BIKE_DT / STEER_LAG * (steer_cmd / BIKE_RATIO - b->delta);
+    b->t += BIKE_DT;
+}
+
+static mft_path_follower bike_follower(void)
+{
+    mft_path_follower pf = mft_path_follower_default();
+    pf.wheelbase = BIKE_L;
+    pf.cg_to_rear = BIKE_B;
+    pf.steering_ratio = BIKE_RATIO;
+    return pf;
+}
+
+/* Path error once settled: "within a few cm" of the brief; the bicycle with its steering lag
+ * converges to well below that (see the printed values). */
+#define PATH_SETTLED_TOL 0.03
+
+static void circle_at(int turn)
+{
+    const double R = 40, V = 20;
+    mft_path path = {0};
+    path.is_circle = 1;
+    path.radius = R;
+    path.turn = turn;
+    path.cx = 0;
+    path.cy = turn * R;
+    /* Start 1 m outside the circle, heading along its tangent, steering straight. */
+    bike b = {0, -turn * 1.0, 0, 0, 0};
+    mft_path_follower pf = bike_follower();
+    mft_vehicle_state s = {0};
+    double err_late = 0;
+    for (int i = 0; i < 15000; ++i) {
+        bike_state(&b, V, &s);
+        double off = mft_path_offset(&path, b.x, b.y);
+        if (b.t > 10)
+            err_late = fmax(err_late, fabs(off));
+        bike_step(&b, V, mft_path_follower_steer(&pf, &path, &s, BIKE_DT));
+    }
+    /* The steady road-wheel angle of the kinematic bicycle on radius R at its mass centre:
+     * tan(delta) = L / sqrt(R^2 - b^2). */
+    double delta_ref = turn * atan(BIKE_L / sqrt(R * R - BIKE_B * BIKE_B));
+    printf("circle R 40 m at 20 m/s, turn %+d: largest |offset| after 10 s %.2e m, delta %.6f "
+           "(kinematic %.6f)\n",
+           turn, err_late, b.delta, delta_ref);
+    CHECK(err_late < PATH_SETTLED_TOL);
+    CHECK_NEAR(b.delta, delta_ref, 1e-4, 0);
+}
+
+/* A lane change like ISO 3888-1's centre line: straight to x0, half-cosine transition of length
+ * lt to y = h, straight, back. */
+static int lane_change_path(double *xy, int max)
+{
+    const double h = 3.5, x0 = 15, lt = 30, hold = 25;
+    int n = 0;
+    for (double x = -50; x <= 200 && n < max; x += 0.5) {
+        double y = 0;
+        if (x > x0 && x < x0 + lt)
+            y = h * 0.5 * (1 - cos(PI_ * (x - x0) / lt));
+        else if (x >= x0 + lt && x <= x0 + lt + hold)
+            y = h;
+        else if (x > x0 + lt + hold && x < x0 + 2 * lt + hold)
+            y = h * 0.5 * (1 + cos(PI_ * (x - x0 - lt - hold) / lt));
+        xy[2 * n] = x;
+        xy[2 * n + 1] = y;
+        ++n;
+    }
+    return n;
+}
+
+/* During the transitions (path ay up to 7.7 m/s2 at 20 m/s) the mass centre's sideslip of the
+ * kinematic bicycle, sin(beta) = b k, turns the velocity faster than the yaw when the steering
+ * moves, which pure pursuit on the course corrects only over its preview: measured 0.29 m with
+ * the default 0.8 s preview; the bound 0.35 m. Settled (2.5 s after the last transition): a
+ * few cm. */
+#define LANE_CHANGE_TRACK_TOL 0.35
+
+static void lane_change(void)
+{
+    static double xy[2 * 600];
+    mft_path path = {0};
+    path.xy = xy;
+    path.n = lane_change_path(xy, 600);
+    const double V = 20;
+    bike b = {-30, 0.5, 0, 0, 0};
+    mft_path_follower pf = bike_follower();
+    mft_vehicle_state s = {0};
+    double err_lc = 0, err_end = 0;
+    while (b.x < 160) {
+        bike_state(&b, V, &s);
+        double off = mft_path_offset(&path, b.x, b.y);
+        if (b.x > 0 && b.x < 120)
+            err_lc = fmax(err_lc, fabs(off));
+        if (b.x > 150)
+            err_end = fmax(err_end, fabs(off));
+        bike_step(&b, V, mft_path_follower_steer(&pf, &path, &s, BIKE_DT));
+    }
+    printf("lane change at 20 m/s: largest |offset| during %.3f m, after %.2e m\n", err_lc,
+           err_end);
+    CHECK(err_lc < LANE_CHANGE_TRACK_TOL);
+    CHECK(err_end < PATH_SETTLED_TOL);
+}
+
+static void circle_left(void)
+{
+    circle_at(1);
+}
+
+static void circle_right(void)
+{
+    circle_at(-1);
+}
+
+static void offsets_and_tables(void)
+{
+    mft_path c = {0};
+    c.is_circle = 1;
+    c.radius = 10;
+    c.turn = 1;
+    CHECK_NEAR(mft_path_offset(&c, 9, 0), 1, 1e-12, 0);   /* inside a left circle: left */
+    CHECK_NEAR(mft_path_offset(&c, 0, 12), -2, 1e-12, 0); /* outside: right */
+    c.turn = -1;
+    CHECK_NEAR(mft_path_offset(&c, 9, 0), -1, 1e-12, 0);
+    const double xy[] = {0, 0, 10, 0, 10, 10};
+    mft_path p = {0};
+    p.xy = xy;
+    p.n = 3;
+    CHECK_NEAR(mft_path_offset(&p, 5, 1), 1, 1e-12, 0);
+    CHECK_NEAR(mft_path_offset(&p, 5, -2), -2, 1e-12, 0);
+    CHECK_NEAR(mft_path_offset(&p, 11, 5), -1, 1e-12, 0);
+    CHECK_NEAR(mft_path_offset(&p, -5, 3), 3, 1e-12, 0); /* first segment extended */
+
+    const double t[] = {0, 1, 3}, v[] = {0, 2, -2};
+    mft_table tab = {t, v, 3};
+    CHECK_NEAR(mft_table_eval(&tab, -1), 0, 0, 0);
+    CHECK_NEAR(mft_table_eval(&tab, 0.5), 1, 1e-15, 0);
+    CHECK_NEAR(mft_table_eval(&tab, 2), 0, 1e-15, 0);
+    CHECK_NEAR(mft_table_eval(&tab, 5), -2, 0, 0);
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
+    RUN(speed_pi);
+    RUN(circle_left);
+    RUN(circle_right);
+    RUN(lane_change);
+    RUN(offsets_and_tables);
+    return check_report("test_veh_driver");
+}

@@ -1,0 +1,608 @@
+/* test_veh_manoeuvre.c: every manoeuvre end to end on the passenger car of demos/vehicles (runs
+ * shortened with parameters), its metrics against what the quasi-static solver, the linear model
+ * of the static analysis or a hand calculation predicts; left and right turns mirror; two runs
+ * give identical samples. Prints every number it compares and the speed (simulated s per wall s).
+ * `test_veh_manoeuvre NAME` runs the cases whose name contains NAME. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "check.h"
+#include "mftyre/manoeuvre.h"
+
+#define PI_ 3.14159265358979323846
+#define DEG (PI_ / 180)
+
+static mft_vehicle_params vehicle;
+static mft_params tyres[2];
+static mft_vehicle_static st;
+static double gravity;
+static double sim_seconds, wall_seconds;
+
+/* ---- collecting what a run reports ------------------------------------------------------------
+ */
+
+#define MAX_ROWS 128
+#define MAX_COLS 128
+
+typedef struct collect {
+    const char *table; /* the table kept */
+    int nrows, ncols;
+    const char *const *names;
+    double rows[MAX_ROWS][MAX_COLS];
+    long samples;
+    unsigned long long hash; /* FNV-1a over every sample's bytes */
+    double last_t;
+    int time_ok; /* sample times strictly increasing */
+} collect;
+
+static void on_table(void *user, const char *table, int ncols, const char *const *names,
+                     const char *const *units, const double *values)
+{
+    collect *c = user;
+    (void)units;
+    if (strcmp(table, c->table) != 0 || c->nrows >= MAX_ROWS || ncols > MAX_COLS)
+        return;
+    c->ncols = ncols;
+    c->names = names;
+    memcpy(c->rows[c->nrows++], values, (size_t)ncols * sizeof *values);
+}
+
+static void on_sample(void *user, const mft_vehicle_state *s)
+{
+    collect *c = user;
+    const unsigned char *p = (const unsigned char *)s;
+    for (size_t i = 0; i < sizeof *s; ++i)
+        c->hash = (c->hash ^ p[i]) * 1099511628211ULL;
+    if (c->samples > 0 && !(s->t > c->last_t))
+        c->time_ok = 0;
+    c->last_t = s->t;
+    c->samples++;
+}
+
+static int col(const collect *c, const char *name)
+{
+    for (int i = 0; i < c->ncols; ++i)
+        if (strcmp(c->names[i], name) == 0)
+            return i;
+    fprintf(stderr, "no column %s\n", name);
+    return 0;
+}
+
+static double metric(const mft_manoeuvre *m, const mft_manoeuvre_result *r, const char *name)
+{
+    for (int i = 0; i < r->n_metric; ++i)
+        if (strcmp(mft_manoeuvre_metric_info(m->kind, i)->name, name) == 0)
+            return r->metric[i];
+    fprintf(stderr, "no metric %s\n", name);
+    return NAN;
+}
+
+static mft_manoeuvre man(const char *kind)
+{
+    return mft_manoeuvre_default((mft_manoeuvre_kind)mft_manoeuvre_find(kind));
+}
+
+static void set(mft_manoeuvre *m, const char *name, double v)
+{
+    mft_error err;
+    CHECK_MSG(mft_manoeuvre_set(m, name, v, &err) == MFT_OK, "%s", err.message);
+}
+
+/* Runs m with turn, collecting table `table`; returns the status. */
+static mft_status run(const mft_manoeuvre *m, int turn, const char *table, collect *c,
+                      mft_manoeuvre_result *r)
+{
+    mft_sim_setup s = mft_sim_setup_default();
+    mft_error err;
+    memset(c, 0, sizeof *c);
+    c->table = table;
+    c->hash = 1469598103934665603ULL;
+    c->time_ok = 1;
+    s.vehicle = &vehicle;
+    s.tyre[0] = &tyres[0];
+    s.tyre[1] = &tyres[1];
+    s.turn = turn;
+    s.on_table = on_table;
+    s.on_sample = on_sample;
+    s.user = c;
+    clock_t c0 = clock();
+    mft_status status = mft_manoeuvre_run(m, &s, r, &err);
+    double wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    sim_seconds += r->sim_time;
+    wall_seconds += wall;
+    CHECK_MSG(status == MFT_OK, "%s: %s", mft_manoeuvre_name(m->kind), err.message);
+    CHECK(!r->aborted);
+    CHECK(c->time_ok);
+    printf("  %s turn %+d: %.1f s simulated, %ld steps, %ld samples, %.2f s wall\n",
+           mft_manoeuvre_name(m->kind), turn, r->sim_time, r->steps, c->samples, wall);
+    return status;
+}
+
+static int same_metrics(const mft_manoeuvre_result *a, const mft_manoeuvre_result *b)
+{
+    for (int i = 0; i < a->n_metric; ++i)
+        if (memcmp(&a->metric[i], &b->metric[i], sizeof(double)) != 0)
+            return 0;
+    return a->n_metric == b->n_metric;
+}
+
+/* ---- the table ---------------------------------------------------------------------------------
+ */
+
+static void table_and_parameters(void)
+{
+    mft_error err;
+    for (int k = 0; k < MFT_MAN_COUNT; ++k) {
+        const char *name = mft_manoeuvre_name((mft_manoeuvre_kind)k);
+        CHECK(name != NULL);
+        CHECK_INT(mft_manoeuvre_find(name), k);
+        mft_manoeuvre m = mft_manoeuvre_default((mft_manoeuvre_kind)k);
+        CHECK_INT(m.n_param, mft_manoeuvre_param_count((mft_manoeuvre_kind)k));
+        CHECK(m.n_param <= MFT_MAN_PARAM_MAX);
+        CHECK(mft_manoeuvre_metric_count((mft_manoeuvre_kind)k) <= MFT_MAN_METRIC_MAX);
+        CHECK(mft_manoeuvre_metric_count((mft_manoeuvre_kind)k) > 0);
+        for (int i = 0; i < m.n_param; ++i) {
+            const mft_man_item_info *pi = mft_manoeuvre_param_info((mft_manoeuvre_kind)k, i);
+            CHECK_MSG(pi->def >= pi->min && pi->def <= pi->max, "%s.%s", name, pi->name);
+            CHECK(m.param[i] == pi->def);
+        }
+    }
+    CHECK_INT(mft_manoeuvre_find("SKIDPAD"), MFT_MAN_SKIDPAD);
+    CHECK_INT(mft_manoeuvre_find("no-such"), -1);
+    mft_manoeuvre m = man("skidpad");
+    CHECK_INT(mft_manoeuvre_set(&m, "Radius", 9.125, &err), MFT_OK);
+    CHECK(m.param[0] == 9.125);
+    CHECK_INT(mft_manoeuvre_set(&m, "radiu", 9, &err), MFT_ERR_ARGUMENT);
+    CHECK_STR_CONTAINS(err.message, "radiu");
+    CHECK_STR_CONTAINS(err.message, "skidpad");
+    CHECK_INT(mft_manoeuvre_set(&m, "radius", -1, &err), MFT_ERR_VALUE);
+    CHECK_INT(mft_manoeuvre_set(&m, "radius", NAN, &err), MFT_ERR_VALUE);
+
+    /* A bad step is refused before anything runs. */
+    mft_sim_setup s = mft_sim_setup_default();
+    mft_manoeuvre_result r;
+    s.vehicle = &vehicle;
+    s.tyre[0] = &tyres[0];
+    s.tyre[1] = &tyres[1];
+    s.dt = 0.1;
+    CHECK_INT(mft_manoeuvre_run(&m, &s, &r, &err), MFT_ERR_VALUE);
+    CHECK_STR_CONTAINS(err.message, "dt");
+    s.vehicle = NULL;
+    CHECK_INT(mft_manoeuvre_run(&m, &s, &r, &err), MFT_ERR_ARGUMENT);
+}
+
+/* ---- ISO 4138
+ * ------------------------------------------------------------------------------------ */
+
+/* Steer and sideslip of the ODE vehicle against the quasi-static solver at the same speed and
+ * radius (the brief: 2 %, or 0.05 deg where 2 % is smaller), up to 80 % of the largest steady ay
+ * (beyond it the tyres saturate and a small difference in ay is a large one in steer). */
+#define QS_REL_TOL 0.02
+#define QS_ABS_TOL (0.05 * DEG)
+#define QS_AY_SHARE 0.8
+/* Lateral acceleration and yaw rate of a steady point on the circle: V^2/R and V/R, to the
+ * path offset (a few mm on 40 m) and the window's residual transient: 1 %. */
+#define CIRCLE_REL_TOL 0.01
+/* The sweep's largest steady ay against the steady solver's limit: the sweep stops at the
+ * first step it cannot hold, so it is below it by up to one step (1 m/s2 here) plus what the
+ * transient of the step costs: 15 %. */
+#define AY_MAX_REL_TOL 0.15
+
+static void skidpad_vs_steady(int turn, collect *c, mft_manoeuvre_result *r)
+{
+    mft_manoeuvre m = man("skidpad");
+    set(&m, "ay_start", 1);
+    set(&m, "ay_step", 1);
+    set(&m, "ramp_time", 1.5);
+    set(&m, "settle_time", 2);
+    set(&m, "window", 1);
+    if (run(&m, turn, "steady", c, r) != MFT_OK)
+        return;
+    double R = m.param[0];
+    double ay_max = metric(&m, r, "ay_max");
+    CHECK(c->nrows >= 5);
+    /* The solver's sideslip is the total mass centre's; the vehicle's the sprung mass centre's,
+     * st.a - CG_TO_FRONT ahead of it: beta_s = beta + turn (a - a_s) / R (rigid-body kinematics on
+     * the circle). */
+    double dbeta = turn * (st.a - vehicle.CG_TO_FRONT) / R;
+    int iV = col(c, "V"), iay = col(c, "ay"), ir = col(c, "yaw_rate"), isw = col(c, "steer");
+    int ib = col(c, "beta"), iqs = col(c, "qs_steer"), iqb = col(c, "qs_beta");
+    int iro = col(c, "roll"), iqr = col(c, "qs_roll");
+    printf(
+        "    ay       steer    qs_steer  rel      beta      qs_beta+d  diff(deg) roll      qs\n");
+    for (int i = 0; i < c->nrows; ++i) {
+        const double *v = c->rows[i];
+        double V = v[iV];
+        printf("    %-8.4f %-8.5f %-9.5f %-+8.4f %-+9.6f %-+10.6f %-+9.4f %-+9.6f %-+9.6f\n",
+               v[iay], v[isw], v[iqs], v[isw] / v[iqs] - 1, v[ib], v[iqb] + dbeta,
+               (v[ib] - v[iqb] - dbeta) / DEG, v[iro], v[iqr]);
+        CHECK_NEAR(v[iay], turn * V * V / R, 0, CIRCLE_REL_TOL);
+        CHECK_NEAR(v[ir], turn * V / R, 0, CIRCLE_REL_TOL);
+        if (fabs(v[iay]) > QS_AY_SHARE * ay_max)
+            continue;
+        CHECK_NEAR(v[isw], v[iqs], QS_ABS_TOL, QS_REL_TOL);
+        CHECK_NEAR(v[ib], v[iqb] + dbeta, QS_ABS_TOL, QS_REL_TOL);
+        CHECK_NEAR(v[iro], v[iqr], QS_ABS_TOL, QS_REL_TOL);
+    }
+    printf("    ay_max %.3f (steady solver %.3f), understeer %.4f deg/g (steady solver's points "
+           "%.4f), stop reason %g\n",
+           ay_max, metric(&m, r, "qs_ay_max"), metric(&m, r, "understeer_gradient"),
+           metric(&m, r, "qs_understeer_gradient"), metric(&m, r, "stop_reason"));
+    CHECK_NEAR(ay_max, metric(&m, r, "qs_ay_max"), 0, AY_MAX_REL_TOL);
+    CHECK(metric(&m, r, "stop_reason") != 4); /* the limit was found, not ay_max */
+}
+
+/* Left and right mirror: the vehicle is symmetric but for nothing; what differs is the
+ * integration's rounding: 1 % (the brief). */
+#define MIRROR_REL_TOL 0.01
+#define MIRROR_ABS_TOL 1e-5 /* rad, for values that cross zero (beta) */
+
+static void skidpad_left_right(void)
+{
+    static collect left, right;
+    mft_manoeuvre_result rl, rr;
+    printf("  left turn:\n");
+    skidpad_vs_steady(1, &left, &rl);
+    printf("  right turn:\n");
+    skidpad_vs_steady(-1, &right, &rr);
+    CHECK_INT(left.nrows, right.nrows);
+    if (left.nrows != right.nrows || left.nrows == 0)
+        return;
+    const char *odd[] = {"ay", "yaw_rate", "steer", "beta", "roll"};
+    for (int i = 0; i < left.nrows; ++i) {
+        for (size_t k = 0; k < sizeof odd / sizeof odd[0]; ++k) {
+            int j = col(&left, odd[k]);
+            CHECK_NEAR(-right.rows[i][j], left.rows[i][j], MIRROR_ABS_TOL, MIRROR_REL_TOL);
+        }
+        /* Corners swap: Fz_fl left = Fz_fr right. */
+        CHECK_NEAR(right.rows[i][col(&right, "Fz_fr")], left.rows[i][col(&left, "Fz_fl")], 0,
+                   MIRROR_REL_TOL);
+        CHECK_NEAR(right.rows[i][col(&right, "V")], left.rows[i][col(&left, "V")], 0,
+                   MIRROR_REL_TOL);
+    }
+    mft_manoeuvre m = man("skidpad");
+    CHECK_NEAR(metric(&m, &rr, "understeer_gradient"), metric(&m, &rl, "understeer_gradient"), 0,
+               MIRROR_REL_TOL);
+}
+
+/* Understeer gradient on a large radius, linear range, against the linear model of the static
+ * analysis (understeer_gradient_lin_mz: the bicycle with aligning moments, roll camber and load
+ * transfer on the toe and camber forces): 5 % (the brief). */
+#define US_REL_TOL 0.05
+
+static void skidpad_understeer_500m(void)
+{
+    mft_manoeuvre m = man("skidpad");
+    collect *c = calloc(1, sizeof *c);
+    mft_manoeuvre_result r;
+    /* Low ay (0.1 .. 0.6 m/s2, V 7 .. 17 m/s): on a constant radius the speed rises with ay, and
+     * what grows with V^2 (drag on the driven front wheels, its load transfer) is not in a linear
+     * model at one speed; here it is below 1 %. */
+    set(&m, "radius", 500);
+    set(&m, "ay_start", 0.1);
+    set(&m, "ay_step", 0.1);
+    set(&m, "ay_max", 0.6);
+    set(&m, "ay_linear", 0.6);
+    set(&m, "settle_time", 2);
+    set(&m, "window", 1.5);
+    if (run(&m, 1, "steady", c, &r) == MFT_OK) {
+        double u = metric(&m, &r, "understeer_gradient");
+        double u_lin = st.understeer_gradient_lin_mz * gravity / DEG;
+        printf("    R 500 m: understeer %.4f deg/g over %.2f..%.2f m/s2 (%g points); static "
+               "linear model %.4f deg/g (plain bicycle with Mz %.4f); steady solver %.4f\n",
+               u, metric(&m, &r, "ay_linear_from"), metric(&m, &r, "ay_linear_to"),
+               metric(&m, &r, "points"), u_lin, st.understeer_gradient_mz * gravity / DEG,
+               metric(&m, &r, "qs_understeer_gradient"));
+        CHECK_INT(metric(&m, &r, "points"), 6);
+        CHECK_NEAR(u, u_lin, 0, US_REL_TOL);
+        CHECK_NEAR(metric(&m, &r, "bicycle_understeer_gradient"), u_lin, 1e-12, 0);
+    }
+    free(c);
+}
+
+/* ---- ISO 7401
+ * ------------------------------------------------------------------------------------- */
+
+/* Steady gains against the steady solver's at the final speed and ay: the vehicle and the solver
+ * agree to about 1 % in steer on the skidpad; the step's final window is not quite steady (the
+ * speed falls with the throttle fixed, ~0.1 m/s per s): 3 %. */
+#define GAIN_REL_TOL 0.03
+/* ay reached: the step is sized for ay_target at the entry speed; the speed falls before the
+ * window: 5 %. */
+#define AY_TARGET_REL_TOL 0.05
+
+static void step_steer(void)
+{
+    mft_manoeuvre m = man("step-steer");
+    static collect c;
+    mft_manoeuvre_result r;
+    set(&m, "t_before", 1);
+    set(&m, "t_after", 3);
+    if (run(&m, 1, "none", &c, &r) != MFT_OK)
+        return;
+    double gr = metric(&m, &r, "yaw_rate_gain"), qgr = metric(&m, &r, "qs_yaw_rate_gain");
+    double ga = metric(&m, &r, "ay_gain"), qga = metric(&m, &r, "qs_ay_gain");
+    printf("    steer %.4f rad; yaw-rate gain %.4f 1/s (steady solver %.4f), ay gain %.4f "
+           "(%.4f); ay %.3f m/s2; response times r %.3f s, ay %.3f s; overshoot r %.3f, ay %.3f\n",
+           metric(&m, &r, "steer"), gr, qgr, ga, qga, metric(&m, &r, "ay_steady"),
+           metric(&m, &r, "yaw_rate_response_time"), metric(&m, &r, "ay_response_time"),
+           metric(&m, &r, "yaw_rate_overshoot"), metric(&m, &r, "ay_overshoot"));
+    CHECK_NEAR(gr, qgr, 0, GAIN_REL_TOL);
+    CHECK_NEAR(ga, qga, 0, GAIN_REL_TOL);
+    CHECK_NEAR(metric(&m, &r, "ay_steady"), 4, 0, AY_TARGET_REL_TOL);
+    /* ISO 7401's input: 10-90 % of the ramp within 0.15 s; the yaw rate answers faster than ay
+     * (a passenger car: 0.1-0.3 s and 0.3-0.6 s). */
+    CHECK(0.8 * m.param[3] <= 0.15);
+    CHECK(metric(&m, &r, "yaw_rate_response_time") < metric(&m, &r, "ay_response_time"));
+    CHECK(metric(&m, &r, "yaw_rate_response_time") > 0.05);
+
+    /* The right turn mirrors. */
+    mft_manoeuvre_result rr;
+    if (run(&m, -1, "none", &c, &rr) == MFT_OK) {
+        CHECK_NEAR(metric(&m, &rr, "yaw_rate_gain"), gr, 0, MIRROR_REL_TOL);
+        CHECK_NEAR(metric(&m, &rr, "ay_response_time"), metric(&m, &r, "ay_response_time"), 0,
+                   MIRROR_REL_TOL);
+        CHECK_NEAR(-metric(&m, &rr, "steer"), metric(&m, &r, "steer"), 0, MIRROR_REL_TOL);
+    }
+}
+
+/* ---- FMVSS 126
+ * ------------------------------------------------------------------------------------ */
+
+/* A from a slowly increasing steer ten times slower than the standard's (quasi-steady: the
+ * vehicle's lag costs rate x ~0.25 s = 0.006 rad) against the steady solver's steer at 0.3 g and
+ * 80 km/h: the regression's line over 0.1-0.375 g of a slightly curved ay(steer), the rounding
+ * to 0.1 deg and that lag: 3 %. */
+#define A_REL_TOL 0.03
+/* At the standard's 13.5 deg/s the steer leads ay by the vehicle's lateral lag: A - A_slow =
+ * rate x lag, with a lag between the yaw rate's and ay's response times of a passenger car. */
+#define LAG_MIN 0.1
+#define LAG_MAX 0.5
+
+static void sine_dwell(void)
+{
+    mft_manoeuvre m = man("sine-dwell");
+    static collect c;
+    mft_manoeuvre_result r;
+    set(&m, "runs_max", 2);
+    set(&m, "amp_start", 2);
+    set(&m, "amp_step", 3); /* 2 A and 5 A: a linear and a severe run */
+    if (run(&m, 1, "runs", &c, &r) != MFT_OK)
+        return;
+    const double V = m.param[0], ay_A = 0.3 * 9.80665;
+    mft_steady_point p;
+    CHECK(mft_steady_solve(&vehicle, tyres, V * V / ay_A, V, 1, NULL, &p, NULL) == MFT_OK);
+    double A = metric(&m, &r, "A");
+    /* The same at a tenth of the steer rate, one direction, one small run. */
+    mft_manoeuvre slow = man("sine-dwell");
+    mft_manoeuvre_result rs;
+    static collect cs;
+    set(&slow, "sis_rate", 0.1 * m.param[1]);
+    set(&slow, "both_directions", 0);
+    set(&slow, "runs_max", 1);
+    double A_slow = NAN;
+    if (run(&slow, 1, "runs", &cs, &rs) == MFT_OK)
+        A_slow = metric(&slow, &rs, "A");
+    double lag = (A - A_slow) / m.param[1];
+    printf("    A %.4f rad = %.2f deg (first %.5f, second %.5f); at a tenth of the rate %.4f; "
+           "steady solver at 0.3 g %.4f; lag %.3f s\n",
+           A, A / DEG, metric(&m, &r, "A_first"), metric(&m, &r, "A_second"), A_slow, p.steer, lag);
+    CHECK_NEAR(A_slow, p.steer, 0, A_REL_TOL);
+    CHECK(lag > LAG_MIN && lag < LAG_MAX);
+    CHECK_NEAR(metric(&m, &r, "A_second"), metric(&m, &r, "A_first"), 0, MIRROR_REL_TOL);
+    CHECK_INT(c.nrows, 4);
+    CHECK_INT(metric(&m, &r, "runs"), 4);
+    int ia = col(&c, "amplitude"), i1 = col(&c, "ratio_1s"), id = col(&c, "lateral_disp");
+    int ip = col(&c, "yaw_rate_peak"), idir = col(&c, "direction");
+    for (int i = 0; i < c.nrows; ++i)
+        printf("    dir %+g amplitude %.3f rad: peak %.4f rad/s, ratio 1 s %.4f, 1.75 s %.4f, "
+               "displacement %.3f m, pass %g\n",
+               c.rows[i][idir], c.rows[i][ia], c.rows[i][ip], c.rows[i][i1],
+               c.rows[i][col(&c, "ratio_175s")], c.rows[i][id], c.rows[i][col(&c, "pass")]);
+    if (c.nrows == 4) {
+        /* A is A rounded to 0.1 deg; the runs are 2 A and 5 A in each direction, mirrored. */
+        CHECK_NEAR(c.rows[0][ia], 2 * A, 1e-12, 0);
+        CHECK_NEAR(c.rows[1][ia], 5 * A, 1e-12, 0);
+        CHECK_NEAR(c.rows[2][idir], -1, 0, 0);
+        for (int i = 0; i < 2; ++i) {
+            CHECK_NEAR(-c.rows[2 + i][ip], c.rows[i][ip], 0, MIRROR_REL_TOL);
+            CHECK_NEAR(c.rows[2 + i][id], c.rows[i][id], 0, MIRROR_REL_TOL);
+        }
+        /* 2 A is in the linear range: the yaw rate dies out at once (ratio ~0). */
+        CHECK(fabs(c.rows[0][i1]) < 0.05);
+        CHECK(c.rows[0][col(&c, "pass")] == 1);
+    }
+}
+
+/* ---- ISO 3888
+ * -------------------------------------------------------------------------------------- */
+
+static void lane_change(void)
+{
+    mft_manoeuvre m = man("lane-change");
+    static collect c;
+    mft_manoeuvre_result r, rr;
+    /* 60 km/h: a speed the pure-pursuit driver takes through ISO 3888-1 cleanly. */
+    set(&m, "speed", 16.6666666666666667);
+    set(&m, "preview_time", 0.7);
+    set(&m, "run_in", 30);
+    set(&m, "run_out", 20);
+    if (run(&m, 1, "cones", &c, &r) != MFT_OK)
+        return;
+    printf("    ISO 3888-1 at 60 km/h: %g of %g cones hit, ay peak %.2f m/s2, steer peak %.3f rad, "
+           "rate %.2f rad/s, path error %.3f m, speed %.3f -> %.3f m/s\n",
+           metric(&m, &r, "cones_hit"), metric(&m, &r, "cones"), metric(&m, &r, "ay_peak"),
+           metric(&m, &r, "steer_peak"), metric(&m, &r, "steer_rate_peak"),
+           metric(&m, &r, "path_error_max"), metric(&m, &r, "speed_entry"),
+           metric(&m, &r, "speed_exit"));
+    CHECK_INT(metric(&m, &r, "cones_hit"), 0);
+    CHECK_INT(c.nrows, (int)metric(&m, &r, "cones"));
+    /* ISO 3888-1 holds the speed: the PI keeps it within 1 %. */
+    CHECK_NEAR(metric(&m, &r, "speed_entry"), m.param[1], 0, 0.01);
+    CHECK_NEAR(metric(&m, &r, "speed_exit"), m.param[1], 0, 0.01);
+    /* The lane offset of 3.5 m in 30 m at 16.7 m/s needs a few m/s2. */
+    CHECK(metric(&m, &r, "ay_peak") > 2 && metric(&m, &r, "ay_peak") < 8);
+    if (run(&m, -1, "cones", &c, &rr) == MFT_OK) {
+        CHECK_NEAR(metric(&m, &rr, "ay_peak"), metric(&m, &r, "ay_peak"), 0, MIRROR_REL_TOL);
+        CHECK_NEAR(metric(&m, &rr, "steer_peak"), metric(&m, &r, "steer_peak"), 0, MIRROR_REL_TOL);
+        CHECK_INT(metric(&m, &rr, "cones_hit"), 0);
+    }
+    /* ISO 3888-2 coasts from the entry: the speed falls. */
+    set(&m, "variant", 2);
+    if (run(&m, 1, "cones", &c, &rr) == MFT_OK) {
+        printf("    ISO 3888-2: %g cones hit, speed %.3f -> %.3f m/s\n",
+               metric(&m, &rr, "cones_hit"), metric(&m, &rr, "speed_entry"),
+               metric(&m, &rr, "speed_exit"));
+        CHECK(metric(&m, &rr, "speed_exit") < metric(&m, &rr, "speed_entry"));
+    }
+}
+
+/* ---- braking and acceleration
+ * ------------------------------------------------------------------------ */
+
+/* Locked-wheel friction: every wheel locks at full pedal without ABS, so the deceleration is the
+ * sliding friction Fx(kappa = -1)/Fz. At the static loads that predicts the stopping distance
+ * to the load transfer (which moves load to the front, whose sliding mu differs by the load
+ * sensitivity) and the time before the wheels lock (the first 0.1 s at a lower deceleration):
+ * 5 %. */
+#define BRAKE_REL_TOL 0.05
+
+static double locked_mu(double V)
+{
+    const double fz[4] = {st.fz_fl, st.fz_fr, st.fz_rl, st.fz_rr};
+    double sum = 0, wsum = 0;
+    for (int k = 0; k < 4; ++k) {
+        mft_input in = {0};
+        mft_output out;
+        in.Fz = fz[k];
+        in.kappa = -1;
+        in.Vx = V;
+        in.gamma = k < 2 ? vehicle.CAMBER_F : vehicle.CAMBER_R;
+        mft_eval(&tyres[k / 2], &in, mft_mode_default(), &out, NULL);
+        sum += -out.Fx;
+        wsum += fz[k];
+    }
+    return sum / wsum;
+}
+
+static void braking(void)
+{
+    mft_manoeuvre m = man("braking");
+    static collect c, c2;
+    mft_manoeuvre_result r, r2;
+    if (run(&m, 1, "none", &c, &r) != MFT_OK)
+        return;
+    double v0 = metric(&m, &r, "speed_brake"), d = metric(&m, &r, "stopping_distance");
+    /* The sliding mu at half the speed (the middle of the stop, by distance 3/4 of v0^2). */
+    double mu_lock = locked_mu(0.5 * v0);
+    double d_lock = v0 * v0 / (2 * mu_lock * gravity);
+    printf("    from %.3f m/s: %.3f m in %.3f s, MFDD %.3f m/s2; locked-wheel mu %.4f -> %.3f m; "
+           "peak mux %.4f -> %.3f m; lock-up front %.3f s, rear %.3f s\n",
+           v0, d, metric(&m, &r, "stopping_time"), metric(&m, &r, "mfdd"), mu_lock, d_lock,
+           metric(&m, &r, "mux_static"), metric(&m, &r, "stopping_distance_ref"),
+           metric(&m, &r, "lockup_time_f"), metric(&m, &r, "lockup_time_r"));
+    CHECK_NEAR(d, d_lock, 0, BRAKE_REL_TOL);
+    CHECK_NEAR(metric(&m, &r, "mfdd"), mu_lock * gravity, 0, BRAKE_REL_TOL);
+    /* The peak friction is a bound no locked wheel reaches. */
+    CHECK(d > metric(&m, &r, "stopping_distance_ref"));
+    CHECK_NEAR(metric(&m, &r, "stopping_distance_ref"),
+               v0 * v0 / (2 * metric(&m, &r, "mux_static") * gravity), 1e-9, 0);
+    CHECK(metric(&m, &r, "lockup_time_f") > 0 && metric(&m, &r, "lockup_time_f") < 0.5);
+    CHECK(metric(&m, &r, "lockup_time_r") > 0 && metric(&m, &r, "lockup_time_r") < 0.5);
+    CHECK_NEAR(v0, m.param[0], 0, 0.01);
+
+    /* Two identical runs: the same samples, bit for bit, and the same metrics. */
+    if (run(&m, 1, "none", &c2, &r2) == MFT_OK) {
+        CHECK(c.samples == c2.samples && c.samples > 100);
+        CHECK(c.hash == c2.hash);
+        CHECK(same_metrics(&r, &r2));
+        CHECK_INT(r.steps, r2.steps);
+    }
+}
+
+/* Acceleration: the power limit bounds the time from below, m V^2 / (2 P) (all the power into
+ * the vehicle's kinetic energy, nothing into drag, wheel spin or the wheels' rotation). */
+static void acceleration(void)
+{
+    mft_manoeuvre m = man("acceleration");
+    static collect c;
+    mft_manoeuvre_result r;
+    if (run(&m, 1, "none", &c, &r) != MFT_OK)
+        return;
+    double V = m.param[0], t = metric(&m, &r, "time_to_speed"),
+           t2 = metric(&m, &r, "time_to_speed_2");
+    double t_min = st.mass * V * V / (2 * vehicle.DRIVE_POWER_MAX);
+    printf("    0-%.2f m/s in %.3f s (power bound %.3f s), 0-%.2f m/s in %.3f s, %.2f m, ax max "
+           "%.3f m/s2\n",
+           V, t, t_min, m.param[1], t2, metric(&m, &r, "distance_to_speed"),
+           metric(&m, &r, "ax_max"));
+    CHECK(t > t_min);
+    CHECK(t2 > 0 && t2 < t);
+    /* Distance: between the constant-acceleration V t / 2 and the full-speed V t. */
+    CHECK(metric(&m, &r, "distance_to_speed") > 0.5 * V * t * 0.9);
+    CHECK(metric(&m, &r, "distance_to_speed") < V * t);
+    /* Front-wheel drive: ax below the front axle's share of the grip. */
+    CHECK(metric(&m, &r, "ax_max") < gravity * 1.2);
+    CHECK(metric(&m, &r, "speed_end") >= V);
+}
+
+/* A blow-up (springs far too stiff for the step: the explicit spring force diverges in a few
+ * steps) stops the run with the time and the reason, after the samples so far. */
+static void blow_up(void)
+{
+    mft_vehicle_params stiff = vehicle;
+    mft_manoeuvre m = man("braking");
+    mft_sim_setup s = mft_sim_setup_default();
+    mft_manoeuvre_result r;
+    mft_error err;
+    static collect c;
+    memset(&c, 0, sizeof c);
+    c.table = "none";
+    c.time_ok = 1;
+    stiff.SPRING_F = stiff.SPRING_R = 1e8;
+    s.vehicle = &stiff;
+    s.tyre[0] = &tyres[0];
+    s.tyre[1] = &tyres[1];
+    s.dt = MFT_VEHICLE_DT_MAX;
+    s.on_sample = on_sample;
+    s.user = &c;
+    mft_status status = mft_manoeuvre_run(&m, &s, &r, &err);
+    printf("    %s (%ld samples)\n", status == MFT_OK ? "no blow-up" : err.message, c.samples);
+    CHECK(status != MFT_OK);
+    CHECK_INT(r.aborted, 1);
+    CHECK_STR_CONTAINS(err.message, "braking: stopped at t = ");
+    CHECK(c.samples >= 1 && c.samples == r.steps); /* one per step at dt = the interval */
+    CHECK_NEAR(c.last_t, r.sim_time, 1e-12, 0);
+    CHECK(isnan(metric(&m, &r, "stopping_distance")));
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
+    const char *veh = MFT_SOURCE_DIR "/demos/vehicles/passenger.veh";
+    mft_error err;
+    if (mft_vehicle_load(veh, NULL, &vehicle, &err) != MFT_OK ||
+        mft_vehicle_load_tyres(&vehicle, NULL, tyres, &err) != MFT_OK ||
+        mft_vehicle_static_compute(&vehicle, tyres, &st, &err) != MFT_OK) {
+        char buf[600];
+        fprintf(stderr, "%s\n", mft_error_format(&err, buf, sizeof buf));
+        return 1;
+    }
+    gravity = (st.fz_fl + st.fz_fr + st.fz_rl + st.fz_rr) / st.mass;
+    RUN(table_and_parameters);
+    RUN(skidpad_left_right);
+    RUN(skidpad_understeer_500m);
+    RUN(step_steer);
+    RUN(sine_dwell);
+    RUN(lane_change);
+    RUN(braking);
+    RUN(acceleration);
+    RUN(blow_up);
+    if (wall_seconds > 0)
+        printf("speed: %.1f s simulated in %.2f s wall: %.1f simulated s per wall s\n", sim_seconds,
+               wall_seconds, sim_seconds / wall_seconds);
+    return check_report("test_veh_manoeuvre");
+}
