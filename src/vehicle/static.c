@@ -1,0 +1,411 @@
+/* static.c: the static analysis of a vehicle (mft_vehicle_static): corner loads, ride heights,
+ * rates, roll stiffnesses and the linear (small lateral acceleration) cornering quantities, all
+ * from the parameters and the tyres at static ride. docs/steady.md states the model and every
+ * assumption; docs/vehicle.md describes the mechanism both solvers implement. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mftyre/vehicle.h"
+
+/* Standard gravity (ISO 80000-3), m/s2. */
+#define GRAVITY 9.80665
+
+/* Loaded-radius inversion: Newton on rho until |Fz(rho) - Fz| is below this share of Fz. */
+#define RHO_TOL_REL 1e-13
+#define RHO_ITER_MAX 60
+
+/* Slip-angle and camber steps of the central differences for trail and camber stiffness, rad:
+ * small enough for the curvature of the MF curves at zero slip (B*h ~ 1e-4), large enough for
+ * rounding (relative error ~ 1e-16 / 1e-5). */
+#define SLIP_STEP 1e-5
+/* Load step of the central differences in Fz, share of the static load. */
+#define LOAD_STEP 1e-4
+
+static void set_error(mft_error *err, mft_status code, const char *message)
+{
+    if (!err)
+        return;
+    err->code = code;
+    err->line = 0;
+    err->file[0] = '\0';
+    snprintf(err->message, sizeof err->message, "%s", message);
+}
+
+/* Deflection rho (m) at which the MF vertical model at rest (omega = 0, no Fx/Fy, static camber)
+ * carries Fz; *k gets dFz/drho there. -1 when it cannot be found. */
+static double static_deflection(const mft_params *p, double Fz, double gamma, double P, double *k)
+{
+    double rho = p->VERTICAL_STIFFNESS > 0.0 ? Fz / p->VERTICAL_STIFFNESS : 0.01;
+    for (int it = 0; it < RHO_ITER_MAX; ++it) {
+        double dF;
+        double F = mft_vertical_force(p, rho, 0.0, 0.0, gamma, 0.0, 0.0, P, &dF);
+        double r = F - Fz;
+        if (fabs(r) <= RHO_TOL_REL * Fz) {
+            *k = dF;
+            return rho;
+        }
+        if (!(dF > 0.0))
+            return -1.0;
+        double step = -r / dF;
+        rho += step;
+        if (rho <= 0.0)
+            rho = 0.5 * (rho - step);
+    }
+    return -1.0;
+}
+
+/* One wheel at zero kappa, speed LONGVL (the file's reference speed). */
+static mft_status tyre_eval(const mft_params *p, mft_side side, double Fz, double alpha,
+                            double gamma, double P, mft_output *o, mft_error *err)
+{
+    mft_mode mode = mft_mode_default();
+    mode.side = side;
+    mft_input in;
+    memset(&in, 0, sizeof in);
+    in.Fz = Fz;
+    in.alpha = alpha;
+    in.gamma = gamma;
+    in.Vx = p->LONGVL > 0.0 ? p->LONGVL : 10.0;
+    in.P = P;
+    return mft_eval(p, &in, mode, o, err);
+}
+
+/* Linear tyre properties of an axle at static ride (both wheels, each mounted on its side). */
+struct axle_lin {
+    double C;     /* 2 Kya, N/rad */
+    double Ct;    /* -d(Fy_l + Fy_r)/dalpha at zero slip and the static camber (the tangent: with
+                     camber the MF curve is shifted, so not exactly Kya), N/rad */
+    double trail; /* -dMz/dFy at zero slip (central difference in alpha around 0), m */
+    double Cg;    /* d(Fy_l + Fy_r)/dgamma: roll camber, N/rad */
+    double Mg;    /* d(Mz_l + Mz_r)/dgamma, N.m/rad */
+    double D;     /* d(Fy_r - Fy_l)/dFz at the static slip (toe) and camber: the static toe and
+                     camber forces under lateral load transfer (right wheel outer), N/N */
+    double E;     /* d(Mz_r - Mz_l)/dFz likewise, N.m/N */
+    double f;     /* rolling resistance -dMy/dFz / Rl, - */
+};
+
+static mft_status axle_linear(const mft_params *p, double Fz, double camber, double toe, double P,
+                              double Rl, struct axle_lin *al, mft_error *err)
+{
+    const double h = SLIP_STEP, hF = LOAD_STEP * Fz;
+    memset(al, 0, sizeof *al);
+    double dFy = 0.0, dMz = 0.0;
+    for (int w = 0; w < 2; ++w) {
+        mft_side side = w == 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT;
+        double g0 = w == 0 ? -camber : camber;
+        /* Straight running: a wheel steered by toe (left -toe, right +toe) has alpha = -delta. */
+        double a0 = w == 0 ? toe : -toe;
+        double sgn = w == 0 ? -1.0 : 1.0;
+        mft_output o0, op, om;
+        mft_status st = tyre_eval(p, side, Fz, 0.0, g0, P, &o0, err);
+        if (st == MFT_OK)
+            st = tyre_eval(p, side, Fz, h, g0, P, &op, err);
+        if (st == MFT_OK)
+            st = tyre_eval(p, side, Fz, -h, g0, P, &om, err);
+        if (st != MFT_OK)
+            return st;
+        al->C += fabs(o0.Kya);
+        dFy += op.Fy - om.Fy;
+        dMz += op.Mz - om.Mz;
+        st = tyre_eval(p, side, Fz, 0.0, g0 + h, P, &op, err);
+        if (st == MFT_OK)
+            st = tyre_eval(p, side, Fz, 0.0, g0 - h, P, &om, err);
+        if (st != MFT_OK)
+            return st;
+        al->Cg += (op.Fy - om.Fy) / (2.0 * h);
+        al->Mg += (op.Mz - om.Mz) / (2.0 * h);
+        st = tyre_eval(p, side, Fz + hF, a0, g0, P, &op, err);
+        if (st == MFT_OK)
+            st = tyre_eval(p, side, Fz - hF, a0, g0, P, &om, err);
+        if (st != MFT_OK)
+            return st;
+        al->D += sgn * (op.Fy - om.Fy) / (2.0 * hF);
+        al->E += sgn * (op.Mz - om.Mz) / (2.0 * hF);
+        al->f += -0.5 * (op.My - om.My) / (2.0 * hF) / Rl;
+    }
+    al->trail = dFy != 0.0 ? -dMz / dFy : 0.0;
+    al->Ct = -dFy / (2.0 * h);
+    return MFT_OK;
+}
+
+/* 3x3 linear solve by Cramer's rule (well conditioned here: a diagonal-dominant system). */
+static int solve3(const double A[3][3], const double b[3], double x[3])
+{
+    double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                 A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                 A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    if (!(fabs(det) > 0.0))
+        return 0;
+    for (int k = 0; k < 3; ++k) {
+        double M[3][3];
+        memcpy(M, A, sizeof M);
+        for (int i = 0; i < 3; ++i)
+            M[i][k] = b[i];
+        x[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+               det;
+    }
+    return 1;
+}
+
+mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_params tyres[2],
+                                      mft_vehicle_static *out, mft_error *err)
+{
+    if (!vp || !tyres || !out) {
+        set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_static_compute: NULL argument");
+        return MFT_ERR_ARGUMENT;
+    }
+    if (tyres[0].model == MFT_MODEL_NONE || tyres[1].model == MFT_MODEL_NONE) {
+        set_error(err, MFT_ERR_MODEL,
+                  "mft_vehicle_static_compute: tyre parameters not finalized (no model)");
+        return MFT_ERR_MODEL;
+    }
+    const double L = vp->WHEELBASE, as = vp->CG_TO_FRONT, bs = L - as;
+    if (!(L > 0.0) || !(as >= 0.0) || !(bs > 0.0) || !(vp->SPRUNG_MASS > 0.0) ||
+        !(vp->TRACK_F > 0.0) || !(vp->TRACK_R > 0.0)) {
+        set_error(err, MFT_ERR_VALUE,
+                  "mft_vehicle_static_compute: need WHEELBASE > 0, 0 <= CG_TO_FRONT < WHEELBASE, "
+                  "SPRUNG_MASS > 0 and tracks > 0");
+        return MFT_ERR_VALUE;
+    }
+    memset(out, 0, sizeof *out);
+    const double g = GRAVITY, ms = vp->SPRUNG_MASS;
+    const double mu[2] = {vp->UNSPRUNG_MASS_F, vp->UNSPRUNG_MASS_R};
+    const double t[2] = {vp->TRACK_F, vp->TRACK_R};
+    const double hrc[2] = {vp->ROLL_CENTRE_HEIGHT_F, vp->ROLL_CENTRE_HEIGHT_R};
+    const double spring[2] = {vp->SPRING_F, vp->SPRING_R};
+    const double arb[2] = {vp->ARB_F, vp->ARB_R};
+    const double camber[2] = {vp->CAMBER_F, vp->CAMBER_R};
+    const double Pset[2] = {vp->TYRE_PRESSURE_F, vp->TYRE_PRESSURE_R};
+    const double Iw[2] = {vp->WHEEL_INERTIA_F, vp->WHEEL_INERTIA_R};
+    const double xa[2] = {as, -bs};
+
+    out->gravity = g;
+    out->sprung_mass = ms;
+    out->unsprung_mass_f = mu[0];
+    out->unsprung_mass_r = mu[1];
+    out->mass = ms + 2.0 * (mu[0] + mu[1]);
+    out->wheelbase = L;
+    out->sprung_cg_to_front = as;
+    out->track_f = t[0];
+    out->track_r = t[1];
+    out->sprung_cg_height = vp->CG_HEIGHT;
+    out->sprung_ixx = vp->SPRUNG_IXX;
+    out->sprung_iyy = vp->SPRUNG_IYY;
+    out->sprung_izz = vp->SPRUNG_IZZ;
+    out->wheel_inertia_f = Iw[0];
+    out->wheel_inertia_r = Iw[1];
+    out->steering_ratio = vp->STEERING_RATIO;
+    out->width = vp->WIDTH;
+    out->spring_f = spring[0];
+    out->spring_r = spring[1];
+    out->arb_f = arb[0];
+    out->arb_r = arb[1];
+    out->camber_f = camber[0];
+    out->camber_r = camber[1];
+    out->toe_f = vp->TOE_F;
+    out->toe_r = vp->TOE_R;
+    out->ackermann = vp->ACKERMANN;
+    out->steer_lock = vp->STEER_LOCK;
+    out->drive_split_f = vp->DRIVE_SPLIT_F;
+    out->air_density = vp->AIR_DENSITY;
+    out->cda = vp->CDA;
+    out->cla_f = vp->CLA_F;
+    out->cla_r = vp->CLA_R;
+    out->drag_height = vp->DRAG_HEIGHT;
+    out->roll_centre_height_f = hrc[0];
+    out->roll_centre_height_r = hrc[1];
+
+    /* Static corner loads: the sprung weight split by the lever rule about the axles, plus the
+     * corner's own unsprung weight (a symmetric car: left = right). */
+    double Fz[2] = {0.5 * ms * g * bs / L + mu[0] * g, 0.5 * ms * g * as / L + mu[1] * g};
+    out->fz_fl = out->fz_fr = Fz[0];
+    out->fz_rl = out->fz_rr = Fz[1];
+
+    /* Per axle: loaded radius by inverting the vertical model at rest (the ODE wheel's
+     * mft_vertical_force_ratio with rho = R_omega - Rl, omega = 0, no Fx/Fy), its wheel centre
+     * height Rl cos(gamma) (Rl lies in the cambered wheel plane), rates, line angle. */
+    double h0[2], Cz[2], Re[2], theta[2], Ksusp[2], Ktot[2], Ktyre[2], tc[2];
+    for (int j = 0; j < 2; ++j) {
+        const mft_params *p = &tyres[j];
+        double P = Pset[j] > 0.0 ? Pset[j] : p->INFLPRES;
+        double g0 = -camber[j]; /* ISO-W inclination of the left wheel */
+        double Romega;
+        mft_effective_radius(p, 0.0, 0.0, P, &Romega, NULL);
+        double k = 0.0;
+        double rho = static_deflection(p, Fz[j], g0, P, &k);
+        if (rho < 0.0 || rho >= Romega) {
+            set_error(err, MFT_ERR_VALUE,
+                      j == 0 ? "mft_vehicle_static_compute: front tyre cannot carry its static "
+                               "load (vertical model)"
+                             : "mft_vehicle_static_compute: rear tyre cannot carry its static "
+                               "load (vertical model)");
+            return MFT_ERR_VALUE;
+        }
+        double Rl = Romega - rho;
+        h0[j] = Rl * cos(g0);
+        Cz[j] = k;
+        mft_effective_radius(p, Fz[j], 0.0, P, NULL, &Re[j]);
+        theta[j] = atan(2.0 * hrc[j] / t[j]);
+        double c = cos(theta[j]);
+        double kw = spring[j] / (c * c);
+        /* Contact track: the cambered wheel's contact point lies Rl sin(gamma) outboard of the
+         * wheel centre (gamma = -CAMBER on the left, mirrored on the right). */
+        tc[j] = t[j] + 2.0 * Rl * sin(g0);
+        Ksusp[j] = (spring[j] * t[j] * t[j] / 2.0 + arb[j]) / (c * c);
+        Ktyre[j] = Cz[j] * tc[j] * tc[j] / 2.0;
+        Ktot[j] = Ksusp[j] * Ktyre[j] / (Ksusp[j] + Ktyre[j]);
+        double pre = (Fz[j] - mu[j] * g) * c;
+        if (j == 0) {
+            out->tyre_pressure_f = P;
+            out->free_radius_f = Romega;
+            out->loaded_radius_f = Rl;
+            out->effective_radius_f = Re[j];
+            out->wheel_centre_height_f = h0[j];
+            out->tyre_rate_f = Cz[j];
+            out->wheel_rate_f = kw;
+            out->ride_rate_f = kw * Cz[j] / (kw + Cz[j]);
+            out->line_angle_f = theta[j];
+            out->spring_preload_f = pre;
+            out->roll_stiffness_susp_f = Ksusp[j];
+            out->roll_stiffness_f = Ktot[j];
+        } else {
+            out->tyre_pressure_r = P;
+            out->free_radius_r = Romega;
+            out->loaded_radius_r = Rl;
+            out->effective_radius_r = Re[j];
+            out->wheel_centre_height_r = h0[j];
+            out->tyre_rate_r = Cz[j];
+            out->wheel_rate_r = kw;
+            out->ride_rate_r = kw * Cz[j] / (kw + Cz[j]);
+            out->line_angle_r = theta[j];
+            out->spring_preload_r = pre;
+            out->roll_stiffness_susp_r = Ksusp[j];
+            out->roll_stiffness_r = Ktot[j];
+        }
+    }
+    out->roll_stiffness_share_f = Ktot[0] / (Ktot[0] + Ktot[1]);
+
+    /* Mass centre of the whole vehicle (unsprung masses at the wheel centres) and yaw inertia
+     * (sprung body plus the unsprung masses as points). */
+    const double m = out->mass;
+    double xG = 2.0 * (mu[0] * xa[0] + mu[1] * xa[1]) / m;
+    out->a = as - xG;
+    out->b = L - out->a;
+    out->cg_height = (ms * vp->CG_HEIGHT + 2.0 * (mu[0] * h0[0] + mu[1] * h0[1])) / m;
+    out->izz = vp->SPRUNG_IZZ + ms * xG * xG;
+    for (int j = 0; j < 2; ++j)
+        out->izz += 2.0 * mu[j] * ((xa[j] - xG) * (xa[j] - xG) + t[j] * t[j] / 4.0);
+    /* Roll axis through the two roll centres, at the sprung mass centre's x. */
+    out->roll_arm = vp->CG_HEIGHT - (hrc[0] * bs + hrc[1] * as) / L;
+
+    /* Linear lateral load transfer and roll (docs/steady.md, "Linear roll"): per axle the
+     * slider equilibrium along the line, and the roll moment of the whole vehicle, first order
+     * in ay; unknowns dFz_f, dFz_r (per wheel, outer minus static) and phi, per unit ay. */
+    {
+        double A[3][3], rhs[3], X[3];
+        const double Fysp[2] = {ms * bs / L, ms * as / L}; /* sprung lateral force per ay */
+        double gyro = 0.0;
+        for (int j = 0; j < 2; ++j)
+            gyro += 2.0 * Iw[j] / Re[j]; /* I omega r = I ay / Re per wheel */
+        A[2][2] = -g * (ms * vp->CG_HEIGHT + 2.0 * (mu[0] * h0[0] + mu[1] * h0[1]));
+        for (int j = 0; j < 2; ++j) {
+            double c = cos(theta[j]), s = sin(theta[j]);
+            double kp = spring[j] + 2.0 * arb[j] / (t[j] * t[j]);
+            double F0 = Fz[j] - mu[j] * g;
+            A[j][j] = c + kp / (c * Cz[j]);
+            A[j][1 - j] = 0.0;
+            A[j][2] = -(kp * t[j] / (2.0 * c) + F0 * s);
+            rhs[j] = Fysp[j] * s / 2.0;
+            A[2][j] = tc[j] - 2.0 * s * F0 / (c * Cz[j]);
+            A[2][2] += s * F0 * t[j] / c;
+        }
+        rhs[2] = m * out->cg_height + gyro;
+        if (!solve3((const double(*)[3])A, rhs, X)) {
+            set_error(err, MFT_ERR_VALUE,
+                      "mft_vehicle_static_compute: no linear roll equilibrium (roll stiffness "
+                      "below the gravity moment)");
+            return MFT_ERR_VALUE;
+        }
+        out->load_transfer_gradient_f = X[0];
+        out->load_transfer_gradient_r = X[1];
+        out->roll_gradient = X[2];
+    }
+
+    /* Linear bicycle model at the static loads. */
+    {
+        struct axle_lin al[2];
+        const double toe[2] = {vp->TOE_F, vp->TOE_R};
+        const double Rl[2] = {out->loaded_radius_f, out->loaded_radius_r};
+        for (int j = 0; j < 2; ++j) {
+            double P = j == 0 ? out->tyre_pressure_f : out->tyre_pressure_r;
+            mft_status st = axle_linear(&tyres[j], Fz[j], camber[j], toe[j], P, Rl[j], &al[j], err);
+            if (st != MFT_OK)
+                return st;
+        }
+        out->cornering_stiffness_f = al[0].C;
+        out->cornering_stiffness_r = al[1].C;
+        out->trail_f = al[0].trail;
+        out->trail_r = al[1].trail;
+        out->camber_stiffness_f = al[0].Cg;
+        out->camber_stiffness_r = al[1].Cg;
+        out->camber_moment_stiffness_f = al[0].Mg;
+        out->camber_moment_stiffness_r = al[1].Mg;
+        out->offset_force_load_f = al[0].D;
+        out->offset_force_load_r = al[1].D;
+        out->offset_moment_load_f = al[0].E;
+        out->offset_moment_load_r = al[1].E;
+        out->rolling_resistance_f = al[0].f;
+        out->rolling_resistance_r = al[1].f;
+        const double C[2] = {al[0].C, al[1].C}, tr[2] = {al[0].trail, al[1].trail};
+        const double Ct[2] = {al[0].Ct, al[1].Ct};
+        double mf = 2.0 * Fz[0] / g, mr = 2.0 * Fz[1] / g; /* axle masses W/g */
+        out->understeer_gradient = mf / C[0] - mr / C[1];
+        /* With the aligning moments Mz = -t Fy per axle in the yaw balance:
+         * Fy_f (a - t_f) = Fy_r (b + t_r), Fy_f + Fy_r = m ay. */
+        double a = out->a, b = out->b;
+        double Lp = L - tr[0] + tr[1];
+        out->understeer_gradient_mz = m / Lp * ((b + tr[1]) / C[0] - (a - tr[0]) / C[1]);
+        double K = out->understeer_gradient_mz;
+        out->characteristic_speed = K > 0.0 ? sqrt(L / K) : 0.0;
+
+        /* Every first-order effect of the mechanism (docs/steady.md, "Linear understeer"): per
+         * unit ay (left turn), ISO slip angles alpha_f, alpha_r from
+         *   F_f + F_r = m
+         *   a F_f - b F_r + w (q_f Mz_f + q_r Mz_r) - sum_j tc_j f_j dFz_j = 0
+         *   F_j  = -Ct_j alpha_j + Cg_j phi' + D_j dFz_j   (Ct: tangent at the static camber)
+         *   Mz_j = t_j Ct_j alpha_j + Mg_j phi' + E_j dFz_j
+         * (phi' roll gradient: roll camber; dFz_j load transfer per wheel acting on the static
+         * toe/camber forces, and on the rolling resistance: the outer wheel rolls harder, a yaw
+         * moment out of the turn); K = alpha_r - alpha_f since delta - L/R = alpha_r - alpha_f. */
+        double ph = out->roll_gradient;
+        const double dF[2] = {out->load_transfer_gradient_f, out->load_transfer_gradient_r};
+        double Fo[2], Mo[2];
+        for (int j = 0; j < 2; ++j) {
+            Fo[j] = al[j].Cg * ph + al[j].D * dF[j];
+            Mo[j] = al[j].Mg * ph + al[j].E * dF[j];
+        }
+        double Mrr = -(tc[0] * al[0].f * dF[0] + tc[1] * al[1].f * dF[1]);
+        /* Mz turns a cambered wheel (Mz sin(gamma0) about its spin axis): the left and right
+         * wheels' Fx differ by it, a yaw moment -(tc sin(gamma0) / (2 Rl)) Mz_axle. */
+        double q[2];
+        for (int j = 0; j < 2; ++j)
+            q[j] = 1.0 - tc[j] * sin(-camber[j]) / (2.0 * Rl[j]);
+        for (int with_mz = 0; with_mz < 2; ++with_mz) {
+            double w = with_mz ? 1.0 : 0.0;
+            double A00 = -Ct[0], A01 = -Ct[1], r0 = m - Fo[0] - Fo[1];
+            double A10 = -a * Ct[0] + w * q[0] * tr[0] * Ct[0];
+            double A11 = b * Ct[1] + w * q[1] * tr[1] * Ct[1];
+            double r1 = -(a * Fo[0] - b * Fo[1]) - w * (q[0] * Mo[0] + q[1] * Mo[1]) - Mrr;
+            double det = A00 * A11 - A01 * A10;
+            double af = (r0 * A11 - A01 * r1) / det, ar = (A00 * r1 - A10 * r0) / det;
+            if (with_mz)
+                out->understeer_gradient_lin_mz = ar - af;
+            else
+                out->understeer_gradient_lin = ar - af;
+        }
+    }
+    return MFT_OK;
+}
