@@ -8,7 +8,9 @@
  * - standstill: a 4-wheel cart with locked wheels on a 10 % slope for 20 s, and at rest on flat
  *   ground (no creep, no jitter);
  * - airborne and landing: Fz = 0 in the air, the impact peak of a 1-DOF reference;
- * - bad input. */
+ * - bad input and misuse: setters refuse bad values, a failed update applies nothing, a step
+ *   beyond the tyre's vertical stability limit is refused, a centre inside the ground solid is
+ *   reported (below_road) and gets no force. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -483,11 +485,13 @@ static void test_mu_road(void)
     dBodySetAngularVel(b, 0, 5.0 / 0.37, 0);
     mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_STEADY);
     if (w) {
-        mft_ode_wheel_set_mu_road(w, 0.5);
+        CHECK_INT(mft_ode_wheel_set_mu_road(w, 0.5), MFT_OK);
         CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
         CHECK_NEAR(mft_ode_wheel_get_state(w)->out.Fy, half_cb.out.Fy, 1e-9, 1e-12);
         CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
-        mft_ode_wheel_set_mu_road(w, -1.0); /* refused */
+        CHECK_INT(mft_ode_wheel_set_mu_road(w, -1.0), MFT_ERR_ARGUMENT); /* refused, kept */
+        CHECK_INT(mft_ode_wheel_set_mu_road(w, NAN), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_mu_road(w, INFINITY), MFT_ERR_ARGUMENT);
         CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
         CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
         mft_ode_wheel_destroy(w);
@@ -1053,6 +1057,235 @@ static void test_bad_input(void)
     dWorldDestroy(world);
 }
 
+/* ---- misuse: setters, failed updates, steps too large, a centre inside the ground ----------- */
+
+static void test_setters(void)
+{
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dBodyID b = make_wheel(world, c, ex, s);
+    mft_ode_wheel_def def = mft_ode_wheel_def_default();
+    def.body = b;
+    def.params = &tyre;
+    def.ground_space = space;
+    mft_error err;
+    memset(&err, 0, sizeof err);
+    def.dynamics = (mft_dynamics)42;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_INT(err.code, MFT_ERR_ARGUMENT);
+    CHECK_STR_CONTAINS(err.message, "dynamics");
+    def.dynamics = MFT_DYN_LINEAR;
+    def.mu_road = INFINITY;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    def.mu_road = 1.0;
+    mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
+    CHECK(w != NULL);
+    if (w) {
+        CHECK_INT(mft_ode_wheel_set_dynamics(w, (mft_dynamics)42), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_dynamics(w, (mft_dynamics)-1), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_get_transient(w)->dynamics, MFT_DYN_LINEAR); /* kept */
+        CHECK_INT(mft_ode_wheel_set_dynamics(w, MFT_DYN_NONLINEAR), MFT_OK);
+        CHECK_INT(mft_ode_wheel_get_transient(w)->dynamics, MFT_DYN_NONLINEAR);
+        CHECK_INT(mft_ode_wheel_set_pressure(w, -1.0), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_pressure(w, NAN), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_pressure(w, 2.2e5), MFT_OK);
+        CHECK_INT(mft_ode_wheel_set_spin_hold(w, -1.0), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_spin_hold(w, NAN), MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_set_spin_hold(w, INFINITY), MFT_OK); /* a lock */
+        CHECK_INT(mft_ode_wheel_set_spin_hold(w, 0.0), MFT_OK);
+        CHECK_INT(mft_ode_wheel_update(w, 1e-3, &err), MFT_OK);
+        mft_ode_wheel_destroy(w);
+    }
+    CHECK_INT(mft_ode_wheel_set_mu_road(NULL, 1.0), MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_ode_wheel_set_dynamics(NULL, MFT_DYN_LINEAR), MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_ode_wheel_set_pressure(NULL, 0.0), MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_ode_wheel_set_spin_hold(NULL, 0.0), MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_ode_wheel_update(NULL, 1e-3, &err), MFT_ERR_ARGUMENT);
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
+/* A failed update (dt < 0, NaN, too large) leaves nothing for mft_ode_wheel_apply: before, it
+ * re-applied the previous step's wrench. */
+static void test_failed_update_applies_nothing(void)
+{
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dBodyID b = make_wheel(world, c, ex, s);
+    dBodySetLinearVel(b, 5.0, 0.2, 0.0);
+    mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_LINEAR);
+    const double bad_dt[3] = {-1e-3, NAN, 1.0};
+    for (int i = 0; w && i < 3; ++i) {
+        mft_error err;
+        memset(&err, 0, sizeof err);
+        CHECK_INT(mft_ode_wheel_step(w, 1e-3, &err), MFT_OK);
+        CHECK(mft_ode_wheel_get_state(w)->in_contact && dBodyGetForce(b)[2] > 100.0);
+        dBodySetForce(b, 0, 0, 0); /* as after dWorldStep */
+        dBodySetTorque(b, 0, 0, 0);
+        CHECK_INT(mft_ode_wheel_update(w, bad_dt[i], &err), MFT_ERR_ARGUMENT);
+        mft_ode_wheel_apply(w);
+        const dReal *f = dBodyGetForce(b), *t = dBodyGetTorque(b);
+        CHECK_MSG(f[0] == 0 && f[1] == 0 && f[2] == 0 && t[0] == 0 && t[1] == 0 && t[2] == 0,
+                  "dt %g: force %g %g %g applied after a failed update", bad_dt[i], f[0], f[1],
+                  f[2]);
+        const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
+        CHECK(st->force[2] == 0.0 && st->torque_centre[1] == 0.0);
+    }
+    mft_ode_wheel_destroy(w);
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
+/* Semi-implicit Euler (ODE's: velocity, then position) of a mass m on the MF vertical model,
+ * pressed down by a constant `load` (the corner's weight through a suspension), from 1 mm above
+ * its equilibrium: the largest |x - x_eq| over the last tenth of n steps. */
+static double vertical_1dof(double m, double load, double dt, int n)
+{
+    double rho_eq = rho_for(load, 0.0), rho = rho_eq - 1e-3, v = 0.0, late = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double Fz = mft_vertical_force(&tyre, rho, -v, 0, 0, 0, 0, 0, NULL);
+        v += dt * (Fz - load) / m; /* v = d(height)/dt = -d(rho)/dt */
+        rho -= dt * v;
+        if (i > n - n / 10 && fabs(rho - rho_eq) > late)
+            late = fabs(rho - rho_eq);
+        if (!isfinite(rho) || fabs(rho) > 1.0)
+            return INFINITY;
+    }
+    return late;
+}
+
+/* The step limit of the tyre's vertical mode: a lone 10 kg wheel (MF 6.1 file: 3.2e5 N/m at
+ * FNOMIN with Q_FZ2, 500 N.s/m) gets dt_max = 2 (sqrt(1 + zeta^2) - zeta) / omega_n; just
+ * below is accepted, just above and 1 s are refused with a message naming both. The formula is
+ * checked against ODE's integrator on the same vertical model at FNOMIN (1-DOF semi-implicit
+ * Euler: 5 % below the limit the motion decays, 5 % above it grows). A car wheel on its axle (the
+ * 400 kg cart: the hinge carries the chassis's mass) steps at 10 ms (the slope and brake tests). */
+#define DT_LIMIT_MARGIN 0.02
+static void test_dt_limit(void)
+{
+    const double m = wheel_mass();
+    double rho0 = rho_for(tyre.FNOMIN, 0.0), k;
+    mft_vertical_force(&tyre, rho0, 0, 0, 0, 0, 0, 0, &k);
+    const double wn = sqrt(k / m), zeta = tyre.VERTICAL_DAMPING / (2.0 * sqrt(k * m));
+    const double dt_max = 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) / wn;
+    double below = vertical_1dof(m, tyre.FNOMIN, 0.95 * dt_max, 4000);
+    double above = vertical_1dof(m, tyre.FNOMIN, 1.05 * dt_max, 4000);
+    printf("vertical step limit of a %.0f kg wheel: k %.4g N/m, zeta %.3f, dt_max %.2f ms; 1-DOF "
+           "semi-implicit Euler from 1 mm: %.1e m left at 0.95 dt_max, %.1e m at 1.05 dt_max\n",
+           m, k, zeta, dt_max * 1e3, below, above);
+    CHECK(below < 1e-6);
+    CHECK(above > 1e-3);
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    dBodyID b = make_wheel(world, c, ex, s);
+    mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_LINEAR);
+    if (w) {
+        mft_error err;
+        memset(&err, 0, sizeof err);
+        CHECK_INT(mft_ode_wheel_update(w, (1.0 - DT_LIMIT_MARGIN) * dt_max, &err), MFT_OK);
+        CHECK_INT(mft_ode_wheel_update(w, (1.0 + DT_LIMIT_MARGIN) * dt_max, &err),
+                  MFT_ERR_ARGUMENT);
+        CHECK_INT(mft_ode_wheel_update(w, 1.0, &err), MFT_ERR_ARGUMENT);
+        CHECK_STR_CONTAINS(err.message, "dt = 1 s");
+        CHECK_STR_CONTAINS(err.message, "limit");
+        printf("  1 s refused: %s\n", err.message);
+        /* On an axle of 30 kg (an upright) the mass that rides on the tyre is 40 kg. */
+        dBodyID up = dBodyCreate(world);
+        dMass um;
+        dMassSetBoxTotal(&um, 30.0, 0.2, 0.2, 0.2);
+        dBodySetMass(up, &um);
+        dBodySetPosition(up, c[0], c[1], c[2]);
+        dJointID j = dJointCreateHinge(world, 0);
+        dJointAttach(j, b, up);
+        dJointSetHingeAnchor(j, c[0], c[1], c[2]);
+        dJointSetHingeAxis(j, 0, 1, 0);
+        CHECK_INT(mft_ode_wheel_update(w, 1e-2, &err), MFT_OK);
+        CHECK_INT(mft_ode_wheel_update(w, 1.0, &err), MFT_ERR_ARGUMENT);
+        mft_ode_wheel_destroy(w);
+    }
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
+static int flat_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+{
+    (void)user;
+    (void)x;
+    (void)y;
+    *z = 0.0;
+    normal[0] = normal[1] = 0.0;
+    normal[2] = 1.0;
+    *mu = 1.0;
+    return 1;
+}
+
+/* A wheel centre sunk into the ground. Within a quarter radius of the surface the ray (which
+ * starts that far above the centre) still finds the top face and the tyre pushes back; deeper,
+ * the centre is inside the solid and the box's ray collider reports the exit through its bottom
+ * face (normal turned toward the ray): that used to be taken for the road, 0.25 m below, and
+ * the wheel was shot out through the top. Now: below_road, no force, for a box, a plane and a
+ * callback alike; the wheel then falls freely (no force at all for 0.3 s). */
+static void test_inside_ground(void)
+{
+    dWorldID world = dWorldCreate();
+    dWorldSetGravity(world, 0, 0, -GRAVITY);
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dGeomID box = dCreateBox(space, 10, 10, 0.4); /* top face at z = 0 */
+    dGeomSetPosition(box, 0, 0, -0.2);
+    const double quarter = 0.25 * tyre.UNLOADED_RADIUS;
+    for (int g = 0; g < 3; ++g) {
+        dSpaceID sp = space;
+        dSpaceID plane_space = 0;
+        if (g == 1) {
+            plane_space = dSimpleSpaceCreate(0);
+            dCreatePlane(plane_space, 0, 0, 1, 0);
+            sp = plane_space;
+        }
+        const char *name = g == 0 ? "box" : g == 1 ? "plane" : "callback";
+        /* Shallow: 0.6 quarter radius below the top; deep: 2 quarter radii. */
+        double c[3] = {0, 0, -0.6 * quarter}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+        dBodyID b = make_wheel(world, c, ex, s);
+        mft_ode_wheel *w = make_tyre(b, g == 2 ? NULL : sp, NULL, g == 2 ? flat_ground : NULL, NULL,
+                                     MFT_DYN_LINEAR);
+        if (w) {
+            CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+            const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
+            CHECK_MSG(st->in_contact && !st->below_road, "%s shallow", name);
+            CHECK_NEAR(st->contact[2], 0.0, GEOM_TOL, 0);
+            CHECK_NEAR(st->ez[2], 1.0, GEOM_TOL, 0);
+            CHECK_NEAR(st->Rl, c[2], GEOM_TOL, 0); /* the road is above the centre */
+            CHECK(st->force[2] > 0.0);
+            dBodySetPosition(b, 0, 0, -2.0 * quarter);
+            CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
+            CHECK_MSG(!st->in_contact && st->below_road, "%s deep", name);
+            int pushed = 0, steps = 300; /* falls out of the box's bottom after ~0.2 s */
+            for (int i = 0; i < steps; ++i) {
+                CHECK_INT(mft_ode_wheel_step(w, 1e-3, NULL), MFT_OK);
+                pushed += st->in_contact || st->force[2] != 0.0;
+                dWorldStep(world, 1e-3);
+            }
+            double vz = dBodyGetLinearVel(b)[2];
+            printf("centre inside the ground (%s): force in %d of %d steps; after %.1f s v_z = "
+                   "%.4f m/s (free fall %.4f m/s)\n",
+                   name, pushed, steps, steps * 1e-3, vz, -GRAVITY * steps * 1e-3);
+            CHECK_INT(pushed, 0);
+            CHECK_NEAR(vz, -GRAVITY * steps * 1e-3, 1e-9, 0);
+            mft_ode_wheel_destroy(w);
+        }
+        dBodyDestroy(b);
+        if (plane_space)
+            dSpaceDestroy(plane_space);
+    }
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+}
+
 int main(void)
 {
     char path[512];
@@ -1079,6 +1312,10 @@ int main(void)
     test_drive_brake(1e-3);
     test_drive_brake(5e-3);
     test_bad_input();
+    test_setters();
+    test_failed_update_applies_nothing();
+    test_dt_limit();
+    test_inside_ground();
     dCloseODE();
     return check_report("test_ode_wheel");
 }

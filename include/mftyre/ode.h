@@ -111,6 +111,11 @@ typedef struct mft_ode_wheel_state {
     double torque_patch[3];  /* moment applied at C (Mx ex + My ey + Mz ez), world, N.m */
     double torque_centre[3]; /* equivalent moment about the wheel centre, world, N.m:
                                 torque_patch + (C - centre) x force */
+    int spin_held;  /* 1 when the spin was taken as held (fixed joint, or set_spin_hold's brake
+                       holding: no spin on the axle, tyre torque within the bound) */
+    int below_road; /* 1 when the wheel centre is more than a quarter radius inside a solid ground
+                       (box, sphere, capsule, below a plane or the callback's road): that ground
+                       gives no force (docs/wheel.md, Per step, 1.) */
 } mft_ode_wheel_state;
 
 /// Defaults: axis +y, mode 111, side ASIS, linear transients, default damping, mu_road 1,
@@ -126,10 +131,16 @@ MFT_API mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_er
 MFT_API void mft_ode_wheel_destroy(mft_ode_wheel *w);
 
 /// Computes the tyre wrench for a step of dt seconds (ground query, kinematics, transient,
-/// vertical model, evaluation); applies nothing. Call before dWorldStep.
+/// vertical model, evaluation); applies nothing. Call before dWorldStep. MFT_ERR_ARGUMENT for a
+/// NULL wheel, a dt that is negative or not finite, or a dt beyond the stability limit of the
+/// tyre's vertical mode, 2 (sqrt(1 + zeta^2) - zeta) / omega_n with omega_n^2 = k/m (k: vertical
+/// stiffness at FNOMIN; m: the wheel body plus the body its axle joint attaches it to, e.g.
+/// 9.7 ms for a lone 10 kg wheel on the MF 6.1 demo tyre; docs/wheel.md); MFT_ERR_INPUT for a
+/// non-finite body state. After an error the wheel holds no wrench (apply adds nothing).
 MFT_API mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err);
 
-/// Adds the wrench of the last update to the body (ODE clears it after dWorldStep).
+/// Adds the wrench of the last successful update to the body (ODE clears it after
+/// dWorldStep); nothing after a failed update or when not in contact.
 MFT_API void mft_ode_wheel_apply(const mft_ode_wheel *w);
 
 /// mft_ode_wheel_update then mft_ode_wheel_apply. On an error nothing is applied.
@@ -144,21 +155,28 @@ MFT_API const mft_params *mft_ode_wheel_get_params(const mft_ode_wheel *w);
 /// The transient slip state (lagged slips, relaxation lengths).
 MFT_API const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w);
 
-/// Sets the road friction scale of this wheel (> 0; multiplies LMUX and LMUY).
-MFT_API void mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road);
+/// Sets the road friction scale of this wheel (>= 0, finite; multiplies LMUX and LMUY).
+/// MFT_ERR_ARGUMENT (value kept) for a negative or non-finite value or a NULL wheel.
+MFT_API mft_status mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road);
 
-/// Switches the slip dynamics (the lagged state is kept).
-MFT_API void mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics);
+/// Switches the slip dynamics (the lagged state is kept). MFT_ERR_ARGUMENT (unchanged) for a
+/// value that is not an mft_dynamics or a NULL wheel.
+MFT_API mft_status mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics);
 
-/// Sets the inflation pressure, Pa (0 = INFLPRES).
-MFT_API void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure);
+/// Sets the inflation pressure, Pa (0 = INFLPRES). MFT_ERR_ARGUMENT (unchanged) for a negative
+/// or non-finite value or a NULL wheel.
+MFT_API mft_status mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure);
 
 /// Tells the wheel that its host holds the spin with a friction torque of at most torque_bound
 /// N.m (a brake or parking brake: e.g. a hinge motor with velocity 0 and FMax = torque_bound, or
 /// a dJointTypeFixed lock: pass INFINITY). 0 = free spin (the default). Call it whenever the
 /// bound changes (each step of a brake pedal). The implicit spin coupling uses it so that a held
-/// wheel neither rocks nor creeps at any supported dt (docs/wheel.md, Brakes).
-MFT_API void mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound);
+/// wheel neither rocks nor creeps at any supported dt (docs/wheel.md, Brakes): the spin counts
+/// as held while it does not turn on its axle (def.carrier, else the body the wheel's first
+/// joint attaches it to) and the tyre's torque about the axis stays within the bound; it is
+/// then coupled as part of the axle (state.spin_held), else as a free wheel.
+/// MFT_ERR_ARGUMENT (unchanged) for a negative or NaN bound or a NULL wheel.
+MFT_API mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound);
 
 /// Clears the transient state (e.g. after teleporting the body).
 MFT_API void mft_ode_wheel_reset(mft_ode_wheel *w);

@@ -20,6 +20,17 @@
 #define AXIS_NORMAL_EPS 1e-6
 /* Contacts asked of dCollide per geom: a ray hit is one point; trimeshes may report a few. */
 #define MAX_RAY_CONTACTS 4
+/* A held wheel (mft_ode_wheel_set_spin_hold) counts as held while its spin relative to the body
+ * its joint attaches it to stays below this rim speed (m/s): a joint motor at velocity 0 keeps
+ * the relative spin at the LCP's tolerance (below 1e-8 m/s measured), a sliding brake is
+ * far above it. */
+#define HOLD_SLIP_SPEED 1e-4
+/* A free wheel is taken as held only when the tyre's torque is within this fraction of the
+ * bound; a held one stays held up to the bound (hysteresis). Taking a wheel as held while the
+ * motor in fact slides couples the spin mode explicitly, unstable above ~4 ms: a brake at the
+ * slope's demand (110 N.m for 110 N.m) sticks and slips from step to step at 10 ms and, taken
+ * as held in its stick steps, gained speed (0.98 instead of 0.46 m/s after 20 s at 105 N.m). */
+#define HOLD_ENTER_FRACTION 0.8
 
 struct mft_ode_wheel {
     dBodyID body;
@@ -39,8 +50,11 @@ struct mft_ode_wheel {
     int finite_rotation;
     int implicit;
     dBodyID carrier;
-    double n_prev[3]; /* last road normal: first guess of the next query */
-    int have_sigma;   /* sigmax/sigmay of the last evaluation are valid for this contact */
+    double hold_bound; /* N.m, set_spin_hold: friction torque the host holds the spin with */
+    double k_vert;     /* N/m, vertical stiffness at FNOMIN (the dt limit) */
+    int wrench_ok;     /* the last update succeeded: apply may add its wrench */
+    double n_prev[3];  /* last road normal: first guess of the next query */
+    int have_sigma;    /* sigmax/sigmay of the last evaluation are valid for this contact */
     mft_transient tr;
     mft_ode_wheel_state st;
 };
@@ -94,15 +108,42 @@ typedef struct hit {
     double pos[3];
     double normal[3]; /* unit, toward the ray origin */
     dBodyID ground_body;
+    int inside; /* the ray starts inside a solid ground geom (or below the callback's road) */
 } hit;
 
 typedef struct ray_query {
     dBodyID wheel_body;
+    double origin[3];
     hit best;
 } ray_query;
 
+/* 1 when p lies inside the solid g. ODE's ray colliders report the exit point of a ray that
+ * starts inside a box, sphere or capsule, with the normal turned toward the origin: a wheel
+ * centre sunk into a box took the box's bottom face for the road and was shot out through the
+ * top. Planes are half-spaces (no hit from below, but the wheel is below the road all the
+ * same); trimeshes cull back faces; the other classes have no point-depth test in ODE. */
+static int point_inside(dGeomID g, const double p[3])
+{
+    switch (dGeomGetClass(g)) {
+    case dBoxClass:
+        return dGeomBoxPointDepth(g, p[0], p[1], p[2]) > 0.0;
+    case dSphereClass:
+        return dGeomSpherePointDepth(g, p[0], p[1], p[2]) > 0.0;
+    case dCapsuleClass:
+        return dGeomCapsulePointDepth(g, p[0], p[1], p[2]) > 0.0;
+    case dPlaneClass:
+        return dGeomPlanePointDepth(g, p[0], p[1], p[2]) > 0.0;
+    default:
+        return 0;
+    }
+}
+
 static void take_contacts(ray_query *q, dGeomID ray, dGeomID g)
 {
+    if (point_inside(g, q->origin)) {
+        q->best.inside = 1; /* its only "hit" would be an exit face */
+        return;
+    }
     dContactGeom c[MAX_RAY_CONTACTS];
     int n = dCollide(ray, g, MAX_RAY_CONTACTS, c, (int)sizeof c[0]);
     for (int i = 0; i < n; ++i) {
@@ -139,7 +180,9 @@ static hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
     memset(&q, 0, sizeof q);
     q.wheel_body = w->body;
     const double off = RAY_START_ABOVE * w->p.UNLOADED_RADIUS;
-    dGeomRaySet(w->ray, c[0] - off * d[0], c[1] - off * d[1], c[2] - off * d[2], d[0], d[1], d[2]);
+    for (int k = 0; k < 3; ++k)
+        q.origin[k] = c[k] - off * d[k];
+    dGeomRaySet(w->ray, q.origin[0], q.origin[1], q.origin[2], d[0], d[1], d[2]);
     if (w->ground_geom)
         take_contacts(&q, w->ray, w->ground_geom);
     if (w->ground_space)
@@ -177,6 +220,7 @@ static hit query_fn(mft_ode_wheel *w, const double c[3], const double d[3], doub
             return h; /* the ray runs parallel to or away from the road */
         double t = dot3(n, diff) / nd;
         h.found = t >= -RAY_START_ABOVE * w->p.UNLOADED_RADIUS;
+        h.inside = !h.found;
         h.depth = t;
         for (int k = 0; k < 3; ++k) {
             h.pos[k] = c[k] + t * d[k];
@@ -215,7 +259,9 @@ static hit query_ground(mft_ode_wheel *w, const double c[3], const double s[3], 
             h.found = 0;
             return h;
         }
+        int inside = h.inside;
         h = w->ground_fn ? query_fn(w, c, d, mu) : query_geom(w, c, d);
+        h.inside |= inside;
         if (!h.found)
             return h;
         double change = 1.0 - dot3(n, h.normal);
@@ -245,6 +291,11 @@ mft_ode_wheel_def mft_ode_wheel_def_default(void)
     return d;
 }
 
+static int valid_dynamics(mft_dynamics d)
+{
+    return d == MFT_DYN_STEADY || d == MFT_DYN_LINEAR || d == MFT_DYN_NONLINEAR;
+}
+
 static void set_mu(mft_ode_wheel *w, double mu)
 {
     if (mu == w->mu_in_use)
@@ -252,6 +303,28 @@ static void set_mu(mft_ode_wheel *w, double mu)
     w->mu_in_use = mu;
     w->p.LMUX = w->LMUX0 * mu;
     w->p.LMUY = w->LMUY0 * mu;
+}
+
+/* Local vertical stiffness (N/m) where the vertical model carries FNOMIN at standstill: the
+ * stiffness the file's VERTICAL_STIFFNESS stands for, with the Q_FZ2 progression (bisection at
+ * creation; the file's value when the model gives none). */
+#define STIFFNESS_BISECTIONS 60
+static double nominal_stiffness(const mft_params *p)
+{
+    double lo = 0.0, hi = 0.5 * p->UNLOADED_RADIUS, k = 0.0;
+    if (p->FNOMIN > 0.0 && hi > 0.0) {
+        for (int i = 0; i < STIFFNESS_BISECTIONS; ++i) {
+            double mid = 0.5 * (lo + hi);
+            if (mft_vertical_force(p, mid, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, NULL) < p->FNOMIN)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        mft_vertical_force(p, 0.5 * (lo + hi), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, &k);
+    }
+    if (!(k > 0.0) || !isfinite(k))
+        k = p->VERTICAL_STIFFNESS;
+    return k > 0.0 && isfinite(k) ? k : 0.0;
 }
 
 mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err)
@@ -277,10 +350,15 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
                   "mft_params_finalize)");
         return NULL;
     }
-    if (!(def->mu_road >= 0.0) || !isfinite(def->damping) || def->damping < 0.0 ||
-        !isfinite(def->pressure) || def->pressure < 0.0) {
+    if (!(def->mu_road >= 0.0) || !isfinite(def->mu_road) || !isfinite(def->damping) ||
+        def->damping < 0.0 || !isfinite(def->pressure) || def->pressure < 0.0) {
         set_error(err, MFT_ERR_ARGUMENT,
                   "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
+        return NULL;
+    }
+    if (!valid_dynamics(def->dynamics)) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_ode_wheel_create: def->dynamics is not an mft_dynamics (0, 1 or 2)");
         return NULL;
     }
     mft_ode_wheel *w = calloc(1, sizeof *w);
@@ -307,6 +385,7 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
     w->finite_rotation = def->finite_rotation;
     w->implicit = def->implicit;
     w->carrier = def->carrier;
+    w->k_vert = nominal_stiffness(&w->p);
     mft_transient_init(&w->tr, def->dynamics);
     w->tr.damping = def->damping;
     /* First guess of the road normal: against gravity, else world +z. */
@@ -359,10 +438,74 @@ static int spin_locked(dBodyID body)
     return 0;
 }
 
+/* The body the wheel turns on: def.carrier, else the other body of the first joint that
+ * attaches the wheel to one (the axle's hinge), else 0 (the static world). */
+static dBodyID axle_body(const mft_ode_wheel *w)
+{
+    if (w->carrier)
+        return w->carrier;
+    int n = dBodyGetNumJoints(w->body);
+    for (int i = 0; i < n; ++i) {
+        dJointID j = dBodyGetJoint(w->body, i);
+        dBodyID b0 = dJointGetBody(j, 0), b1 = dJointGetBody(j, 1);
+        dBodyID other = b0 == w->body ? b1 : b0;
+        if (other && other != w->body)
+            return other;
+    }
+    return 0;
+}
+
+/* The core's relaxation length rule (transient.c): the model's sigma, else K/C (an MF 5.2 file
+ * with PTX1 = 0), floored. */
+static double relaxation_length(double sigma, double K, double C)
+{
+    if (!(sigma > 0.0) && C > 0.0)
+        sigma = fabs(K) / C;
+    return sigma > MFT_TRANSIENT_SIGMA_MIN ? sigma : MFT_TRANSIENT_SIGMA_MIN;
+}
+
+static double body_mass(dBodyID b)
+{
+    dMass m;
+    dBodyGetMass(b, &m);
+    return m.mass;
+}
+
+/* Largest stable step of the tyre's vertical mode, s. Fz is explicit in the step (from the
+ * position and velocity at its start) and ODE integrates semi-implicitly (velocity first):
+ * for m x'' = -k x - c x' that is stable while dt*omega_n < 2 (sqrt(1 + zeta^2) - zeta)
+ * (Jury criterion of the step's 2x2 map), omega_n = sqrt(k/m), zeta = c/(2 sqrt(k m)). m is the
+ * wheel plus the body its axle joint attaches it to (the carrier, an upright or the chassis of a
+ * cart): a joint carries the wheel centre with it. Infinite without stiffness or mass. */
+static double vertical_dt_limit(const mft_ode_wheel *w, double *k_out, double *m_out)
+{
+    double m = body_mass(w->body);
+    dBodyID axle = axle_body(w);
+    if (axle)
+        m += body_mass(axle);
+    double k = w->k_vert, c = w->p.VERTICAL_DAMPING > 0.0 ? w->p.VERTICAL_DAMPING : 0.0;
+    *k_out = k;
+    *m_out = m;
+    if (!(k > 0.0) || !(m > 0.0))
+        return INFINITY;
+    double wn = sqrt(k / m), zeta = c / (2.0 * sqrt(k * m));
+    return 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) / wn;
+}
+
+/* An update that failed leaves no wrench to apply (the previous one must not be re-applied). */
+static void drop_wrench(mft_ode_wheel *w)
+{
+    w->wrench_ok = 0;
+    memset(w->st.force, 0, sizeof w->st.force);
+    memset(w->st.torque_patch, 0, sizeof w->st.torque_patch);
+    memset(w->st.torque_centre, 0, sizeof w->st.torque_centre);
+}
+
 static void airborne(mft_ode_wheel *w)
 {
     mft_ode_wheel_state *st = &w->st;
     st->in_contact = 0;
+    st->spin_held = 0;
     st->Rl = st->rho = st->rho_dot = 0.0;
     st->kappa = st->alpha = 0.0;
     memset(&st->input, 0, sizeof st->input);
@@ -376,10 +519,32 @@ static void airborne(mft_ode_wheel *w)
 
 mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 {
-    if (!w || !isfinite(dt) || dt < 0.0) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: bad wheel or dt");
+    if (!w) {
+        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: NULL wheel");
         return MFT_ERR_ARGUMENT;
     }
+    if (!isfinite(dt) || dt < 0.0) {
+        drop_wrench(w);
+        if (err) {
+            set_error(err, MFT_ERR_ARGUMENT, "");
+            snprintf(err->message, sizeof err->message,
+                     "mft_ode_wheel_update: dt = %g s (must be finite and >= 0)", dt);
+        }
+        return MFT_ERR_ARGUMENT;
+    }
+    double k_vert, m_vert, dt_max = vertical_dt_limit(w, &k_vert, &m_vert);
+    if (dt > dt_max) {
+        drop_wrench(w);
+        if (err) {
+            set_error(err, MFT_ERR_ARGUMENT, "");
+            snprintf(err->message, sizeof err->message,
+                     "mft_ode_wheel_update: dt = %g s exceeds the stability limit %.3g s of the "
+                     "tyre's vertical mode (stiffness %.4g N/m, wheel and axle body %.4g kg)",
+                     dt, dt_max, k_vert, m_vert);
+        }
+        return MFT_ERR_ARGUMENT;
+    }
+    w->wrench_ok = 0;
     mft_ode_wheel_state *st = &w->st;
     const mft_params *p = &w->p;
     const dReal *pos = dBodyGetPosition(w->body);
@@ -399,6 +564,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 
     double mu_scale = 1.0;
     hit h = query_ground(w, c, s, &mu_scale);
+    st->below_road = h.inside;
     /* Spin about the axis, and the rotation of the wheel plane (w_plane): relative to the
      * carrier when there is one, else the wheel's rotation split along and across the axis. */
     const dReal *wv = dBodyGetAngularVel(w->body);
@@ -422,6 +588,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     if (!h.found || h.depth >= Romega) {
         airborne(w);
         st->omega = omega_abs;
+        w->wrench_ok = 1;
         return MFT_OK;
     }
     for (int k = 0; k < 3; ++k)
@@ -434,6 +601,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double exl = norm3(ex);
     if (exl < AXIS_NORMAL_EPS) {
         airborne(w);
+        w->wrench_ok = 1;
         return MFT_OK;
     }
     scale3(ex, 1.0 / exl);
@@ -479,11 +647,31 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     double Fz = mft_vertical_force_ratio(p, rho, rho_dot, omega, gamma, rx, ry, w->pressure, NULL);
     double Re;
     mft_effective_radius(p, Fz, omega, w->pressure, NULL, &Re);
+    int held = spin_locked(w->body);
+    if (!held && w->hold_bound > 0.0) {
+        /* A brake (set_spin_hold) holds the spin while the tyre's torque about the axis stays
+         * within its bound and the wheel does not turn on its axle: the spin mode is then the
+         * axle's, i.e. the vehicle's mass, not the wheel's spin inertia. Coupling the slip
+         * implicitly with the free wheel's mobility Rl*Re/Iyy (a hundred times the vehicle's)
+         * cut the stiffness the step sees by the factor 1 + dt*M*K*(dt + damping)/sigma (7x at
+         * 10 ms) and left a lightly damped 1.6 Hz rocking of the parked vehicle that took
+         * minutes to settle; explicit is right (and stable: the vehicle mode is slow). A brake
+         * that slides (tyre torque above the bound, or spin on the axle) leaves a free wheel
+         * with a friction torque, coupled as usual. */
+        dBodyID axle = axle_body(w);
+        double rel = omega_abs;
+        if (axle && !w->carrier)
+            rel -= dot3(dBodyGetAngularVel(axle), s);
+        double T_prev = st->in_contact ? fabs(dot3(st->torque_centre, s)) : 0.0;
+        double bound = st->spin_held ? w->hold_bound : HOLD_ENTER_FRACTION * w->hold_bound;
+        held = T_prev <= bound && fabs(rel) * p->UNLOADED_RADIUS <= HOLD_SLIP_SPEED;
+    }
+    st->spin_held = held;
     double Vsx = Vx - omega * Re; /* (2.3) */
 
     set_mu(w, w->mu_road * mu_scale);
     mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure, 0.0, 0.0};
-    if (w->implicit && !spin_locked(w->body)) {
+    if (w->implicit && !held) {
         /* Mobility of the slip velocity through the wheel's spin: Fx at the loaded radius
          * turns the wheel, so Vsx = Vx - omega*Re changes by Rl*Re/Iyy per N.s. This light mode
          * (a few kg of equivalent mass on the tread spring) is what limits an explicit step;
@@ -499,16 +687,53 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
             ti.mobility_x = (h.depth > 0.0 ? h.depth : 0.0) * Re / Is;
     }
     mft_input in;
-    mft_status status;
-    if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
-        status = mft_transient_step_with(&w->tr, p, w->mode, &ti, &st->out, &in, err);
-    else
-        status = mft_transient_step(&w->tr, p, w->mode, &ti, &in, err);
+    mft_status status = MFT_OK;
+    const mft_output *model = &st->out; /* the relaxation lengths of the last evaluation */
+    mft_output at_load;
+    if (w->have_sigma && w->tr.dynamics != MFT_DYN_STEADY && Fz > 0.0 &&
+        mft_low_speed_weight(p, Vx) < 1.0) {
+        /* Below VXLOW the lagged slips stand for carcass deflections u = sigma_x*kappa',
+         * v = sigma_y*tan(alpha') (Pacejka 2012 (7.9), (7.6) are written in u and v), and the
+         * force is C*u whatever the load. The relaxation lengths K/C grow with the load
+         * (sigma_x ~ Fz for the PacejkaBook file, Kxk = 16 Fz), so a state kept in kappa' while
+         * the load swings gave a force ~ K(Fz)*kappa' at the same deflection: a spring whose
+         * stiffness follows the pitch of a braked car (front and rear loads in antiphase),
+         * which pumped a rocking at 4 Hz until the wheels lifted (found by the braked-stop
+         * test). The state is carried over at constant u, v to the relaxation lengths of this
+         * step's load, taken from one evaluation here (at speed the previous step's are close
+         * enough: the relaxation |Vx|/sigma dominates). */
+        mft_input q;
+        memset(&q, 0, sizeof q);
+        q.Fz = Fz;
+        q.gamma = gamma;
+        q.P = w->pressure;
+        q.omega = omega != 0.0 ? omega : 1e-300; /* 0 would mean "estimate" */
+        q.Vx = (w->tr.direction < 0.0 ? -1.0 : 1.0) * (p->VXLOW > 0.0 ? p->VXLOW : 1.0);
+        status = mft_eval(p, &q, w->mode, &at_load, err);
+        if (status == MFT_OK) {
+            double sx0 = relaxation_length(st->out.sigmax, st->out.Kxk, st->out.Cx);
+            double sy0 = relaxation_length(st->out.sigmay, st->out.Kya, st->out.Cy);
+            double sx1 = relaxation_length(at_load.sigmax, at_load.Kxk, at_load.Cx);
+            double sy1 = relaxation_length(at_load.sigmay, at_load.Kya, at_load.Cy);
+            w->tr.kappa *= sx0 / sx1;
+            w->tr.fed_kappa *= sx0 / sx1;
+            w->tr.tan_alpha *= sy0 / sy1;
+            w->tr.fed_tan_alpha *= sy0 / sy1;
+            model = &at_load;
+        }
+    }
+    if (status == MFT_OK) {
+        if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
+            status = mft_transient_step_with(&w->tr, p, w->mode, &ti, model, &in, err);
+        else
+            status = mft_transient_step(&w->tr, p, w->mode, &ti, &in, err);
+    }
     mft_output o;
     if (status == MFT_OK)
         status = mft_eval(p, &in, w->mode, &o, err);
     if (status != MFT_OK) {
         airborne(w);
+        drop_wrench(w);
         return status;
     }
     w->have_sigma = Fz > 0.0;
@@ -561,13 +786,14 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     cross3(r, st->force, rxf);
     for (int k = 0; k < 3; ++k)
         st->torque_centre[k] = st->torque_patch[k] + rxf[k];
+    w->wrench_ok = 1;
     return MFT_OK;
 }
 
 void mft_ode_wheel_apply(const mft_ode_wheel *w)
 {
     const mft_ode_wheel_state *st = &w->st;
-    if (!st->in_contact)
+    if (!w->wrench_ok || !st->in_contact)
         return;
     /* Equivalent to force at C plus torque_patch: ODE adds (C - centre) x F itself. */
     dBodyAddForceAtPos(w->body, st->force[0], st->force[1], st->force[2], st->contact[0],
@@ -598,27 +824,36 @@ const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w)
     return &w->tr;
 }
 
-void mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road)
+mft_status mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road)
 {
-    if (isfinite(mu_road) && mu_road >= 0.0)
-        w->mu_road = mu_road;
+    if (!w || !isfinite(mu_road) || mu_road < 0.0)
+        return MFT_ERR_ARGUMENT;
+    w->mu_road = mu_road;
+    return MFT_OK;
 }
 
-void mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
+mft_status mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
 {
+    if (!w || !valid_dynamics(dynamics))
+        return MFT_ERR_ARGUMENT;
     w->tr.dynamics = dynamics;
+    return MFT_OK;
 }
 
-void mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure)
+mft_status mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure)
 {
-    if (isfinite(pressure) && pressure >= 0.0)
-        w->pressure = pressure;
+    if (!w || !isfinite(pressure) || pressure < 0.0)
+        return MFT_ERR_ARGUMENT;
+    w->pressure = pressure;
+    return MFT_OK;
 }
 
-void mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound)
+mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound)
 {
-    (void)w; /* placeholder: the wheel binding work implements it */
-    (void)torque_bound;
+    if (!w || !(torque_bound >= 0.0)) /* INFINITY is a lock */
+        return MFT_ERR_ARGUMENT;
+    w->hold_bound = torque_bound;
+    return MFT_OK;
 }
 
 void mft_ode_wheel_reset(mft_ode_wheel *w)
