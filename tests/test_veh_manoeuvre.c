@@ -303,6 +303,56 @@ static void skidpad_understeer_500m(void)
     free(c);
 }
 
+/* The issue's linear-limit check in its plain form: on a car without what the plain bicycle
+ * model leaves out (drag, static toe and camber, the tyres' rolling resistance), the dynamic
+ * skidpad's understeer gradient at low ay on R = 500 m against the bicycle model from the
+ * tyres' cornering stiffness Kya at the static axle loads, with the aligning moments in both
+ * (understeer_gradient_mz: pneumatic trail at the static load): 5 % (the issue). What is still
+ * in the vehicle and not in the bicycle model: the lateral load transfer's second-order effect,
+ * the wheels' gyroscopic moments, the kinematics of a 500 m circle. */
+static void skidpad_understeer_500m_plain_bicycle(void)
+{
+    const mft_vehicle_params full = vehicle;
+    const mft_params full_tyres[2] = {tyres[0], tyres[1]};
+    vehicle.CDA = vehicle.CLA_F = vehicle.CLA_R = 0;
+    vehicle.TOE_F = vehicle.TOE_R = vehicle.CAMBER_F = vehicle.CAMBER_R = 0;
+    for (int a = 0; a < 2; ++a) {
+        /* rolling resistance, and the camber terms of Fy and Mz: the wheels stay parallel to
+         * the body, so roll changes camber, which the plain bicycle model does not know (the
+         * full linear model of the static analysis does: the case above) */
+        mft_params *p = &tyres[a];
+        p->QSY1 = p->QSY2 = p->QSY3 = p->QSY4 = 0;
+        p->PKY6 = p->PKY7 = p->PVY3 = p->PVY4 = p->PHY3 = 0;
+        p->QDZ3 = p->QDZ4 = p->QDZ8 = p->QDZ9 = p->QDZ10 = p->QDZ11 = 0;
+        p->QBZ4 = p->QBZ5 = p->QHZ3 = p->QHZ4 = 0;
+    }
+    mft_vehicle_static plain;
+    mft_error err;
+    CHECK(mft_vehicle_static_compute(&vehicle, tyres, &plain, &err) == MFT_OK);
+    mft_manoeuvre m = man("skidpad");
+    collect *c = calloc(1, sizeof *c);
+    mft_manoeuvre_result r;
+    set(&m, "radius", 500);
+    set(&m, "ay_start", 0.1);
+    set(&m, "ay_step", 0.1);
+    set(&m, "ay_max", 0.6);
+    set(&m, "ay_linear", 0.6);
+    set(&m, "settle_time", 2);
+    set(&m, "window", 1.5);
+    if (run(&m, 1, "steady", c, &r) == MFT_OK) {
+        double u = metric(&m, &r, "understeer_gradient");
+        double u_bic = plain.understeer_gradient_mz * gravity / DEG;
+        printf("    R 500 m, no drag/toe/camber/rolling resistance: understeer %.4f deg/g; plain "
+               "bicycle with trail %.4f deg/g (%+.2f %%); without Mz %.4f deg/g\n",
+               u, u_bic, 100 * (u / u_bic - 1), plain.understeer_gradient * gravity / DEG);
+        CHECK_NEAR(u, u_bic, 0, US_REL_TOL);
+    }
+    free(c);
+    vehicle = full;
+    tyres[0] = full_tyres[0];
+    tyres[1] = full_tyres[1];
+}
+
 /* ---- ISO 7401
  * ------------------------------------------------------------------------------------- */
 
@@ -595,6 +645,7 @@ int main(int argc, char **argv)
     RUN(table_and_parameters);
     RUN(skidpad_left_right);
     RUN(skidpad_understeer_500m);
+    RUN(skidpad_understeer_500m_plain_bicycle);
     RUN(step_steer);
     RUN(sine_dwell);
     RUN(lane_change);
