@@ -1028,6 +1028,17 @@ static void test_bad_input(void)
     CHECK(mft_ode_wheel_create(&def, &err) == NULL);
     CHECK_STR_CONTAINS(err.message, "axis");
     def.axis[1] = 1.0;
+    {
+        /* a def filled by hand, without mft_ode_wheel_def_default(): refused by its cookie */
+        mft_ode_wheel_def raw;
+        memset(&raw, 0, sizeof raw);
+        raw.body = b;
+        raw.params = &tyre;
+        raw.ground_space = space;
+        raw.axis[1] = 1.0;
+        CHECK(mft_ode_wheel_create(&raw, &err) == NULL);
+        CHECK_STR_CONTAINS(err.message, "mft_ode_wheel_def_default");
+    }
     def.mu_road = -1.0;
     CHECK(mft_ode_wheel_create(&def, &err) == NULL);
     def.mu_road = 1.0;

@@ -82,6 +82,8 @@ typedef struct mft_ode_wheel_def {
                                        set, spin = angular velocity relative to it about the axis
                                        and the wheel plane turns with it; when 0, the part of the
                                        wheel's angular velocity along the axis is the spin */
+    int cookie_;                    /* set by mft_ode_wheel_def_default; do not touch (a def
+                                       made by hand, without the defaults, is refused) */
 } mft_ode_wheel_def;
 
 /// What the wheel computed in its last step (for logging), all in SI and world axes unless said.

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "mftyre/ode.h"
+#include "mft_assert.h"
 
 /* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
  * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
@@ -288,6 +289,7 @@ mft_ode_wheel_def mft_ode_wheel_def_default(void)
     d.ray_collide_bits = ~0ul;
     d.finite_rotation = 1;
     d.implicit = 1;
+    d.cookie_ = MFT_DEF_COOKIE;
     return d;
 }
 
@@ -332,6 +334,11 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
     if (!def || !def->body || !def->params) {
         set_error(err, MFT_ERR_ARGUMENT,
                   "mft_ode_wheel_create: def, def->body and def->params are required");
+        return NULL;
+    }
+    if (def->cookie_ != MFT_DEF_COOKIE) {
+        set_error(err, MFT_ERR_ARGUMENT,
+                  "mft_ode_wheel_create: def was not started from mft_ode_wheel_def_default()");
         return NULL;
     }
     if (!def->ground_geom && !def->ground_space && !def->ground_fn) {
@@ -792,6 +799,7 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 
 void mft_ode_wheel_apply(const mft_ode_wheel *w)
 {
+    MFT_ASSERT(w != NULL);
     const mft_ode_wheel_state *st = &w->st;
     if (!w->wrench_ok || !st->in_contact)
         return;
@@ -811,16 +819,19 @@ mft_status mft_ode_wheel_step(mft_ode_wheel *w, double dt, mft_error *err)
 
 const mft_ode_wheel_state *mft_ode_wheel_get_state(const mft_ode_wheel *w)
 {
+    MFT_ASSERT(w != NULL);
     return &w->st;
 }
 
 const mft_params *mft_ode_wheel_get_params(const mft_ode_wheel *w)
 {
+    MFT_ASSERT(w != NULL);
     return &w->p;
 }
 
 const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w)
 {
+    MFT_ASSERT(w != NULL);
     return &w->tr;
 }
 
@@ -858,6 +869,7 @@ mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound)
 
 void mft_ode_wheel_reset(mft_ode_wheel *w)
 {
+    MFT_ASSERT(w != NULL);
     mft_transient_reset(&w->tr);
     w->have_sigma = 0;
 }

@@ -11,10 +11,10 @@
 
 #include "mftyre/ode.h"
 #include "mftyre/vehicle.h"
+#include "mft_assert.h"
 
 /* Set by mft_vehicle_def_default: a def that did not start from it is refused (zero is not a
  * sane default for mode, mu_road, ...). ASCII "mftv". */
-#define DEF_COOKIE 0x6d667476
 /* The carrier's rotation is locked to the chassis by its slider; its inertia only has to be
  * positive and plausible: a solid sphere of this radius with the carrier's mass. */
 #define CARRIER_RADIUS 0.15
@@ -99,7 +99,7 @@ mft_vehicle_def mft_vehicle_def_default(void)
     d.mode = mft_mode_default();
     d.dynamics = MFT_DYN_LINEAR;
     d.mu_road = 1.0;
-    d.cookie_ = DEF_COOKIE;
+    d.cookie_ = MFT_DEF_COOKIE;
     return d;
 }
 
@@ -177,7 +177,7 @@ static int check_def(const mft_vehicle_def *def, mft_error *err)
         set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_create: def is NULL");
         return 0;
     }
-    if (def->cookie_ != DEF_COOKIE) {
+    if (def->cookie_ != MFT_DEF_COOKIE) {
         set_error(err, MFT_ERR_ARGUMENT,
                   "mft_vehicle_create: def was not started from mft_vehicle_def_default()");
         return 0;
@@ -385,6 +385,8 @@ void mft_vehicle_destroy(mft_vehicle *v)
 
 void mft_vehicle_set_controls(mft_vehicle *v, const mft_vehicle_controls *c)
 {
+    MFT_ASSERT(v != NULL);
+    MFT_ASSERT(c != NULL);
     /* NaN becomes 0 (fmax/fmin drop it), pedals are shares. */
     v->ctl.steer = isfinite(c->steer) ? c->steer : 0.0;
     v->ctl.throttle = fmin(fmax(c->throttle, 0.0), 1.0);
@@ -495,6 +497,7 @@ mft_status mft_vehicle_prestep(mft_vehicle *v, double dt, mft_error *err)
 
 void mft_vehicle_poststep(mft_vehicle *v, double dt)
 {
+    MFT_ASSERT(v != NULL);
     mft_vehicle_state *s = &v->s;
     s->t += dt;
     const dReal *p = dBodyGetPosition(v->chassis);
@@ -566,7 +569,9 @@ static int state_ok(const mft_vehicle *v, mft_error *err)
                       corner_name[c]);
             return 0;
         }
-        if (ws->in_contact && d[0] * ws->ez[0] + d[1] * ws->ez[1] + d[2] * ws->ez[2] < 0.0) {
+        /* below_road: the wheel found its centre inside a solid ground (no contact then) */
+        if (ws->below_road ||
+            (ws->in_contact && d[0] * ws->ez[0] + d[1] * ws->ez[1] + d[2] * ws->ez[2] < 0.0)) {
             set_error(err, MFT_ERR_INPUT, "t = %.3f s: wheel %s below the road", s->t,
                       corner_name[c]);
             return 0;
@@ -587,15 +592,19 @@ mft_status mft_vehicle_step(mft_vehicle *v, double dt, mft_error *err)
 
 const mft_vehicle_state *mft_vehicle_get_state(const mft_vehicle *v)
 {
+    MFT_ASSERT(v != NULL);
     return &v->s;
 }
 
 dBodyID mft_vehicle_get_body(const mft_vehicle *v)
 {
+    MFT_ASSERT(v != NULL);
     return v->chassis;
 }
 
 mft_ode_wheel *mft_vehicle_get_wheel(const mft_vehicle *v, int corner)
 {
+    MFT_ASSERT(v != NULL);
+    MFT_ASSERT(corner >= 0 && corner < MFT_CORNERS);
     return corner >= 0 && corner < MFT_CORNERS ? v->tyre_w[corner] : NULL;
 }
