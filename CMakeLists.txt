@@ -80,6 +80,43 @@ target_link_libraries(mftyre PRIVATE $<BUILD_INTERFACE:mft_warnings>)
 set_target_properties(mftyre PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 set(MFT_INSTALL_TARGETS mftyre)
 
+# ---- simd
+# The lane-parallel evaluator (src/core/mf_simd*.c, docs/simd.md): one file per instruction set,
+# each compiled with its own flags; the CPU is asked at run time, so one binary runs everywhere.
+# SLEEF (Debian libsleef-dev) gives the vector tan/exp/pow/cbrt; without it the lanes call libm
+# for those few and everything else is unchanged. Source properties, not target ones, so that
+# every target built from MFT_CORE_SOURCES (mftyre, mftyre_shared) gets them.
+option(MFT_WITH_SIMD "Build the AVX2 / AVX-512 evaluator (x86-64, GCC or clang)" ON)
+option(MFT_WITH_SLEEF "Use SLEEF's vector functions in the AVX2 / AVX-512 evaluator when found" ON)
+set(MFT_SIMD_LIBS "")
+if(MFT_WITH_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
+   AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set(MFT_SIMD_DEFS MFT_SIMD_X86)
+  if(MFT_WITH_SLEEF)
+    find_path(MFT_SLEEF_INCLUDE sleef.h)
+    find_library(MFT_SLEEF_LIB sleef)
+    if(MFT_SLEEF_INCLUDE AND MFT_SLEEF_LIB)
+      list(APPEND MFT_SIMD_DEFS MFT_HAVE_SLEEF)
+      set(MFT_SIMD_LIBS ${MFT_SLEEF_LIB})
+      message(STATUS "mftyre: SIMD evaluator with SLEEF (${MFT_SLEEF_LIB})")
+    else()
+      message(STATUS "mftyre: SIMD evaluator without SLEEF (apt-get install libsleef-dev)")
+    endif()
+  endif()
+  set(MFT_SIMD_DIR ${PROJECT_SOURCE_DIR}/src/core)
+  set_source_files_properties(${MFT_SIMD_DIR}/mf_simd.c PROPERTIES
+    COMPILE_DEFINITIONS "${MFT_SIMD_DEFS}")
+  set_source_files_properties(${MFT_SIMD_DIR}/mf_simd_avx2.c PROPERTIES
+    COMPILE_DEFINITIONS "${MFT_SIMD_DEFS}" COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(${MFT_SIMD_DIR}/mf_simd_avx512.c PROPERTIES
+    COMPILE_DEFINITIONS "${MFT_SIMD_DEFS}" COMPILE_OPTIONS "-mavx512f;-mavx512dq")
+  if(MFT_SIMD_LIBS)
+    target_link_libraries(mftyre PRIVATE ${MFT_SIMD_LIBS})
+    set(MFT_PC_LIBM "${MFT_PC_LIBM} -lsleef")
+  endif()
+endif()
+# ---- end simd
+
 # ---- ODE wheel binding ----------------------------------------------------------------------------
 file(GLOB MFT_ODE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ode/*.c)
 if(MFT_WITH_ODE AND MFT_ODE_SOURCES)
@@ -162,3 +199,107 @@ if(MFT_HAVE_ODE)
   install(FILES ${PROJECT_BINARY_DIR}/mftyre_ode.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 install(DIRECTORY tyres/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mftyre/tyres FILES_MATCHING PATTERN "*.tir" PATTERN "README.md")
+
+# ---- bindings ------------------------------------------------------------------------------------
+# Octave/MATLAB (MEX gateway) and Python (ctypes over a shared copy of the core); docs/bindings.md.
+# The default static build is unchanged: mftyre_shared is an extra SHARED copy of the core (same
+# sources, flags and exports) plus bindings/common, written to <build>/lib/libmftyre.so, not
+# installed. Not built under the sanitizers (Python and Octave cannot load an ASan library).
+option(MFT_BINDINGS "Build the Python and Octave bindings where their tools are found" ${MFT_TOP_LEVEL})
+if(MFT_BINDINGS AND NOT MFT_SANITIZE AND NOT MFT_TSAN AND NOT MFT_FUZZ)
+  set(MFT_BIND_DIR ${PROJECT_SOURCE_DIR}/bindings)
+  add_library(mftyre_shared SHARED ${MFT_CORE_SOURCES} ${MFT_BIND_DIR}/common/mft_bind.c)
+  target_include_directories(mftyre_shared PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/src/core ${MFT_BIND_DIR}/common)
+  target_compile_definitions(mftyre_shared PRIVATE MFT_BUILDING PUBLIC MFT_SHARED)
+  if(MFT_LIBM)
+    target_link_libraries(mftyre_shared PUBLIC ${MFT_LIBM})
+  endif()
+  target_link_libraries(mftyre_shared PRIVATE mft_warnings ${MFT_SIMD_LIBS})
+  set_target_properties(mftyre_shared PROPERTIES OUTPUT_NAME mftyre
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+  # <build>/python: the package with its library beside it; PYTHONPATH=<build>/python or
+  # `pip install <build>/python` (docs/bindings.md).
+  file(GLOB MFT_PY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/mftyre/*.py)
+  set(MFT_PY_OUT ${PROJECT_BINARY_DIR}/python)
+  add_custom_command(OUTPUT ${MFT_PY_OUT}/mftyre/.stamp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${MFT_PY_OUT}/mftyre
+    COMMAND ${CMAKE_COMMAND} -E copy ${MFT_PY_SOURCES} ${MFT_PY_OUT}/mftyre/
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/python/pyproject.toml
+      ${PROJECT_SOURCE_DIR}/python/README.md ${MFT_PY_OUT}/
+    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:mftyre_shared> ${MFT_PY_OUT}/mftyre/libmftyre.so
+    COMMAND ${CMAKE_COMMAND} -E touch ${MFT_PY_OUT}/mftyre/.stamp
+    DEPENDS ${MFT_PY_SOURCES} ${PROJECT_SOURCE_DIR}/python/pyproject.toml mftyre_shared
+    COMMENT "Python package with its library: ${MFT_PY_OUT}" VERBATIM)
+  add_custom_target(mftyre_python ALL DEPENDS ${MFT_PY_OUT}/mftyre/.stamp)
+
+  # Octave: the MEX gateway linked with the static core (position-independent), built by
+  # mkoctfile into <build>/octave/mftyre_mex.mex; the +mftyre wrappers stay in the source tree.
+  find_program(MFT_MKOCTFILE mkoctfile)
+  find_program(MFT_OCTAVE NAMES octave-cli octave)
+  # (It links the static core: with BUILD_SHARED_LIBS use bindings/octave/make_mftyre.m.)
+  if(MFT_MKOCTFILE AND NOT BUILD_SHARED_LIBS)
+    set(MFT_MEX ${PROJECT_BINARY_DIR}/octave/mftyre_mex.mex)
+    # mkoctfile takes libraries as -l/-L or linker options, not as paths: the core's own
+    # dependencies (SLEEF for the SIMD evaluator, when found) go through -Wl.
+    set(MFT_MEX_LIBS "")
+    foreach(lib ${MFT_SIMD_LIBS})
+      list(APPEND MFT_MEX_LIBS "-Wl,${lib}")
+    endforeach()
+    add_custom_command(OUTPUT ${MFT_MEX}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/octave
+      COMMAND ${CMAKE_COMMAND} -E env "CFLAGS=-std=c11 -O2 -ffp-contract=off -fPIC"
+        ${MFT_MKOCTFILE} --mex -I${PROJECT_SOURCE_DIR}/include
+        -I${MFT_BIND_DIR}/common -o ${MFT_MEX} ${MFT_BIND_DIR}/octave/mftyre_mex.c
+        ${MFT_BIND_DIR}/common/mft_bind.c $<TARGET_FILE:mftyre> ${MFT_MEX_LIBS} -lm
+      DEPENDS ${MFT_BIND_DIR}/octave/mftyre_mex.c ${MFT_BIND_DIR}/common/mft_bind.c
+        ${MFT_BIND_DIR}/common/mft_bind.h mftyre
+      COMMENT "mkoctfile --mex: Octave gateway ${MFT_MEX}" VERBATIM)
+    add_custom_target(mftyre_octave ALL DEPENDS ${MFT_MEX})
+  endif()
+
+  if(MFT_BUILD_TESTS)
+    # Each test exits 77 (skipped, with a message) when its tools are absent; CI installs them.
+    set(MFT_BIND_ENV "MFTYRE_LIBRARY=$<TARGET_FILE:mftyre_shared>"
+      "MFT_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MFT_MFT_EVAL=$<$<TARGET_EXISTS:mft-eval>:$<TARGET_FILE:mft-eval>>")
+    # A python3 with numpy: MFT_PYTHON, else the first of python3 on PATH and /usr/bin/python3.
+    if(NOT MFT_PYTHON)
+      foreach(py python3 /usr/bin/python3)
+        find_program(MFT_PY_CANDIDATE_${py} ${py} NO_CACHE)
+        if(MFT_PY_CANDIDATE_${py})
+          execute_process(COMMAND ${MFT_PY_CANDIDATE_${py}} -c "import numpy"
+            RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+          if(rc EQUAL 0)
+            set(MFT_PYTHON ${MFT_PY_CANDIDATE_${py}})
+            break()
+          endif()
+        endif()
+      endforeach()
+    endif()
+    if(MFT_PYTHON)
+      add_test(NAME bindings_python COMMAND ${MFT_PYTHON} ${PROJECT_SOURCE_DIR}/python/tests/run.py
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/python)
+    else()
+      add_test(NAME bindings_python COMMAND ${CMAKE_COMMAND} -E echo
+        "bindings_python skipped: no python3 with numpy (apt-get install python3-numpy)")
+      set(MFT_PY_SKIP ON)
+    endif()
+    set_tests_properties(bindings_python PROPERTIES ENVIRONMENT "${MFT_BIND_ENV}"
+      SKIP_RETURN_CODE 77)
+    if(MFT_PY_SKIP)
+      set_tests_properties(bindings_python PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+    endif()
+    if(TARGET mftyre_octave AND MFT_OCTAVE)
+      add_test(NAME bindings_octave COMMAND ${MFT_OCTAVE} --no-gui --norc --quiet
+        --eval "addpath('${PROJECT_BINARY_DIR}/octave'); addpath('${MFT_BIND_DIR}/octave'); addpath('${MFT_BIND_DIR}/octave/tests'); exit(test_mftyre())"
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(bindings_octave PROPERTIES ENVIRONMENT "${MFT_BIND_ENV}")
+    else()
+      add_test(NAME bindings_octave COMMAND ${CMAKE_COMMAND} -E echo
+        "bindings_octave skipped: no octave/mkoctfile (apt-get install liboctave-dev octave)")
+      set_tests_properties(bindings_octave PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+    endif()
+  endif()
+endif()
+# ---- end bindings

@@ -1,0 +1,335 @@
+function nfail = test_mftyre()
+% TEST_MFTYRE  Tests of the Octave/MATLAB binding; returns the number of failed checks.
+%   Run from the source root with the MEX file and bindings/octave on the path (ctest
+%   bindings_octave does this). MFT_MFT_EVAL (the mft-eval program) enables the bit-for-bit
+%   comparison with the C path; MFT_SOURCE_DIR the source root (default: the current folder).
+src = getenv('MFT_SOURCE_DIR');
+if isempty(src)
+  src = pwd;
+end
+global NFAIL NPASS
+NFAIL = 0;
+NPASS = 0;
+tyre61 = fullfile(src, 'tyres', 'MagicFormula61_Paramerters.tir');
+
+% The reader's warnings (unknown keys of the MF 5.2 file) are Octave warnings: not wanted here.
+warning('off', 'mftyre:tir:warning');
+t0 = tic;
+parts = {@() parity(src), @() bit_for_bit(src), @() structure_round_trip(tyre61), ...
+         @() checks(tyre61), @() errors(src, tyre61), @() cpi_lag(tyre61), @() timing(tyre61)};
+for k = 1:numel(parts)
+  try
+    parts{k}();
+  catch e
+    ok(false, 'part %d stopped: %s: %s', k, e.identifier, e.message);
+  end
+end
+printf('octave binding: %.1f s\n', toc(t0));
+printf('%d passed, %d failed\n', NPASS, NFAIL);
+nfail = NFAIL;
+end
+
+function ok(cond, varargin)
+global NFAIL NPASS
+if cond
+  NPASS = NPASS + 1;
+else
+  NFAIL = NFAIL + 1;
+  printf('FAIL: %s\n', sprintf(varargin{:}));
+end
+end
+
+function m = manifest(src)
+f = fopen(fullfile(src, 'tests', 'data', 'ref', 'MANIFEST.csv'));
+fgetl(f);
+m = {};
+while true
+  l = fgetl(f);
+  if ~ischar(l)
+    break;
+  end
+  c = strsplit(l, ',');
+  if numel(c) >= 6
+    m(end + 1, :) = {c{1}, c{2}, str2double(c{4}), str2double(c{5})};
+  end
+end
+fclose(f);
+end
+
+function parity(src)
+% The reference subset to the tolerances of tests/test_parity.c (see python/tests for the same
+% rules): |ours - ref| <= tol * max(|ref|, SCALE_FLOOR * max |ref| of the column in the file).
+TOL_CLOSED = 1e-9;      % closed-form outputs: MFeval to rounding
+TOL_ITERATED = 1e-6;    % radii, omega estimate, MF 6.2 loaded radius: MFeval's stopping rules
+SCALE_FLOOR = 1e-3;
+RL_STOP = 1e-6;         % MFeval's MF 6.2 secant: |Fz(Rl) - Fz| <= RL_STOP * FNOMIN
+RL_SLACK = 2;           % its last step may overshoot by as much again
+RE = 13; RHO = 14; A2 = 15; OMEGA = 19; RL = 20; B2 = 21; CZ = 25; IKYA = 29;
+rlcols = [RL RHO CZ A2 B2];
+m = manifest(src);
+ok(size(m, 1) > 60, 'manifest has %d files', size(m, 1));
+rows = 0;
+overall = 0;
+for i = 1:size(m, 1)
+  [name, tir, mode, nin] = m{i, :};
+  tirpath = fullfile(src, 'tyres', tir);
+  p = mftyre.readTIR(tirpath);
+  ref = dlmread(fullfile(src, 'tests', 'data', 'ref', name), ',', 1, 0);
+  inp = ref(:, 1:nin);
+  want = ref(:, nin + 1:nin + 30);
+  got = mftyre.mfeval(tirpath, inp, mode, 'iKya', false);
+  rows = rows + size(ref, 1);
+  ok(all(isfinite(got(:))), '%s: non-finite outputs', name);
+  mf62 = p.FITTYP == 62;
+  rlok = true(size(ref, 1), 1);
+  if mf62
+    r = dlmread(fullfile(src, 'tests', 'data', 'ref', [name '.rlok']), ',', 1, 0);
+    rlok = r(:, 1) == 1;
+  end
+  w = want(:, OMEGA) * p.UNLOADED_RADIUS / p.LONGVL;
+  above = want(:, RL) > p.UNLOADED_RADIUS * (p.Q_RE0 + p.Q_V1 * w .^ 2);
+  fin = isfinite(want);
+  for c = 1:30
+    if c == IKYA
+      continue;
+    end
+    iterated = any(c == [RE RHO A2 RL B2 CZ]) || (c == OMEGA && nin < 8);
+    tol = TOL_CLOSED;
+    if iterated
+      tol = TOL_ITERATED;
+    end
+    use = fin(:, c);
+    if mf62 && any(c == rlcols)
+      use = use & rlok & ~above;
+    end
+    if c == RHO || c == RL
+      use = use & isfinite(want(:, CZ));
+    end
+    colmax = max([0; abs(want(fin(:, c), c))]);
+    denom = max(abs(want(:, c)), SCALE_FLOOR * colmax);
+    d = abs(got(:, c) - want(:, c));
+    scaled = d ./ denom;
+    scaled(d == 0) = 0;
+    if mf62 && any(c == rlcols)
+      cz = want(:, CZ);
+      good = isfinite(cz) & cz > 0;
+      czs = cz;
+      czs(~good) = 1;
+      e = RL_SLACK * RL_STOP * p.FNOMIN ./ czs;
+      rho_ref = max(abs(want(:, RHO)), SCALE_FLOOR * max([0; abs(want(fin(:, RHO), RHO))]));
+      if c == RHO || c == RL
+        extra = e ./ denom;
+      else
+        extra = e ./ rho_ref;
+      end
+      scaled(good) = scaled(good) .* tol ./ (tol + extra(good));
+    end
+    worst = max([0; scaled(use)]);
+    overall = max(overall, worst / tol);
+    ok(worst <= tol, '%s column %d: worst scaled error %g > %g', name, c, worst, tol);
+  end
+end
+printf('parity: %d files, %d rows, worst error %.3g of its tolerance\n', size(m, 1), rows, overall);
+end
+
+function bit_for_bit(src)
+% The gateway and the C program mft-eval (same library, mode, iKya on) agree to the bit.
+exe = getenv('MFT_MFT_EVAL');
+if isempty(exe) || ~exist(exe, 'file')
+  printf('bit-for-bit with mft-eval: skipped (MFT_MFT_EVAL not set)\n');
+  return;
+end
+names = {'Fz', 'kappa', 'alpha', 'gamma', 'phit', 'Vx', 'P', 'omega'};
+m = manifest(src);
+compared = 0;
+for i = 1:size(m, 1)
+  [name, tir, mode, nin] = m{i, :};
+  if ~(strncmp(name, 'MagicFormula62_m112_Pomega', 26) || ...
+       strncmp(name, 'MagicFormula61_m111_sweeps', 26))
+    continue;
+  end
+  ref = dlmread(fullfile(src, 'tests', 'data', 'ref', name), ',', 1, 0);
+  inp = ref(:, 1:nin);
+  in_csv = [tempname() '.csv'];
+  out_csv = [tempname() '.csv'];
+  f = fopen(in_csv, 'w');
+  fprintf(f, '%s\n', strjoin(names(1:nin), ','));
+  fprintf(f, [repmat('%.17g,', 1, nin - 1) '%.17g\n'], inp.');
+  fclose(f);
+  cmd = sprintf('"%s" --mode %d "%s" "%s" > "%s" 2>/dev/null', exe, mode, ...
+                fullfile(src, 'tyres', tir), in_csv, out_csv);
+  status = system(cmd);
+  ok(status == 0, 'mft-eval failed on %s', name);
+  c_out = dlmread(out_csv, ',', 1, 0);
+  delete(in_csv);
+  delete(out_csv);
+  got = mftyre.mfeval(fullfile(src, 'tyres', tir), inp, mode);
+  ok(isequal(size(got), size(c_out)) && isequal(got, c_out), '%s: differs from mft-eval', name);
+  compared = compared + size(got, 1);
+end
+printf('bit-for-bit with mft-eval: %d rows compared\n', compared);
+ok(compared > 0, 'no rows compared with mft-eval');
+end
+
+function structure_round_trip(tyre61)
+p = mftyre.readTIR(tyre61);
+ok(isstruct(p) && p.FITTYP == 61 && ischar(p.TYRESIDE) && isfield(p, 'MASS1'), 'readTIR fields');
+p2 = mftyre.readTIR(p);   % structure -> parameters -> structure
+f = fieldnames(p);
+same = isequal(f, fieldnames(p2));
+for k = 1:numel(f)
+  a = p.(f{k});
+  b = p2.(f{k});
+  if isnumeric(a)
+    same = same && isequal(typecast(a, 'uint64'), typecast(b, 'uint64'));
+  else
+    same = same && strcmp(a, b);
+  end
+end
+ok(same, 'structure round trip is not bit for bit');
+x = [4000 0.1 -0.08 0.02 0 20 2.2e5 0; 6000 -0.2 0.1 0 0 10 0 0];
+ok(isequal(mftyre.mfeval(tyre61, x, 121), mftyre.mfeval(p, x, 121)), 'structure and file differ');
+% ISO-W signs: driving slip Fx > 0, positive alpha Fy < 0; P = 0 -> INFLPRES (column 12).
+o = mftyre.mfeval(p, [4000 0.05 0.05 0 0 16], 111);
+ok(o(1) > 0 && o(2) < 0 && o(12) == p.INFLPRES && size(o, 2) == 30, 'signs, P default');
+% Mounted on the other side (the file is a RIGHT tyre), the model is mirrored: inputs alpha,
+% gamma, phit and outputs Fy, Mx, Mz flip (README: exact to the bit).
+ok(strcmp(p.TYRESIDE, 'RIGHT'), 'MagicFormula61 is a right tyre');
+om = mftyre.mfeval(p, [4000 0.05 -0.05 0.02 0 16], 111, 'side', 'left');
+o2 = mftyre.mfeval(p, [4000 0.05 0.05 -0.02 0 16], 111);
+ok(om(2) == -o2(2) && om(6) == -o2(6) && om(4) == -o2(4) && om(1) == o2(1), 'side mirroring');
+ok(isequal(size(mftyre.mfeval(p, zeros(0, 6), 111)), [0 30]), 'empty inputs');
+end
+
+function checks(tyre61)
+r = mftyre.coefficientCheck(tyre61);
+ok(r.pass && r.errors == 0, 'MagicFormula61 should pass the check');
+p = mftyre.readTIR(tyre61);
+p.PDX1 = -1;
+r = mftyre.coefficientCheck(p);
+ok(~r.pass && any(strcmp({r.issues.key}, 'PDX1') & strcmp({r.issues.severity}, 'error')), ...
+   'PDX1 = -1 must be an error');
+end
+
+function expect_error(id, fn, varargin)
+try
+  fn();
+  ok(false, 'no error, expected %s (%s)', id, sprintf(varargin{:}));
+catch e
+  ok(strcmp(e.identifier, id), 'got %s "%s", expected %s (%s)', e.identifier, e.message, id, ...
+     sprintf(varargin{:}));
+end
+end
+
+function errors(src, tyre61)
+x = [4000 0 0 0 0 16];
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, x(1:5), 111), '5 columns');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, [x 0 0 0], 111), '9 columns');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, ones(2, 6, 2), 111), '3-D');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, x * 1i, 111), 'complex');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, 'abcdef', 111), 'char inputs');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, single(x), 111), 'single');
+expect_error('mftyre:argument', @() mftyre.mfeval(42, x, 111), 'numeric source');
+xn = repmat(x, 5, 1);
+xn(4, 3) = NaN;
+try
+  mftyre.mfeval(tyre61, xn, 111);
+  ok(false, 'NaN accepted');
+catch e
+  ok(strcmp(e.identifier, 'mftyre:input') && ~isempty(strfind(e.message, 'inputs:4:')), ...
+     'NaN: %s %s', e.identifier, e.message);
+end
+expect_error('mftyre:input', @() mftyre.mfeval(tyre61, [x(1:5) Inf], 111), 'Inf');
+expect_error('mftyre:mode', @() mftyre.mfeval(tyre61, x, 113), 'mode 113');
+expect_error('mftyre:mode', @() mftyre.mfeval(tyre61, x, 311), 'mode 311');
+expect_error('mftyre:mode', @() mftyre.mfeval(tyre61, x, 111.5), 'mode 111.5');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, x, [111 111]), 'mode vector');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, x, 111, 'side', 'up'), 'side up');
+expect_error('mftyre:tir:io', @() mftyre.mfeval('/nonexistent/x.tir', x, 111), 'missing file');
+expect_error('mftyre:tir:io', @() mftyre.readTIR('/nonexistent/x.tir'), 'missing file');
+% A syntax error names the file and the line.
+txt = fileread(tyre61);
+lines = strsplit(txt, "\n");
+lines = [lines(1:9), {'this line is not a key = value pair ['}, lines(10:end)];
+bad = [tempname() '.tir'];
+f = fopen(bad, 'w');
+fprintf(f, '%s\n', lines{:});
+fclose(f);
+try
+  mftyre.readTIR(bad);
+  ok(false, 'syntax error accepted');
+catch e
+  ok(strcmp(e.identifier, 'mftyre:tir:syntax') && ~isempty(strfind(e.message, [bad ':10: '])), ...
+     'syntax: %s %s', e.identifier, e.message);
+end
+delete(bad);
+p = mftyre.readTIR(tyre61);
+p.PCX1 = 'abc';
+expect_error('mftyre:tir:value', @() mftyre.mfeval(p, x, 111), 'text for a number');
+p = mftyre.readTIR(tyre61);
+p.PCX1 = NaN;
+expect_error('mftyre:tir:value', @() mftyre.mfeval(p, x, 111), 'NaN coefficient');
+p = mftyre.readTIR(tyre61);
+p.FITTYP = 60;
+expect_error('mftyre:tir:model', @() mftyre.mfeval(p, x, 111), 'FITTYP 60');
+expect_error('mftyre:argument', @() mftyre_mex(), 'no command');
+expect_error('mftyre:argument', @() mftyre_mex('nonsense'), 'unknown command');
+expect_error('mftyre:argument', @() mftyre_mex('mfeval'), 'no arguments');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61), 'no inputs');
+expect_error('mftyre:argument', @() mftyre.mfeval([p p], x, 111), 'struct array');
+expect_error('mftyre:argument', @() mftyre.mfeval(tyre61, x, 111, 'iKya'), 'odd options');
+expect_error('mftyre:argument', @() mftyre.cpi(tyre61, [0 1], zeros(2, 6)), 'cpi 6 columns');
+expect_error('mftyre:argument', @() mftyre.cpi(tyre61, [0 1 2], zeros(2, 7)), 'cpi t length');
+expect_error('mftyre:argument', @() mftyre.cpi(tyre61, [0 1], zeros(2, 7), 'state', [1 2]), ...
+             'cpi state length');
+expect_error('mftyre:input', @() mftyre.cpi(tyre61, [0 1], [4000 NaN 0 0 0 0 0; zeros(1, 7)]), ...
+             'cpi NaN');
+expect_error('mftyre:input', @() mftyre.cpi(tyre61, [1 0], repmat([4000 10 0 30 0 0 0], 2, 1)), ...
+             'cpi time backwards');
+expect_error('mftyre:argument', @() mftyre.cpi(tyre61, [0 1], zeros(2, 7), 'dynamics', 'fast'), ...
+             'cpi dynamics');
+end
+
+function cpi_lag(tyre61)
+% Linear dynamics, a step in the lateral slip velocity at constant speed and load:
+% sigma_y d(tan a')/dt + Vx tan a' = Vy (Pacejka 2012 (7.6)) gives
+% tan a' = Vy/Vx (1 - exp(-Vx t / sigma_y)); the update is exact for held inputs.
+TOL_LAG = 1e-12;   % rounding of exp/tan/atan in the update and in mft_eval
+Vx = 20; Vy = 1; Fz = 4000;
+o0 = mftyre.mfeval(tyre61, [Fz 0 0 0 0 Vx], 111);
+Re = o0(13);
+t = linspace(0, 0.2, 41).';
+U = repmat([Fz Vx Vy Vx / Re 0 0 0], numel(t), 1);
+[out, st] = mftyre.cpi(tyre61, t, U, 'dynamics', 'linear');
+sigma = out(2, 28);
+want = Vy / Vx * (1 - exp(-Vx * t / sigma));
+err = max(abs(tan(out(:, 8)) - want) ./ max(abs(want), 1e-3));
+ok(err < TOL_LAG, 'CPI lag: %g', err);
+% Going on from the returned state is the same as one run.
+[oa, sa] = mftyre.cpi(tyre61, t(1:21), U(1:21, :));
+ob = mftyre.cpi(tyre61, t(21:end), U(21:end, :), 'state', sa);
+ok(isequal(ob(2:end, :), out(22:end, :)), 'CPI state continuation');
+% Steady dynamics: the slips straight from the velocities, as mfeval at those slips.
+os = mftyre.cpi(tyre61, [0; 0.01], U(1:2, :), 'dynamics', 'steady');
+ref = mftyre.mfeval(tyre61, [Fz os(2, 7) atan(Vy / Vx) 0 0 Vx 0 Vx / Re], 111);
+ok(abs(os(2, 8) - atan(Vy / Vx)) < 1e-15 && abs(os(2, 2) - ref(2)) <= 1e-12 * abs(ref(2)), ...
+   'CPI steady: alpha %g, Fy %g vs %g', os(2, 8), os(2, 2), ref(2));
+end
+
+function timing(tyre61)
+% Points per second of mftyre.mfeval on 1e5 rows (the README's table); the best of 3.
+n = 1e5;
+x = [linspace(1000, 8000, n).' linspace(-0.2, 0.2, n).' linspace(-0.2, 0.2, n).' ...
+     zeros(n, 2) 16 * ones(n, 1)];
+p = mftyre.readTIR(tyre61);
+for ikya = [false true]
+  best = Inf;
+  for k = 1:3
+    t0 = tic;
+    mftyre.mfeval(p, x, 111, 'iKya', ikya);
+    best = min(best, toc(t0));
+  end
+  printf('timing: mftyre.mfeval, 1e5 rows, MF 6.1, mode 111, iKya %d: %.3f s, %.3g points/s\n', ...
+         ikya, best, n / best);
+end
+end
