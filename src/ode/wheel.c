@@ -524,12 +524,34 @@ static void airborne(mft_ode_wheel *w)
     w->have_sigma = 0;
 }
 
-mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
+/* ---- one update, phase by phase (docs/wheel.md, "Per step") -------------------------------- */
+
+/* What the phases of one update hand on to each other. */
+typedef struct wheel_step {
+    double dt;
+    double c[3], s[3];   /* wheel centre and spin axis, world */
+    hit h;               /* ground query */
+    double mu_scale;     /* friction scale of the ground callback */
+    double wb[3];        /* wheel body angular velocity */
+    double w_plane[3];   /* rotation of the wheel plane */
+    double omega_abs;    /* spin about the axis (relative to the carrier when given) */
+    double omega;        /* spin given to the tyre */
+    double Romega;       /* free radius */
+    double ex[3], ey[3]; /* ISO-W frame; ez = h.normal */
+    double gamma;        /* inclination angle */
+    double r[3];         /* contact point - centre */
+    double Vx, Vy;       /* contact-centre velocity in the contact frame */
+    double rho, rho_dot; /* deflection and its rate */
+    double psidot;       /* yaw rate of the wheel plane */
+    double Fz, Re, Vsx;  /* vertical load, effective radius, slip velocity */
+    int held;            /* the spin is held (lock or brake) */
+    mft_input in;        /* what the tyre is evaluated at */
+    mft_output o;        /* the tyre's answer */
+} wheel_step;
+
+/* dt must be finite, >= 0 and within the stability limit of the tyre's vertical mode. */
+static mft_status check_dt(mft_ode_wheel *w, double dt, mft_error *err)
 {
-    if (!w) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: NULL wheel");
-        return MFT_ERR_ARGUMENT;
-    }
     if (!isfinite(dt) || dt < 0.0) {
         drop_wrench(w);
         if (err) {
@@ -551,16 +573,21 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
         }
         return MFT_ERR_ARGUMENT;
     }
-    w->wrench_ok = 0;
-    mft_ode_wheel_state *st = &w->st;
-    const mft_params *p = &w->p;
+    return MFT_OK;
+}
+
+/* Phase 1: the body's centre and spin axis in world axes. */
+static mft_status read_body(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+{
     const dReal *pos = dBodyGetPosition(w->body);
-    double c[3] = {pos[0], pos[1], pos[2]};
     dVector3 sw;
     dBodyVectorToWorld(w->body, w->axis[0], w->axis[1], w->axis[2], sw);
-    double s[3] = {sw[0], sw[1], sw[2]};
-    for (int k = 0; k < 3; ++k)
-        st->centre[k] = c[k];
+    for (int k = 0; k < 3; ++k) {
+        ws->c[k] = pos[k];
+        ws->s[k] = sw[k];
+        w->st.centre[k] = pos[k];
+    }
+    const double *c = ws->c, *s = ws->s;
     if (!isfinite(c[0] + c[1] + c[2] + s[0] + s[1] + s[2])) {
         airborne(w);
         set_error(err, MFT_ERR_INPUT, "mft_ode_wheel_update: body state is not finite");
@@ -568,92 +595,104 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
     }
     if (w->finite_rotation)
         dBodySetFiniteRotationAxis(w->body, s[0], s[1], s[2]);
+    return MFT_OK;
+}
 
-    double mu_scale = 1.0;
-    hit h = query_ground(w, c, s, &mu_scale);
-    st->below_road = h.inside;
-    /* Spin about the axis, and the rotation of the wheel plane (w_plane): relative to the
-     * carrier when there is one, else the wheel's rotation split along and across the axis. */
+/* Phase 2 (with the ground query): spin about the axis and the rotation of the wheel plane,
+ * relative to the carrier when there is one, else the wheel's rotation split along and across
+ * the axis; the free radius at that spin. */
+static void spin_and_radius(mft_ode_wheel *w, wheel_step *ws)
+{
     const dReal *wv = dBodyGetAngularVel(w->body);
-    double wb[3] = {wv[0], wv[1], wv[2]}, w_plane[3];
-    double omega_abs;
+    for (int k = 0; k < 3; ++k)
+        ws->wb[k] = wv[k];
     if (w->carrier) {
         const dReal *cw = dBodyGetAngularVel(w->carrier);
-        double wc[3] = {cw[0], cw[1], cw[2]},
-               rel[3] = {wb[0] - cw[0], wb[1] - cw[1], wb[2] - cw[2]};
-        omega_abs = dot3(rel, s);
+        double rel[3] = {ws->wb[0] - cw[0], ws->wb[1] - cw[1], ws->wb[2] - cw[2]};
+        ws->omega_abs = dot3(rel, ws->s);
         for (int k = 0; k < 3; ++k)
-            w_plane[k] = wc[k];
+            ws->w_plane[k] = cw[k];
     } else {
-        omega_abs = dot3(wb, s);
+        ws->omega_abs = dot3(ws->wb, ws->s);
         for (int k = 0; k < 3; ++k)
-            w_plane[k] = wb[k] - omega_abs * s[k];
+            ws->w_plane[k] = ws->wb[k] - ws->omega_abs * ws->s[k];
     }
-    double Romega;
-    mft_effective_radius(p, 0.0, omega_abs, w->pressure, &Romega, NULL);
-    st->Romega = Romega;
-    if (!h.found || h.depth >= Romega) {
-        airborne(w);
-        st->omega = omega_abs;
-        w->wrench_ok = 1;
-        return MFT_OK;
-    }
+    mft_effective_radius(&w->p, 0.0, ws->omega_abs, w->pressure, &ws->Romega, NULL);
+    w->st.Romega = ws->Romega;
+}
+
+/* Phase 3: ISO-W contact frame x = s x n (heading), z = n, y = z x x, and the inclination.
+ * 0 when the spin axis is along the road normal (no heading: no contact). */
+static int contact_frame(wheel_step *ws)
+{
+    const double *ez = ws->h.normal;
+    cross3(ws->s, ez, ws->ex);
+    double exl = norm3(ws->ex);
+    if (exl < AXIS_NORMAL_EPS)
+        return 0;
+    scale3(ws->ex, 1.0 / exl);
+    cross3(ez, ws->ex, ws->ey);
+    double sn = dot3(ws->s, ez);
+    ws->gamma = asin(sn > 1.0 ? 1.0 : (sn < -1.0 ? -1.0 : sn)); /* tilt of the spin axis */
+    return 1;
+}
+
+/* Phase 4: velocity of the contact centre, the point C moving with the wheel plane (the body's
+ * velocity at C minus the part of the spin about the axis), relative to the ground's body if
+ * any; deflection and its rate; yaw rate of the wheel plane. */
+static void contact_velocity(const mft_ode_wheel *w, wheel_step *ws)
+{
+    const hit *h = &ws->h;
+    const double *ez = h->normal;
     for (int k = 0; k < 3; ++k)
-        w->n_prev[k] = h.normal[k];
-
-    /* ISO-W contact frame: x = s x n (heading), z = n, y = z x x. */
-    double ex[3], ey[3];
-    const double *ez = h.normal;
-    cross3(s, ez, ex);
-    double exl = norm3(ex);
-    if (exl < AXIS_NORMAL_EPS) {
-        airborne(w);
-        w->wrench_ok = 1;
-        return MFT_OK;
-    }
-    scale3(ex, 1.0 / exl);
-    cross3(ez, ex, ey);
-    double sn = dot3(s, ez);
-    double gamma = asin(sn > 1.0 ? 1.0 : (sn < -1.0 ? -1.0 : sn)); /* tilt of the spin axis */
-
-    /* Contact-centre velocity: the point C moving with the wheel plane (the body's velocity at
-     * C minus the part of the spin about the axis), relative to the ground's body if any. */
-    double r[3] = {h.pos[0] - c[0], h.pos[1] - c[1], h.pos[2] - c[2]};
+        ws->r[k] = h->pos[k] - ws->c[k];
     dVector3 pv;
-    dBodyGetPointVel(w->body, h.pos[0], h.pos[1], h.pos[2], pv);
-    double spin_v[3], ws[3];
+    dBodyGetPointVel(w->body, h->pos[0], h->pos[1], h->pos[2], pv);
+    double spin_v[3], wsp[3];
     for (int k = 0; k < 3; ++k)
-        ws[k] = wb[k] - w_plane[k];
-    cross3(ws, r, spin_v);
+        wsp[k] = ws->wb[k] - ws->w_plane[k];
+    cross3(wsp, ws->r, spin_v);
     double vC[3] = {pv[0] - spin_v[0], pv[1] - spin_v[1], pv[2] - spin_v[2]};
-    double omega = omega_abs;
-    if (h.ground_body) {
+    ws->omega = ws->omega_abs;
+    if (h->ground_body) {
         dVector3 gv;
-        dBodyGetPointVel(h.ground_body, h.pos[0], h.pos[1], h.pos[2], gv);
+        dBodyGetPointVel(h->ground_body, h->pos[0], h->pos[1], h->pos[2], gv);
         for (int k = 0; k < 3; ++k)
             vC[k] -= gv[k];
         /* The spin stays the wheel's own (Vsx compares omega*Re with the speed over the moving
          * road surface, e.g. a drum); the plane's yaw rate is taken relative to the road. */
-        const dReal *gw = dBodyGetAngularVel(h.ground_body);
+        const dReal *gw = dBodyGetAngularVel(h->ground_body);
         for (int k = 0; k < 3; ++k)
-            w_plane[k] -= gw[k];
+            ws->w_plane[k] -= gw[k];
     }
-    double Vx = dot3(vC, ex);
-    double Vy = dot3(vC, ey);
-    double rho = Romega - h.depth;
-    double rho_dot = -dot3(vC, ez);
-    double psidot = dot3(w_plane, ez); /* yaw rate of the wheel plane */
+    ws->Vx = dot3(vC, ws->ex);
+    ws->Vy = dot3(vC, ws->ey);
+    ws->rho = ws->Romega - h->depth;
+    ws->rho_dot = -dot3(vC, ez);
+    ws->psidot = dot3(ws->w_plane, ez); /* yaw rate of the wheel plane */
+}
 
-    /* Vertical model; Fx/Fz, Fy/Fz of the previous step enter its corrections (Q_FCX, Q_FCY)
-     * as ratios, so that the load they scale with is this step's (no lagged loop). */
+/* Phase 5: vertical load from the MF vertical model and the effective rolling radius. Fx/Fz,
+ * Fy/Fz of the previous step enter its corrections (Q_FCX, Q_FCY) as ratios, so that the load
+ * they scale with is this step's (no lagged loop). */
+static void vertical_load(const mft_ode_wheel *w, wheel_step *ws)
+{
+    const mft_ode_wheel_state *st = &w->st;
     double rx = 0.0, ry = 0.0;
     if (st->in_contact && st->out.Fz > 0.0) {
         rx = st->out.Fx / st->out.Fz;
         ry = st->out.Fy / st->out.Fz;
     }
-    double Fz = mft_vertical_force_ratio(p, rho, rho_dot, omega, gamma, rx, ry, w->pressure, NULL);
-    double Re;
-    mft_effective_radius(p, Fz, omega, w->pressure, NULL, &Re);
+    ws->Fz = mft_vertical_force_ratio(&w->p, ws->rho, ws->rho_dot, ws->omega, ws->gamma, rx, ry,
+                                      w->pressure, NULL);
+    mft_effective_radius(&w->p, ws->Fz, ws->omega, w->pressure, NULL, &ws->Re);
+    ws->Vsx = ws->Vx - ws->omega * ws->Re; /* (2.3) */
+}
+
+/* Phase 6: is the spin held (a fixed joint, or a brake within its bound)? */
+static void spin_hold(mft_ode_wheel *w, wheel_step *ws)
+{
+    mft_ode_wheel_state *st = &w->st;
     int held = spin_locked(w->body);
     if (!held && w->hold_bound > 0.0) {
         /* A brake (set_spin_hold) holds the spin while the tyre's torque about the axis stays
@@ -666,19 +705,63 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
          * that slides (tyre torque above the bound, or spin on the axle) leaves a free wheel
          * with a friction torque, coupled as usual. */
         dBodyID axle = axle_body(w);
-        double rel = omega_abs;
+        double rel = ws->omega_abs;
         if (axle && !w->carrier)
-            rel -= dot3(dBodyGetAngularVel(axle), s);
-        double T_prev = st->in_contact ? fabs(dot3(st->torque_centre, s)) : 0.0;
+            rel -= dot3(dBodyGetAngularVel(axle), ws->s);
+        double T_prev = st->in_contact ? fabs(dot3(st->torque_centre, ws->s)) : 0.0;
         double bound = st->spin_held ? w->hold_bound : HOLD_ENTER_FRACTION * w->hold_bound;
-        held = T_prev <= bound && fabs(rel) * p->UNLOADED_RADIUS <= HOLD_SLIP_SPEED;
+        held = T_prev <= bound && fabs(rel) * w->p.UNLOADED_RADIUS <= HOLD_SLIP_SPEED;
     }
     st->spin_held = held;
-    double Vsx = Vx - omega * Re; /* (2.3) */
+    ws->held = held;
+}
 
-    set_mu(w, w->mu_road * mu_scale);
-    mft_transient_input ti = {dt, Vx, Vsx, Vy, omega, Fz, gamma, psidot, w->pressure, 0.0, 0.0};
-    if (w->implicit && !held) {
+/* Below VXLOW the lagged slips stand for carcass deflections u = sigma_x*kappa',
+ * v = sigma_y*tan(alpha') (Pacejka 2012 (7.9), (7.6) are written in u and v), and the force is
+ * C*u whatever the load. The relaxation lengths K/C grow with the load (sigma_x ~ Fz for the
+ * PacejkaBook file, Kxk = 16 Fz), so a state kept in kappa' while the load swings gave a force
+ * ~ K(Fz)*kappa' at the same deflection: a spring whose stiffness follows the pitch of a braked
+ * car (front and rear loads in antiphase), which pumped a rocking at 4 Hz until the wheels
+ * lifted (found by the braked-stop test). The state is carried over at constant u, v to the
+ * relaxation lengths of this step's load, taken from one evaluation here (at speed the previous
+ * step's are close enough: the relaxation |Vx|/sigma dominates). *model is set to that
+ * evaluation. */
+static mft_status carry_deflection(mft_ode_wheel *w, const wheel_step *ws, mft_output *at_load,
+                                   const mft_output **model, mft_error *err)
+{
+    const mft_params *p = &w->p;
+    const mft_ode_wheel_state *st = &w->st;
+    mft_input q;
+    memset(&q, 0, sizeof q);
+    q.Fz = ws->Fz;
+    q.gamma = ws->gamma;
+    q.P = w->pressure;
+    q.omega = ws->omega != 0.0 ? ws->omega : 1e-300; /* 0 would mean "estimate" */
+    q.Vx = (w->tr.direction < 0.0 ? -1.0 : 1.0) * (p->VXLOW > 0.0 ? p->VXLOW : 1.0);
+    mft_status status = mft_eval(p, &q, w->mode, at_load, err);
+    if (status != MFT_OK)
+        return status;
+    double sx0 = relaxation_length(st->out.sigmax, st->out.Kxk, st->out.Cx);
+    double sy0 = relaxation_length(st->out.sigmay, st->out.Kya, st->out.Cy);
+    double sx1 = relaxation_length(at_load->sigmax, at_load->Kxk, at_load->Cx);
+    double sy1 = relaxation_length(at_load->sigmay, at_load->Kya, at_load->Cy);
+    w->tr.kappa *= sx0 / sx1;
+    w->tr.fed_kappa *= sx0 / sx1;
+    w->tr.tan_alpha *= sy0 / sy1;
+    w->tr.fed_tan_alpha *= sy0 / sy1;
+    *model = at_load;
+    return MFT_OK;
+}
+
+/* Phase 7: slips, steady or through the transient state (mftyre/transient.h), with the implicit
+ * coupling to the spin inertia of a free wheel. */
+static mft_status slips(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+{
+    const mft_params *p = &w->p;
+    set_mu(w, w->mu_road * ws->mu_scale);
+    mft_transient_input ti = {ws->dt,    ws->Vx,     ws->Vsx,     ws->Vy, ws->omega, ws->Fz,
+                              ws->gamma, ws->psidot, w->pressure, 0.0,    0.0};
+    if (w->implicit && !ws->held) {
         /* Mobility of the slip velocity through the wheel's spin: Fx at the loaded radius
          * turns the wheel, so Vsx = Vx - omega*Re changes by Rl*Re/Iyy per N.s. This light mode
          * (a few kg of equivalent mass on the tread spring) is what limits an explicit step;
@@ -691,108 +774,134 @@ mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
             for (int j = 0; j < 3; ++j)
                 Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
         if (Is > 0.0)
-            ti.mobility_x = (h.depth > 0.0 ? h.depth : 0.0) * Re / Is;
+            ti.mobility_x = (ws->h.depth > 0.0 ? ws->h.depth : 0.0) * ws->Re / Is;
     }
-    mft_input in;
     mft_status status = MFT_OK;
-    const mft_output *model = &st->out; /* the relaxation lengths of the last evaluation */
+    const mft_output *model = &w->st.out; /* the relaxation lengths of the last evaluation */
     mft_output at_load;
-    if (w->have_sigma && w->tr.dynamics != MFT_DYN_STEADY && Fz > 0.0 &&
-        mft_low_speed_weight(p, Vx) < 1.0) {
-        /* Below VXLOW the lagged slips stand for carcass deflections u = sigma_x*kappa',
-         * v = sigma_y*tan(alpha') (Pacejka 2012 (7.9), (7.6) are written in u and v), and the
-         * force is C*u whatever the load. The relaxation lengths K/C grow with the load
-         * (sigma_x ~ Fz for the PacejkaBook file, Kxk = 16 Fz), so a state kept in kappa' while
-         * the load swings gave a force ~ K(Fz)*kappa' at the same deflection: a spring whose
-         * stiffness follows the pitch of a braked car (front and rear loads in antiphase),
-         * which pumped a rocking at 4 Hz until the wheels lifted (found by the braked-stop
-         * test). The state is carried over at constant u, v to the relaxation lengths of this
-         * step's load, taken from one evaluation here (at speed the previous step's are close
-         * enough: the relaxation |Vx|/sigma dominates). */
-        mft_input q;
-        memset(&q, 0, sizeof q);
-        q.Fz = Fz;
-        q.gamma = gamma;
-        q.P = w->pressure;
-        q.omega = omega != 0.0 ? omega : 1e-300; /* 0 would mean "estimate" */
-        q.Vx = (w->tr.direction < 0.0 ? -1.0 : 1.0) * (p->VXLOW > 0.0 ? p->VXLOW : 1.0);
-        status = mft_eval(p, &q, w->mode, &at_load, err);
-        if (status == MFT_OK) {
-            double sx0 = relaxation_length(st->out.sigmax, st->out.Kxk, st->out.Cx);
-            double sy0 = relaxation_length(st->out.sigmay, st->out.Kya, st->out.Cy);
-            double sx1 = relaxation_length(at_load.sigmax, at_load.Kxk, at_load.Cx);
-            double sy1 = relaxation_length(at_load.sigmay, at_load.Kya, at_load.Cy);
-            w->tr.kappa *= sx0 / sx1;
-            w->tr.fed_kappa *= sx0 / sx1;
-            w->tr.tan_alpha *= sy0 / sy1;
-            w->tr.fed_tan_alpha *= sy0 / sy1;
-            model = &at_load;
-        }
+    if (w->have_sigma && w->tr.dynamics != MFT_DYN_STEADY && ws->Fz > 0.0 &&
+        mft_low_speed_weight(p, ws->Vx) < 1.0)
+        status = carry_deflection(w, ws, &at_load, &model, err);
+    if (status != MFT_OK)
+        return status;
+    if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
+        return mft_transient_step_with(&w->tr, p, w->mode, &ti, model, &ws->in, err);
+    return mft_transient_step(&w->tr, p, w->mode, &ti, &ws->in, err);
+}
+
+/* Phase 8: the tyre, mft_eval at the slips, with the low-speed fades of the transient
+ * dynamics and the vertical model's load. */
+static mft_status tyre(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+{
+    const mft_params *p = &w->p;
+    mft_output *o = &ws->o;
+    mft_status status = mft_eval(p, &ws->in, w->mode, o, err);
+    if (status != MFT_OK)
+        return status;
+    w->have_sigma = ws->Fz > 0.0;
+    if (w->tr.dynamics != MFT_DYN_STEADY) {
+        /* MFeval's low-speed model fades My and the residual torque to 0 at standstill; the
+         * transient dynamics evaluate at |Vx| >= VXLOW, so the fade is applied here. */
+        double wl = mft_low_speed_weight(p, ws->Vx);
+        o->My *= wl;
+        /* Below VXLOW the evaluation keeps the last travel direction (transient.c); rolling
+         * resistance opposes the actual one (slow reversing from rest). */
+        if ((ws->Vx < 0.0) != (ws->in.Vx < 0.0))
+            o->My = -o->My;
+        o->Mz -= (1.0 - wl) * o->Mzr;
+        o->Mzr *= wl;
     }
-    if (status == MFT_OK) {
-        if (w->have_sigma && w->tr.dynamics != MFT_DYN_NONLINEAR)
-            status = mft_transient_step_with(&w->tr, p, w->mode, &ti, model, &in, err);
-        else
-            status = mft_transient_step(&w->tr, p, w->mode, &ti, &in, err);
+    o->Fz = ws->Fz;
+    if (!(ws->Fz > 0.0)) {
+        /* Touching with no load (rebound faster than the tyre recovers): no force. */
+        memset(o, 0, sizeof *o);
+        o->Re = ws->Re;
     }
-    mft_output o;
+    return MFT_OK;
+}
+
+/* Phase 9: the state and the wrench: force at C, moments about C and about the centre. */
+static void wrench(mft_ode_wheel *w, const wheel_step *ws)
+{
+    mft_ode_wheel_state *st = &w->st;
+    const mft_output *o = &ws->o;
+    const double *ez = ws->h.normal;
+    st->in_contact = 1;
+    for (int k = 0; k < 3; ++k) {
+        st->contact[k] = ws->h.pos[k];
+        st->ex[k] = ws->ex[k];
+        st->ey[k] = ws->ey[k];
+        st->ez[k] = ez[k];
+    }
+    st->gamma = ws->gamma;
+    st->Rl = ws->h.depth;
+    st->rho = ws->rho;
+    st->rho_dot = ws->rho_dot;
+    st->Re = ws->Re;
+    st->Vx = ws->Vx;
+    st->Vsx = ws->Vsx;
+    st->Vsy = ws->Vy;
+    st->omega = ws->omega;
+    st->psidot = ws->psidot;
+    st->kappa = ws->in.kappa;
+    st->alpha = ws->in.alpha;
+    st->mu_road = w->mu_in_use;
+    st->input = ws->in;
+    st->out = *o;
+    for (int k = 0; k < 3; ++k) {
+        st->force[k] = o->Fx * ws->ex[k] + o->Fy * ws->ey[k] + o->Fz * ez[k];
+        st->torque_patch[k] = o->Mx * ws->ex[k] + o->My * ws->ey[k] + o->Mz * ez[k];
+    }
+    double rxf[3];
+    cross3(ws->r, st->force, rxf);
+    for (int k = 0; k < 3; ++k)
+        st->torque_centre[k] = st->torque_patch[k] + rxf[k];
+}
+
+mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
+{
+    if (!w) {
+        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: NULL wheel");
+        return MFT_ERR_ARGUMENT;
+    }
+    mft_status status = check_dt(w, dt, err);
+    if (status != MFT_OK)
+        return status;
+    w->wrench_ok = 0;
+    wheel_step ws;
+    ws.dt = dt;
+    status = read_body(w, &ws, err);
+    if (status != MFT_OK)
+        return status;
+    ws.mu_scale = 1.0;
+    ws.h = query_ground(w, ws.c, ws.s, &ws.mu_scale);
+    w->st.below_road = ws.h.inside;
+    spin_and_radius(w, &ws);
+    if (!ws.h.found || ws.h.depth >= ws.Romega) {
+        airborne(w);
+        w->st.omega = ws.omega_abs;
+        w->wrench_ok = 1;
+        return MFT_OK;
+    }
+    for (int k = 0; k < 3; ++k)
+        w->n_prev[k] = ws.h.normal[k];
+    if (!contact_frame(&ws)) {
+        airborne(w);
+        w->wrench_ok = 1;
+        return MFT_OK;
+    }
+    contact_velocity(w, &ws);
+    vertical_load(w, &ws);
+    spin_hold(w, &ws);
+    status = slips(w, &ws, err);
     if (status == MFT_OK)
-        status = mft_eval(p, &in, w->mode, &o, err);
+        status = tyre(w, &ws, err);
     if (status != MFT_OK) {
         airborne(w);
         drop_wrench(w);
         return status;
     }
-    w->have_sigma = Fz > 0.0;
-    if (w->tr.dynamics != MFT_DYN_STEADY) {
-        /* MFeval's low-speed model fades My and the residual torque to 0 at standstill; the
-         * transient dynamics evaluate at |Vx| >= VXLOW, so the fade is applied here. */
-        double wl = mft_low_speed_weight(p, Vx);
-        o.My *= wl;
-        /* Below VXLOW the evaluation keeps the last travel direction (transient.c); rolling
-         * resistance opposes the actual one (slow reversing from rest). */
-        if ((Vx < 0.0) != (in.Vx < 0.0))
-            o.My = -o.My;
-        o.Mz -= (1.0 - wl) * o.Mzr;
-        o.Mzr *= wl;
-    }
-    o.Fz = Fz;
-    if (!(Fz > 0.0)) {
-        /* Touching with no load (rebound faster than the tyre recovers): no force. */
-        memset(&o, 0, sizeof o);
-        o.Re = Re;
-    }
-
-    st->in_contact = 1;
-    for (int k = 0; k < 3; ++k) {
-        st->contact[k] = h.pos[k];
-        st->ex[k] = ex[k];
-        st->ey[k] = ey[k];
-        st->ez[k] = ez[k];
-    }
-    st->gamma = gamma;
-    st->Rl = h.depth;
-    st->rho = rho;
-    st->rho_dot = rho_dot;
-    st->Re = Re;
-    st->Vx = Vx;
-    st->Vsx = Vsx;
-    st->Vsy = Vy;
-    st->omega = omega;
-    st->psidot = psidot;
-    st->kappa = in.kappa;
-    st->alpha = in.alpha;
-    st->mu_road = w->mu_in_use;
-    st->input = in;
-    st->out = o;
-    for (int k = 0; k < 3; ++k) {
-        st->force[k] = o.Fx * ex[k] + o.Fy * ey[k] + o.Fz * ez[k];
-        st->torque_patch[k] = o.Mx * ex[k] + o.My * ey[k] + o.Mz * ez[k];
-    }
-    double rxf[3];
-    cross3(r, st->force, rxf);
-    for (int k = 0; k < 3; ++k)
-        st->torque_centre[k] = st->torque_patch[k] + rxf[k];
+    wrench(w, &ws);
     w->wrench_ok = 1;
     return MFT_OK;
 }
