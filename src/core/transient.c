@@ -143,63 +143,83 @@ static double relaxation_length(double sigma, double K, double C)
     return sigma > MFT_TRANSIENT_SIGMA_MIN ? sigma : MFT_TRANSIENT_SIGMA_MIN;
 }
 
-static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
-                            const mft_transient_input *in, const mft_output *model, mft_input *out)
+/* Steady dynamics: the slips straight from the velocities. */
+static void steady_slips(mft_transient *s, const mft_transient_input *in, const mft_output *model,
+                         mft_input *out)
 {
-    base_input(p, mode, in, out);
-    if (s->dynamics == MFT_DYN_STEADY) {
-        double aVx = fabs(in->Vx);
-        s->kappa = aVx > VX_EPS ? -in->Vsx / in->Vx : 0.0; /* (2.5) with MFeval's sign for Vx<0 */
-        s->tan_alpha = aVx > VX_EPS ? in->Vsy / aVx : 0.0; /* (2.12), ISO signs */
-        s->fed_kappa = s->kappa;
-        s->fed_tan_alpha = s->tan_alpha;
-        s->sigmax = model->sigmax;
-        s->sigmay = model->sigmay;
-        out->Vx = in->Vx;
-        out->kappa = s->kappa;
-        out->alpha = atan(s->tan_alpha);
-        return MFT_OK;
-    }
-    if (!(in->Fz > 0.0)) {
-        /* Not in contact: the unloaded carcass has no deflection. */
-        mft_transient_reset(s);
-        out->Vx = eval_speed(p, in->Vx, &s->direction);
-        return MFT_OK;
-    }
-    double sx0 = relaxation_length(model->sigmax, model->Kxk, model->Cx);
-    double sy0 = relaxation_length(model->sigmay, model->Kya, model->Cy);
-    double sx = sx0, sy = sy0, Kx = fabs(model->Kxk), Ky = fabs(model->Kya);
+    double aVx = fabs(in->Vx);
+    s->kappa = aVx > VX_EPS ? -in->Vsx / in->Vx : 0.0; /* (2.5) with MFeval's sign for Vx<0 */
+    s->tan_alpha = aVx > VX_EPS ? in->Vsy / aVx : 0.0; /* (2.12), ISO signs */
+    s->fed_kappa = s->kappa;
+    s->fed_tan_alpha = s->tan_alpha;
+    s->sigmax = model->sigmax;
+    s->sigmay = model->sigmay;
+    out->Vx = in->Vx;
+    out->kappa = s->kappa;
+    out->alpha = atan(s->tan_alpha);
+}
+
+/* Relaxation lengths and slip stiffnesses of a step: the model's (sx0, sy0), and those in use
+ * (the nonlinear dynamics scale both by the tangent/initial stiffness ratio). */
+typedef struct relax_use {
+    double sx0, sy0, sx, sy, Kx, Ky;
+} relax_use;
+
+static relax_use relaxation_in_use(const mft_transient *s, const mft_output *model)
+{
+    relax_use r;
+    r.sx0 = relaxation_length(model->sigmax, model->Kxk, model->Cx);
+    r.sy0 = relaxation_length(model->sigmay, model->Kya, model->Cy);
+    r.sx = r.sx0;
+    r.sy = r.sy0;
+    r.Kx = fabs(model->Kxk);
+    r.Ky = fabs(model->Kya);
     if (s->dynamics == MFT_DYN_NONLINEAR) {
-        sx = sx0 * s->ratio_x;
-        sy = sy0 * s->ratio_y;
-        if (sx < MFT_TRANSIENT_SIGMA_MIN)
-            sx = MFT_TRANSIENT_SIGMA_MIN;
-        if (sy < MFT_TRANSIENT_SIGMA_MIN)
-            sy = MFT_TRANSIENT_SIGMA_MIN;
-        Kx *= s->ratio_x;
-        Ky *= s->ratio_y;
+        r.sx = r.sx0 * s->ratio_x;
+        r.sy = r.sy0 * s->ratio_y;
+        if (r.sx < MFT_TRANSIENT_SIGMA_MIN)
+            r.sx = MFT_TRANSIENT_SIGMA_MIN;
+        if (r.sy < MFT_TRANSIENT_SIGMA_MIN)
+            r.sy = MFT_TRANSIENT_SIGMA_MIN;
+        r.Kx *= s->ratio_x;
+        r.Ky *= s->ratio_y;
     }
+    return r;
+}
+
+/* The lag over the step, (7.9) and (7.6) solved exactly for inputs held over dt. Returns the
+ * slip velocities predicted for the end of the step (Vp[0] longitudinal, Vp[1] lateral) and
+ * the low-speed damping as slip per slip velocity (d[0], d[1]). */
+static void advance(mft_transient *s, const mft_params *p, const mft_transient_input *in,
+                    const relax_use *r, double Vp[2], double d[2])
+{
     /* Low-speed carcass damping c = damping*C below VXLOW, as slip: damping*Vs/sigma0. */
     double Wvlow = 1.0 - mft_low_speed_weight(p, in->Vx);
-    double dx = Wvlow * s->damping / sx0, dy = Wvlow * s->damping / sy0;
+    d[0] = Wvlow * s->damping / r->sx0;
+    d[1] = Wvlow * s->damping / r->sy0;
     double ex, gx, ey, gy;
-    relax_coeffs(sx, in->Vx, in->dt, &ex, &gx);
-    relax_coeffs(sy, in->Vx, in->dt, &ey, &gy);
+    relax_coeffs(r->sx, in->Vx, in->dt, &ex, &gx);
+    relax_coeffs(r->sy, in->Vx, in->dt, &ey, &gy);
     /* Longitudinal in kappa: Fx grows with kappa and accelerates Vsx, which drives kappa down.
      * Lateral in -tan(alpha): Fy ~ -|Kya| tan(alpha) accelerates Vsy, which drives -tan(alpha)
-     * down. Vpx, Vpy: the slip velocities predicted for the end of the step. */
-    double Vpx =
-        predicted_speed(in->Vsx, s->kappa, s->fed_kappa, ex, gx, dx, Kx, in->mobility_x, in->dt);
-    double Vpy = predicted_speed(in->Vsy, -s->tan_alpha, -s->fed_tan_alpha, ey, gy, dy, Ky,
-                                 in->mobility_y, in->dt);
-    s->kappa = ex * s->kappa - gx * Vpx;         /* (7.9) */
-    s->tan_alpha = ey * s->tan_alpha + gy * Vpy; /* (7.6), ISO signs */
-    /* Sliding bounds the deflection. At speed the state stays inside the file's slip ranges.
-     * At standstill it is a real carcass deflection u = sigma*slip, which the patch cannot hold
-     * beyond the friction limit C*u = mu*Fz, i.e. |slip| <= mu*Fz/K: without this a wheel
-     * that skids to a stop would keep u = sigma*kappa' (7 cm at kappa' = -1) and spring the
-     * vehicle back at up to 1 m/s. The bound opens with MFeval's low-speed weight up to
-     * VXLOW. */
+     * down. */
+    Vp[0] = predicted_speed(in->Vsx, s->kappa, s->fed_kappa, ex, gx, d[0], r->Kx, in->mobility_x,
+                            in->dt);
+    Vp[1] = predicted_speed(in->Vsy, -s->tan_alpha, -s->fed_tan_alpha, ey, gy, d[1], r->Ky,
+                            in->mobility_y, in->dt);
+    s->kappa = ex * s->kappa - gx * Vp[0];         /* (7.9) */
+    s->tan_alpha = ey * s->tan_alpha + gy * Vp[1]; /* (7.6), ISO signs */
+}
+
+/* Sliding bounds the deflection. At speed the state stays inside the file's slip ranges. At
+ * standstill it is a real carcass deflection u = sigma*slip, which the patch cannot hold beyond
+ * the friction limit C*u = mu*Fz, i.e. |slip| <= mu*Fz/K: without this a wheel that skids to a
+ * stop would keep u = sigma*kappa' (7 cm at kappa' = -1) and spring the vehicle back at up to
+ * 1 m/s. The bound opens with MFeval's low-speed weight up to VXLOW. bounds: kappa min, max,
+ * tan(alpha) min, max. */
+static void slip_bounds(const mft_params *p, const mft_transient_input *in, const mft_output *model,
+                        double bounds[4])
+{
     double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
     double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
     double kmin = p->KPUMIN, kmax = p->KPUMAX;
@@ -217,12 +237,37 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
             amax = open_bound(tsat, amax, wl);
         }
     }
-    s->kappa = clamp(s->kappa, kmin, kmax);
-    s->tan_alpha = clamp(s->tan_alpha, amin, amax);
-    s->sigmax = sx;
-    s->sigmay = sy;
-    s->fed_kappa = clamp(s->kappa - dx * Vpx, p->KPUMIN, p->KPUMAX); /* damping may add */
-    s->fed_tan_alpha = clamp(s->tan_alpha + dy * Vpy, amin, amax);
+    bounds[0] = kmin;
+    bounds[1] = kmax;
+    bounds[2] = amin;
+    bounds[3] = amax;
+}
+
+static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
+                            const mft_transient_input *in, const mft_output *model, mft_input *out)
+{
+    base_input(p, mode, in, out);
+    if (s->dynamics == MFT_DYN_STEADY) {
+        steady_slips(s, in, model, out);
+        return MFT_OK;
+    }
+    if (!(in->Fz > 0.0)) {
+        /* Not in contact: the unloaded carcass has no deflection. */
+        mft_transient_reset(s);
+        out->Vx = eval_speed(p, in->Vx, &s->direction);
+        return MFT_OK;
+    }
+    const relax_use r = relaxation_in_use(s, model);
+    double Vp[2], d[2], b[4];
+    advance(s, p, in, &r, Vp, d);
+    slip_bounds(p, in, model, b);
+    s->kappa = clamp(s->kappa, b[0], b[1]);
+    s->tan_alpha = clamp(s->tan_alpha, b[2], b[3]);
+    s->sigmax = r.sx;
+    s->sigmay = r.sy;
+    /* What the tyre is evaluated at: the state plus the low-speed damping. */
+    s->fed_kappa = clamp(s->kappa - d[0] * Vp[0], p->KPUMIN, p->KPUMAX); /* damping may add */
+    s->fed_tan_alpha = clamp(s->tan_alpha + d[1] * Vp[1], b[2], b[3]);
     out->Vx = eval_speed(p, in->Vx, &s->direction);
     /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
      * force has the sign of the deflection. */
