@@ -242,10 +242,14 @@ static void usage(FILE *f)
         "usage: mft-sim MANOEUVRE [--vehicle FILE] [--tyre FILE | --tyre-front FILE\n"
         "                [--tyre-rear FILE]] [--set SECTION.KEY=VALUE]... [--param NAME=VALUE]...\n"
         "                [--dt S] [--turn left|right] [--mode NNN] [--dynamics D] [--mu X]\n"
-        "                [--sample S] [--no-plots] [--quiet] --out DIR\n"
+        "                [--sample S] [--no-plots] [--no-trajectory] [--quiet] --out DIR\n"
         "       mft-sim steady --radius R [--speed V | --ay-step S] [vehicle options] --out DIR\n"
         "       mft-sim compare MANOEUVRE [options] [--jobs N] --tyre A --tyre B ... --out DIR\n"
         "       mft-sim compare MANOEUVRE [options] --out DIR --case NAME [options] --case ...\n"
+        "       mft-sim plan KEY=VALUES... [--out PLAN.csv]\n"
+        "       mft-sim sweep PLAN.csv --out DIR [--jobs N] [--shard I/N] [--retry-failed]\n"
+        "                [--plots] [--trajectory] [--quiet]\n"
+        "       mft-sim collect DIR [--metric NAME]... [--max-curves N] [--no-plots] [--quiet]\n"
         "       mft-sim --help\n",
         f);
 }
@@ -345,6 +349,7 @@ static void help(void)
            "  --dynamics D           tyre slip dynamics: steady, linear (default), nonlinear\n"
            "  --mu X                 road friction scale (default 1)\n"
            "  --no-plots             write plots.gp but do not run gnuplot\n"
+           "  --no-trajectory        do not write trajectory.csv (metrics and tables only)\n"
            "  --quiet                no progress on stderr\n"
            "  --out DIR              output directory (required)\n"
            "\ncompare runs several configurations of one manoeuvre in parallel processes\n"
@@ -353,6 +358,17 @@ static void help(void)
            "Options before the first --case are common to every configuration. Each\n"
            "`--case NAME` starts one configuration whose options follow it. Without --case,\n"
            "every --tyre (or --vehicle) value given is one configuration.\n"
+           "\nplan expands a grid into a plan CSV (one row per run): KEY=a,b,c (a list),\n"
+           "KEY=START:STOP:COUNT (COUNT values evenly spaced, ends included) or KEY=VALUE (a\n"
+           "constant); every combination, the first key varying slowest. Keys: manoeuvre,\n"
+           "vehicle, tyre, tyre-front, tyre-rear, SECTION.KEY (--set), param.NAME (--param), and\n"
+           "dt, sample, turn, mode, dynamics, mu, radius, speed, ay-step, ay-linear (options).\n"
+           "sweep runs every row of a plan (--shard I/N: the rows I, I+N, I+2N ...) into\n"
+           "DIR/run-NNNNNN/ (metrics, tables, run.json with the row's hash, exit status and\n"
+           "error), --jobs N at a time (default: the cores); finished runs are skipped, so a\n"
+           "killed sweep resumes where it stopped. collect merges every run into\n"
+           "DIR/collect.csv and DIR/collect.md (plan columns beside the metrics) and draws a\n"
+           "metric against each swept key and the main curves overlaid (docs/sweeps.md).\n"
            "\nProgress goes to stderr for runs longer than a second, with the wall time at the\n"
            "end; files contain no time stamps: the same command writes the same bytes.\n"
            "\nExit status: 0 success; 1 unreadable or bad vehicle or tyre file, or an output that\n"
@@ -398,6 +414,9 @@ int sim_parse(int argc, char **argv, int first, sim_config *c, char *msg, size_t
             takes = 0;
         } else if (strcmp(a, "--quiet") == 0) {
             c->quiet = 1;
+            takes = 0;
+        } else if (strcmp(a, "--no-trajectory") == 0) {
+            c->no_trajectory = 1;
             takes = 0;
         } else if (!v) {
             snprintf(msg, msg_size, "%s: %s", a,
@@ -652,13 +671,13 @@ static FILE *open_out(const char *dir, const char *name)
 static void on_sample(void *user, const mft_vehicle_state *state)
 {
     sim_output *o = user;
+    o->samples++;
     if (!o->traj)
         return;
     mft_sample s;
     mft_sample_from_state(state, &s);
     if (mft_sample_write_row(o->traj, &s, 0, NULL) != MFT_OK)
         o->io_error = 1;
-    o->samples++;
 }
 
 /* A table name becomes a file name: keep [A-Za-z0-9_-] only. */
@@ -855,10 +874,12 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
     memset(&o, 0, sizeof o);
     o.cfg = c;
     o.wall0 = o.last_progress = sim_wall();
-    o.traj = open_out(c->out, "trajectory.csv");
-    if (!o.traj)
-        return SIM_EXIT_FAIL;
-    mft_sample_write_header(o.traj, NULL);
+    if (!c->no_trajectory) {
+        o.traj = open_out(c->out, "trajectory.csv");
+        if (!o.traj)
+            return SIM_EXIT_FAIL;
+        mft_sample_write_header(o.traj, NULL);
+    }
 
     mft_sim_setup setup = mft_sim_setup_default();
     setup.vehicle = &s->vp;
@@ -888,7 +909,10 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
         /* A run's error has no file: its message (with the simulated time) alone. */
         sim_copy(message, sizeof message, err.message);
         code = res.aborted ? SIM_EXIT_BLOWUP : SIM_EXIT_FAIL;
-        if (res.aborted)
+        if (res.aborted && c->no_trajectory)
+            fprintf(stderr, "mft-sim: %s: the run blew up: %s\n", mft_manoeuvre_name(s->man.kind),
+                    message);
+        else if (res.aborted)
             fprintf(stderr,
                     "mft-sim: %s: the run blew up: %s\n"
                     "mft-sim: the trajectory up to then is in %s/trajectory.csv (%ld samples)\n",
@@ -935,7 +959,7 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
     json_bool(&w, "aborted", res.aborted);
     json_close(&w, '}');
     json_config(&w, c, s);
-    json_tables(&w, &o, 1);
+    json_tables(&w, &o, !c->no_trajectory);
     json_close(&w, '}');
     if (mft_json_finish(&w, NULL) != MFT_OK)
         io_bad = 1;
@@ -946,7 +970,8 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
     const char *traj_cols[MFT_SAMPLE_COLUMNS];
     for (int i = 0; i < MFT_SAMPLE_COLUMNS; ++i)
         traj_cols[i] = mft_sample_column(i)->name;
-    sim_plots(c->out, c, &s->man, o.tables, o.n_tables, traj_cols, MFT_SAMPLE_COLUMNS);
+    sim_plots(c->out, c, &s->man, o.tables, o.n_tables, traj_cols,
+              c->no_trajectory ? 0 : MFT_SAMPLE_COLUMNS);
     if (!c->quiet && res.sim_time > 0)
         fprintf(stderr, "mft-sim: %s: %.3g s simulated in %.3g s wall (%.3gx real time)\n",
                 mft_manoeuvre_name(s->man.kind), res.sim_time, wall,
@@ -1149,6 +1174,12 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "compare") == 0)
         return sim_compare_main(argc, argv);
+    if (strcmp(argv[1], "plan") == 0)
+        return sim_plan_main(argc, argv);
+    if (strcmp(argv[1], "sweep") == 0)
+        return sim_sweep_main(argc, argv);
+    if (strcmp(argv[1], "collect") == 0)
+        return sim_collect_main(argc, argv);
     for (int i = 2; i < argc; ++i)
         if (strcmp(argv[i], "--help") == 0) {
             help();

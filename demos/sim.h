@@ -4,6 +4,7 @@
 #define MFT_SIM_H
 
 #include <stdio.h>
+#include <sys/types.h>
 
 #include "mftyre/manoeuvre.h"
 #include "mftyre/vehicle.h"
@@ -41,6 +42,7 @@ typedef struct sim_config {
     mft_dynamics dynamics;
     const char *out;
     int no_plots, quiet;
+    int no_trajectory; /* --no-trajectory: trajectory.csv not written (sweeps) */
     /* steady only */
     double radius, speed, ay_step, ay_linear;
 } sim_config;
@@ -69,6 +71,39 @@ int sim_run_gnuplot(const char *dir, const char *script);
 
 /// mft-sim compare ...: argv[0] is the program, argv[1] "compare". Returns the exit code.
 int sim_compare_main(int argc, char **argv);
+
+/// mft-sim plan / sweep / collect (sim_sweep.c): argv[1] names the command. Exit code.
+int sim_plan_main(int argc, char **argv);
+int sim_sweep_main(int argc, char **argv);
+int sim_collect_main(int argc, char **argv);
+
+/// Starts `self argv[1]...` in a child process with stdout and stderr to log_path (created or
+/// truncated); on Linux the child is killed when its parent dies. The child's pid, or -1.
+pid_t sim_spawn(const char *self, char *const *argv, const char *log_path);
+
+/// This program's path (/proc/self/exe, else argv0) into buf.
+void sim_self_exe(char *buf, size_t size, const char *argv0);
+
+/// Word for a run's exit code in tables: ok, aborted, bad options, no equilibrium, failed.
+const char *sim_status_word(int code);
+
+/// Writes s as one CSV field (quoted when it holds a comma, a quote or a newline).
+void sim_csv_field(FILE *f, const char *s);
+
+/// Called once per row of a metrics.csv (name, value as written, unit).
+typedef void (*sim_metric_fn)(void *user, const char *name, const char *value, const char *unit);
+
+/// Reads dir/metrics.csv row by row into fn; 0, or -1 when the file cannot be read.
+int sim_read_metrics(const char *dir, sim_metric_fn fn, void *user);
+
+/// Writes dir/script, a gnuplot script that draws the manoeuvre's main curve (skidpad and
+/// steady: steering-wheel angle against ay, qs_ curve dashed; step-steer, sine-dwell: yaw rate
+/// over time; lane-change: path; braking, acceleration: speed) of n runs overlaid into dir/png;
+/// rel[i] is a run's directory relative to dir, label[i] its key title. Runs gnuplot when
+/// draw. 0 on success, 1 when the script cannot be written or gnuplot failed (said on stderr).
+int sim_overlay_plot(const char *dir, const char *script, const char *png, const char *title,
+                     const char *manoeuvre, int n, const char *const *rel, const char *const *label,
+                     int draw);
 
 /// Parses the options of one run from argv[first..argc-1] (argv[first - 1] names the
 /// manoeuvre). 0 on success; else a message in msg and SIM_EXIT_USAGE.

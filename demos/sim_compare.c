@@ -14,7 +14,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/wait.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <unistd.h>
 
 #include "sim.h"
@@ -193,13 +197,23 @@ static int child_argv(const cmp_state *s, const cmp_case *c, const char *self, c
     return n;
 }
 
-static pid_t spawn(const char *self, char **argv, const char *log_path)
+pid_t sim_spawn(const char *self, char *const *argv, const char *log_path)
 {
     fflush(stdout);
     fflush(stderr);
+#ifdef __linux__
+    pid_t parent = getpid();
+#endif
     pid_t pid = fork();
     if (pid != 0)
         return pid;
+#ifdef __linux__
+    /* A child must not outlive a killed sweep or compare: a restarted one would run the same
+     * configuration into the same directory while the orphan still writes there. */
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent)
+        _exit(SIM_EXIT_FAIL);
+#endif
     int fd = open(log_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     if (fd >= 0) {
         dup2(fd, STDOUT_FILENO);
@@ -211,14 +225,22 @@ static pid_t spawn(const char *self, char **argv, const char *log_path)
     _exit(SIM_EXIT_FAIL);
 }
 
-/* Reads run-N/metrics.csv (name,value,unit) into the case and the union list of metrics. */
-static void read_metrics(cmp_state *s, cmp_case *c)
+void sim_self_exe(char *buf, size_t size, const char *argv0)
+{
+    ssize_t len = readlink("/proc/self/exe", buf, size - 1);
+    if (len > 0)
+        buf[len] = '\0';
+    else
+        sim_copy(buf, size, argv0);
+}
+
+int sim_read_metrics(const char *dir, sim_metric_fn fn, void *user)
 {
     char path[SIM_PATH_MAX + 16], line[LINE_MAX_LEN];
-    snprintf(path, sizeof path, "%s/metrics.csv", c->dir);
+    snprintf(path, sizeof path, "%s/metrics.csv", dir);
     FILE *f = fopen(path, "r");
     if (!f)
-        return;
+        return -1;
     int first = 1;
     while (fgets(line, sizeof line, f)) {
         line[strcspn(line, "\r\n")] = '\0';
@@ -231,23 +253,43 @@ static void read_metrics(cmp_state *s, cmp_case *c)
         if (!c2)
             continue;
         *c1 = *c2 = '\0';
-        int k = 0;
-        while (k < s->n_metrics && strcmp(s->metric[k], line) != 0)
-            ++k;
-        if (k == s->n_metrics) {
-            if (k >= MAX_METRICS)
-                continue;
-            sim_copy(s->metric[k], SIM_NAME_MAX, line);
-            sim_copy(s->unit[k], SIM_NAME_MAX, c2 + 1);
-            s->n_metrics++;
-        }
-        sim_copy(c->value[k], sizeof c->value[k], c1 + 1);
-        c->has[k] = 1;
+        fn(user, line, c1 + 1, c2 + 1);
     }
     fclose(f);
+    return 0;
 }
 
-static void csv_field(FILE *f, const char *s)
+/* One metric of run-N/metrics.csv into the case and the union list of metrics. */
+typedef struct cmp_read {
+    cmp_state *s;
+    cmp_case *c;
+} cmp_read;
+
+static void on_metric(void *user, const char *name, const char *value, const char *unit)
+{
+    cmp_read *r = user;
+    cmp_state *s = r->s;
+    int k = 0;
+    while (k < s->n_metrics && strcmp(s->metric[k], name) != 0)
+        ++k;
+    if (k == s->n_metrics) {
+        if (k >= MAX_METRICS)
+            return;
+        sim_copy(s->metric[k], SIM_NAME_MAX, name);
+        sim_copy(s->unit[k], SIM_NAME_MAX, unit);
+        s->n_metrics++;
+    }
+    sim_copy(r->c->value[k], sizeof r->c->value[k], value);
+    r->c->has[k] = 1;
+}
+
+static void read_metrics(cmp_state *s, cmp_case *c)
+{
+    cmp_read r = {s, c};
+    sim_read_metrics(c->dir, on_metric, &r);
+}
+
+void sim_csv_field(FILE *f, const char *s)
 {
     if (strpbrk(s, ",\"\n")) {
         fputc('"', f);
@@ -270,7 +312,7 @@ static void case_options(const cmp_case *c, char *buf, size_t size)
         n += (size_t)snprintf(buf + n, size - n, "%s%s", i ? " " : "", c->arg[i]);
 }
 
-static const char *status_word(int code)
+const char *sim_status_word(int code)
 {
     switch (code) {
     case SIM_EXIT_OK:
@@ -303,9 +345,9 @@ static int write_tables(const cmp_state *s)
         const cmp_case *c = &s->cases[i];
         case_options(c, opts, sizeof opts);
         fprintf(f, "run-%d,", i + 1);
-        csv_field(f, c->label);
-        fprintf(f, ",%s,", status_word(c->exit_code));
-        csv_field(f, opts);
+        sim_csv_field(f, c->label);
+        fprintf(f, ",%s,", sim_status_word(c->exit_code));
+        sim_csv_field(f, opts);
         for (int k = 0; k < s->n_metrics; ++k)
             fprintf(f, ",%s", c->has[k] ? c->value[k] : "");
         fputc('\n', f);
@@ -330,10 +372,10 @@ static int write_tables(const cmp_state *s)
         case_options(&s->cases[i], opts, sizeof opts);
         if (opts[0])
             fprintf(f, "- run-%d, **%s**: `%s` (%s)\n", i + 1, s->cases[i].label, opts,
-                    status_word(s->cases[i].exit_code));
+                    sim_status_word(s->cases[i].exit_code));
         else
             fprintf(f, "- run-%d, **%s**: the common options only (%s)\n", i + 1, s->cases[i].label,
-                    status_word(s->cases[i].exit_code));
+                    sim_status_word(s->cases[i].exit_code));
     }
     fputs("\n| metric | unit |", f);
     for (int i = 0; i < s->n_cases; ++i)
@@ -378,10 +420,11 @@ static int csv_has_column(const char *file, const char *col)
     return found;
 }
 
-static int write_plot(const cmp_state *s)
+int sim_overlay_plot(const char *dir, const char *script, const char *png, const char *title,
+                     const char *manoeuvre, int n, const char *const *rel, const char *const *label,
+                     int draw)
 {
-    int kind =
-        strcmp(s->manoeuvre, "steady") == 0 ? SIM_KIND_STEADY : mft_manoeuvre_find(s->manoeuvre);
+    int kind = strcmp(manoeuvre, "steady") == 0 ? SIM_KIND_STEADY : mft_manoeuvre_find(manoeuvre);
     /* The main curve of each manoeuvre: file, x, y expression, labels. */
     const char *file = "trajectory.csv", *x = "t", *y = "(column(\"yaw_rate\")*deg)";
     const char *xl = "t (s)", *yl = "yaw rate (deg/s)", *qs = NULL;
@@ -395,14 +438,13 @@ static int write_plot(const cmp_state *s)
         y = "(sqrt(column(\"vx\")**2+column(\"vy\")**2))", yl = "speed (m/s)";
     }
     char path[SIM_PATH_MAX + 16];
-    snprintf(path, sizeof path, "%s/compare.gp", s->out);
+    snprintf(path, sizeof path, "%s/%s", dir, script);
     FILE *g = fopen(path, "w");
     if (!g) {
         fprintf(stderr, "mft-sim: cannot write %s: %s\n", path, strerror(errno));
         return 1;
     }
-    fprintf(g, "# compare.gp: mft-sim compare %s; redraw with `gnuplot compare.gp` here.\n",
-            s->manoeuvre);
+    fprintf(g, "# %s: %s; redraw with `gnuplot %s` here.\n", script, title, script);
     fprintf(g,
             "set datafile separator \",\"\n"
             "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
@@ -410,33 +452,48 @@ static int write_plot(const cmp_state *s)
             "} else {\n"
             "    set terminal png size 1000,700 noenhanced\n"
             "}\n"
-            "set output \"compare.png\"\nset grid\nset key top left\ndeg = 180.0/pi\n"
-            "set title \"mft-sim compare %s: %s per configuration\"\nset xlabel \"%s\"\n"
+            "set output \"%s\"\nset grid\nset key top left\ndeg = 180.0/pi\n"
+            "set title \"%s: %s per configuration\"\nset xlabel \"%s\"\n"
             "set ylabel \"%s\"\nplot ",
-            s->manoeuvre, yl, xl, yl);
-    int n = 0;
-    for (int i = 0; i < s->n_cases; ++i) {
-        char data[SIM_PATH_MAX + 32], rel[64];
-        snprintf(rel, sizeof rel, "run-%d/%s", i + 1, file);
-        snprintf(data, sizeof data, "%s/%s", s->out, rel);
+            png, title, yl, xl, yl);
+    int drawn = 0;
+    for (int i = 0; i < n; ++i) {
+        char data[SIM_PATH_MAX * 2 + 32], rel_file[SIM_PATH_MAX + 32];
+        snprintf(rel_file, sizeof rel_file, "%s/%s", rel[i], file);
+        snprintf(data, sizeof data, "%s/%s", dir, rel_file);
         if (access(data, R_OK) != 0)
             continue;
         fprintf(g, "%s\"%s\" using \"%s\":%s with lines lw 2 lc %d title \"%s\"",
-                n++ ? ", \\\n     " : "", rel, x, y, i + 1, s->cases[i].label);
+                drawn++ ? ", \\\n     " : "", rel_file, x, y, i + 1, label[i]);
         if (qs && csv_has_column(data, "qs_steer"))
             fprintf(g,
                     ", \\\n     \"%s\" using \"%s\":%s with lines dt 2 lc %d title \"%s "
                     "(quasi-static)\"",
-                    rel, x, qs, i + 1, s->cases[i].label);
+                    rel_file, x, qs, i + 1, label[i]);
     }
-    if (n == 0)
+    if (drawn == 0)
         fputs("0 notitle", g);
     fputc('\n', g);
     if ((ferror(g) | fclose(g)) != 0)
         return 1;
-    if (s->no_plots)
+    if (!draw)
         return 0;
-    return sim_run_gnuplot(s->out, "compare.gp");
+    return sim_run_gnuplot(dir, script);
+}
+
+static int write_plot(const cmp_state *s)
+{
+    static char rel_buf[MAX_CASES][32];
+    const char *rel[MAX_CASES], *label[MAX_CASES];
+    for (int i = 0; i < s->n_cases; ++i) {
+        snprintf(rel_buf[i], sizeof rel_buf[i], "run-%d", i + 1);
+        rel[i] = rel_buf[i];
+        label[i] = s->cases[i].label;
+    }
+    char title[SIM_NAME_MAX + 32];
+    snprintf(title, sizeof title, "mft-sim compare %s", s->manoeuvre);
+    return sim_overlay_plot(s->out, "compare.gp", "compare.png", title, s->manoeuvre, s->n_cases,
+                            rel, label, !s->no_plots);
 }
 
 int sim_compare_main(int argc, char **argv)
@@ -452,11 +509,7 @@ int sim_compare_main(int argc, char **argv)
         return SIM_EXIT_USAGE;
     }
     static char self[SIM_PATH_MAX];
-    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (len > 0)
-        self[len] = '\0';
-    else
-        sim_copy(self, sizeof self, argv[0]);
+    sim_self_exe(self, sizeof self, argv[0]);
 
     /* Every configuration is checked here first (options, files, --set, --param), so that a
      * typo fails at once and not after the other runs. */
@@ -490,7 +543,7 @@ int sim_compare_main(int argc, char **argv)
             char *av[MAX_ARGS * 2 + 8], log_path[SIM_PATH_MAX + 16];
             child_argv(&s, c, self, av);
             snprintf(log_path, sizeof log_path, "%s/log.txt", c->dir);
-            c->pid = spawn(self, av, log_path);
+            c->pid = sim_spawn(self, av, log_path);
             if (c->pid < 0) {
                 fprintf(stderr, "mft-sim: compare: fork: %s\n", strerror(errno));
                 c->exit_code = SIM_EXIT_FAIL;
@@ -513,7 +566,7 @@ int sim_compare_main(int argc, char **argv)
             c->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : SIM_EXIT_FAIL;
             if (!s.quiet || c->exit_code)
                 fprintf(stderr, "mft-sim: compare: run-%d (%s): %s after %.1f s%s%s%s\n", i + 1,
-                        c->label, status_word(c->exit_code), sim_wall() - t0,
+                        c->label, sim_status_word(c->exit_code), sim_wall() - t0,
                         c->exit_code ? " (see " : "", c->exit_code ? c->dir : "",
                         c->exit_code ? "/log.txt)" : "");
         }

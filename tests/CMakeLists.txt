@@ -56,3 +56,18 @@ if(TARGET test_veh_sim_cli AND TARGET mft-sim)
     MFT_SIM_TMP="${CMAKE_CURRENT_BINARY_DIR}/sim-cli-tmp")
   add_dependencies(test_veh_sim_cli mft-sim)
 endif()
+
+# mft-sim plan / sweep / collect (tests/test_sweep.sh: resumed after SIGTERM and SIGKILL,
+# sharded, under GNU parallel) and the Slurm job array on a private single-node cluster
+# (tests/test_sweep_slurm.sh; skipped, exit 77, without slurm-wlm and munge or as non-root).
+# Shell scripts: they kill and restart sweeps, and drive GNU parallel and Slurm.
+find_program(MFT_BASH bash)
+if(TARGET mft-sim AND MFT_BASH)
+  add_test(NAME test_veh_sweep COMMAND ${MFT_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.sh
+    $<TARGET_FILE:mft-sim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep-tmp)
+  add_test(NAME test_veh_sweep_slurm COMMAND ${MFT_BASH}
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_slurm.sh $<TARGET_FILE:mft-sim> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm-tmp)
+  set_tests_properties(test_veh_sweep test_veh_sweep_slurm PROPERTIES SKIP_RETURN_CODE 77
+    TIMEOUT 900)
+endif()
