@@ -273,14 +273,12 @@ static void skidpad_left_right(void)
  * transfer on the toe and camber forces): 5 % (the brief). */
 #define US_REL_TOL 0.05
 
-static void skidpad_understeer_500m(void)
+/* The skidpad on R = 500 m at low ay (0.1 .. 0.6 m/s2, V 7 .. 17 m/s): on a constant radius the
+ * speed rises with ay, and what grows with V^2 (drag on the driven front wheels, its load
+ * transfer) is not in a linear model at one speed; here it is below 1 %. */
+static mft_manoeuvre skidpad_linear_range(void)
 {
     mft_manoeuvre m = man("skidpad");
-    collect *c = calloc(1, sizeof *c);
-    mft_manoeuvre_result r;
-    /* Low ay (0.1 .. 0.6 m/s2, V 7 .. 17 m/s): on a constant radius the speed rises with ay, and
-     * what grows with V^2 (drag on the driven front wheels, its load transfer) is not in a linear
-     * model at one speed; here it is below 1 %. */
     set(&m, "radius", 500);
     set(&m, "ay_start", 0.1);
     set(&m, "ay_step", 0.1);
@@ -288,6 +286,14 @@ static void skidpad_understeer_500m(void)
     set(&m, "ay_linear", 0.6);
     set(&m, "settle_time", 2);
     set(&m, "window", 1.5);
+    return m;
+}
+
+static void skidpad_understeer_500m(void)
+{
+    mft_manoeuvre m = skidpad_linear_range();
+    collect *c = calloc(1, sizeof *c);
+    mft_manoeuvre_result r;
     if (run(&m, 1, "steady", c, &r) == MFT_OK) {
         double u = metric(&m, &r, "understeer_gradient");
         double u_lin = st.understeer_gradient_lin_mz * gravity / DEG;
@@ -329,16 +335,9 @@ static void skidpad_understeer_500m_plain_bicycle(void)
     mft_vehicle_static plain;
     mft_error err;
     CHECK(mft_vehicle_static_compute(&vehicle, tyres, &plain, &err) == MFT_OK);
-    mft_manoeuvre m = man("skidpad");
+    mft_manoeuvre m = skidpad_linear_range();
     collect *c = calloc(1, sizeof *c);
     mft_manoeuvre_result r;
-    set(&m, "radius", 500);
-    set(&m, "ay_start", 0.1);
-    set(&m, "ay_step", 0.1);
-    set(&m, "ay_max", 0.6);
-    set(&m, "ay_linear", 0.6);
-    set(&m, "settle_time", 2);
-    set(&m, "window", 1.5);
     if (run(&m, 1, "steady", c, &r) == MFT_OK) {
         double u = metric(&m, &r, "understeer_gradient");
         double u_bic = plain.understeer_gradient_mz * gravity / DEG;
