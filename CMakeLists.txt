@@ -198,6 +198,10 @@ if(MFT_HAVE_ODE)
   configure_file(cmake/mftyre_ode.pc.in ${PROJECT_BINARY_DIR}/mftyre_ode.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/mftyre_ode.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
+if(MFT_HAVE_VEHICLE)
+  configure_file(cmake/mftyre_vehicle.pc.in ${PROJECT_BINARY_DIR}/mftyre_vehicle.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/mftyre_vehicle.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
 install(DIRECTORY tyres/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mftyre/tyres FILES_MATCHING PATTERN "*.tir" PATTERN "README.md")
 
 # ---- bindings ------------------------------------------------------------------------------------

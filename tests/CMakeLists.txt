@@ -71,3 +71,12 @@ if(TARGET mft-sim AND MFT_BASH)
   set_tests_properties(test_veh_sweep test_veh_sweep_slurm PROPERTIES SKIP_RETURN_CODE 77
     TIMEOUT 900)
 endif()
+
+# The vehicle example of the README (docs/example_vehicle.c): the car in the caller's own world.
+if(MFT_HAVE_VEHICLE)
+  add_executable(docs_example_vehicle ${PROJECT_SOURCE_DIR}/docs/example_vehicle.c)
+  target_link_libraries(docs_example_vehicle PRIVATE mftyre_vehicle mft_warnings)
+  add_test(NAME docs_example_vehicle COMMAND docs_example_vehicle demos/vehicles/passenger.veh
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_example_vehicle PROPERTIES PASS_REGULAR_EXPRESSION "^t 5.0 s  x ")
+endif()
