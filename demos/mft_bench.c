@@ -9,6 +9,10 @@
  * the full vehicle step against a bare dWorldStep and the real-time factor of a 60 s skidpad
  * (bench_vehicle.c).
  *
+ * The batch-* lines time mft_eval_batch (the lane-parallel evaluator at the level simd-isa names;
+ * MFT_SIMD=scalar|avx2|avx512 lowers it) against its vector transcendental calls alone, and
+ * wheels4-step four ODE wheels stepped by one mft_ode_wheels_step (docs/simd.md).
+ *
  * usage: mft-bench [--tyres DIR]   (DIR defaults to "tyres": run it from the source tree)
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
@@ -22,6 +26,8 @@
 #include "mftyre/mftyre.h"
 /* The core's private arctangent, so that the floor calls what mf.c calls (in-tree tool). */
 #include "../src/core/fastmath.h"
+/* The lane-parallel evaluator's level and floor (batch-* lines). */
+#include "../src/core/mf_simd.h"
 
 #ifdef MFT_BENCH_WHEEL
 /// Times the ODE wheel step (demos/bench_wheel.c) and reports it as (name, ns per step).
@@ -226,6 +232,113 @@ static void report_vehicle(const char *name, double value, const char *unit, con
 }
 #endif
 
+/* batch-* lines: mft_eval_batch over BATCH_POINTS points per call (the issue asks >= 10 000),
+ * against the vector transcendental calls alone (mf_simd_floor, the FLOOR_* counts). */
+#define BATCH_POINTS 10240
+static mft_input batch_in[BATCH_POINTS];
+static mft_output batch_out[BATCH_POINTS];
+
+static void pass_batch(bench_ctx *c)
+{
+    mft_eval_batch(c->p, batch_in, BATCH_POINTS, c->mode, batch_out, NULL);
+    double acc = 0;
+    for (int i = 0; i < BATCH_POINTS; i += 97)
+        acc += batch_out[i].Fx + batch_out[i].Mz;
+    c->sink += acc;
+}
+
+static void pass_batch_floor(bench_ctx *c)
+{
+    static const int counts[8] = {FLOOR_SIN, FLOOR_COS, FLOOR_TAN,  FLOOR_ATAN,
+                                  FLOOR_EXP, FLOOR_POW, FLOOR_SQRT, FLOOR_CBRT};
+    c->sink += mf_simd_floor(mf_simd_level_default(), batch_in, BATCH_POINTS, counts);
+}
+
+/* measure() divides by NPOINTS; these passes do BATCH_POINTS */
+static double measure_batch(bench_fn fn, bench_ctx *c)
+{
+    return measure(fn, c) * NPOINTS / BATCH_POINTS;
+}
+
+#ifdef MFT_BENCH_WHEEL
+#include <ode/ode.h>
+
+#include "mftyre/ode.h"
+
+/* wheels4-step: a vehicle's four wheels stepped by one mft_ode_wheels_step, per wheel, against
+ * the same four wheels stepped one by one, in one run (four wheels on a plane with different
+ * combined-slip points, no dWorldStep: every pass sees the same points). */
+typedef struct wheels4 {
+    mft_ode_wheel *w[4];
+    dBodyID b[4];
+    int together;
+} wheels4;
+static wheels4 *bench_w4; /* what pass_wheels4 steps (bench_ctx has no place for it) */
+
+static void pass_wheels4(bench_ctx *c)
+{
+    wheels4 *r = bench_w4;
+    double acc = 0;
+    for (int k = 0; k < NPOINTS / 4; ++k) {
+        if (r->together) {
+            mft_ode_wheels_step(r->w, 4, 1e-3, NULL, NULL);
+        } else {
+            for (int i = 0; i < 4; ++i)
+                mft_ode_wheel_step(r->w[i], 1e-3, NULL);
+        }
+        for (int i = 0; i < 4; ++i) {
+            acc += mft_ode_wheel_get_state(r->w[i])->out.Fy;
+            dBodySetForce(r->b[i], 0, 0, 0);
+            dBodySetTorque(r->b[i], 0, 0, 0);
+        }
+    }
+    c->sink += acc;
+}
+
+static void bench_wheels4(const mft_params *tyre)
+{
+    dInitODE2(0);
+    dWorldID world = dWorldCreate();
+    dSpaceID space = dSimpleSpaceCreate(0);
+    dCreatePlane(space, 0, 0, 1, 0);
+    wheels4 r;
+    const double R = tyre->UNLOADED_RADIUS;
+    int ok = 1;
+    for (int k = 0; k < 4; ++k) {
+        r.b[k] = dBodyCreate(world);
+        dMass m;
+        dMassSetCylinderTotal(&m, 10.0, 2, R, 0.2);
+        dBodySetMass(r.b[k], &m);
+        const double slip = 0.02 * k - 0.03, V = 10.0 + 5.0 * k;
+        dBodySetPosition(r.b[k], 3.0 * k, 0.0, R - 0.02);
+        dBodySetLinearVel(r.b[k], V, V * slip, 0.0);
+        dBodySetAngularVel(r.b[k], 0.0, V * (1.0 + slip) / (0.97 * R), 0.0);
+        mft_ode_wheel_def def = mft_ode_wheel_def_default();
+        def.body = r.b[k];
+        def.params = tyre;
+        def.ground_space = space;
+        r.w[k] = mft_ode_wheel_create(&def, NULL);
+        ok &= r.w[k] != NULL;
+    }
+    if (ok) {
+        bench_ctx c = {tyre, NULL, NULL, mft_mode_default(), 0, 0.0};
+        bench_w4 = &r;
+        r.together = 0;
+        const double one = measure(pass_wheels4, &c);
+        r.together = 1;
+        const double four = measure(pass_wheels4, &c);
+        printf("wheels4-step: %.1f ns per wheel (%.2f x the same wheels stepped one by one, "
+               "%.1f ns)\n",
+               four, one > 0 ? four / one : 0.0, one);
+    }
+    for (int k = 0; k < 4; ++k)
+        mft_ode_wheel_destroy(r.w[k]);
+    dSpaceDestroy(space);
+    dWorldDestroy(world);
+    dCloseODE();
+}
+#endif
+
 int main(int argc, char **argv)
 {
     const char *dir = "tyres";
@@ -281,9 +394,31 @@ int main(int argc, char **argv)
     printf("full-52: %.1f ns/eval\n", measure(pass_eval, &c));
     c.p = &p61;
 
-    c.batch = 1;
-    printf("batch-61: %.1f ns/eval\n", measure(pass_eval, &c));
-    c.batch = 0;
+    {
+        const mf_simd_level lv = mf_simd_level_default();
+        const char *env = getenv("MFT_SIMD");
+        printf("simd-isa: %s (%d lanes; MFT_SIMD=%s; avx2 %s, avx512 %s)\n", mf_simd_level_name(lv),
+               mf_simd_lanes(lv), env ? env : "unset",
+               mf_simd_level_available(MF_SIMD_AVX2) ? "yes" : "no",
+               mf_simd_level_available(MF_SIMD_AVX512) ? "yes" : "no");
+        make_points(batch_in, BATCH_POINTS, 1);
+        const double b61 = measure_batch(pass_batch, &c);
+        printf("batch-61: %.1f ns/eval (%d points per call; full-61 %.1f: x%.2f)\n", b61,
+               BATCH_POINTS, full61, b61 > 0 ? full61 / b61 : 0.0);
+        c.p = &p62;
+        const double b62 = measure_batch(pass_batch, &c);
+        printf("batch-62: %.1f ns/eval (%.2f x batch-61)\n", b62, b61 > 0 ? b62 / b61 : 0.0);
+        c.p = &p52;
+        printf("batch-52: %.1f ns/eval\n", measure_batch(pass_batch, &c));
+        c.p = &p61;
+        const double bf = measure_batch(pass_batch_floor, &c);
+        if (lv != MF_SIMD_SCALAR) {
+            printf("batch-floor-61: %.1f ns (the vector transcendental calls alone)\n", bf);
+            printf("batch-floor-ratio: %.2f\n", bf > 0 ? b61 / bf : 0.0);
+        } else {
+            printf("batch-floor-ratio: n/a (scalar level: see floor-ratio)\n");
+        }
+    }
 
     c.mode.want_iKya = 1;
     printf("eval-111-ikya: %.1f ns/eval (eval-111-no-ikya = full-61)\n", measure(pass_eval, &c));
@@ -291,6 +426,7 @@ int main(int argc, char **argv)
 
 #ifdef MFT_BENCH_WHEEL
     mft_bench_wheel(report_wheel);
+    bench_wheels4(&p61);
 #endif
 #ifdef MFT_BENCH_VEHICLE
     mft_bench_vehicle(dir, report_vehicle);

@@ -1,6 +1,9 @@
 /* mft_eval.c: mft-eval, MFeval from the command line. Reads operating points as CSV (a file or
  * stdin), evaluates the Magic Formula of a .tir file at each one and writes MFeval's 30 outputs
- * as CSV to stdout. Everything the program says besides the table goes to stderr. */
+ * (and, with --limits, the limit flags) as CSV to stdout, row by row as the input is read.
+ * Everything the program says besides the table goes to stderr: reader warnings, the
+ * coefficient check's errors (a file with errors is refused unless --force), the turn-slip
+ * warnings in modes xx2, and a one-line summary of the rows that limits acted on. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -15,7 +18,29 @@ enum {
     EXIT_OK = 0,
     EXIT_FAIL = 1,  /* unreadable tyre file, bad input data, evaluation error */
     EXIT_USAGE = 2, /* bad command line (unknown option, bad mode or side) */
-    EXIT_ISSUES = 3 /* --check found implausible coefficients */
+    EXIT_ISSUES = 3 /* --check found errors, or a file with errors was refused */
+};
+
+/* The limit flags the summary line counts. */
+#define LIM_SATURATED                                                                              \
+    (MFT_LIM_FZ_LOW | MFT_LIM_FZ_HIGH | MFT_LIM_KAPPA | MFT_LIM_ALPHA | MFT_LIM_GAMMA | MFT_LIM_P)
+
+/* The bits of the limits column, for --help. */
+static const struct {
+    unsigned bit;
+    const char *doc;
+} limit_bits[] = {
+    {MFT_LIM_FZ_LOW, "Fz < FZMIN: the moments use FZMIN"},
+    {MFT_LIM_FZ_HIGH, "Fz > FZMAX: saturated"},
+    {MFT_LIM_KAPPA, "kappa outside KPUMIN..KPUMAX: saturated"},
+    {MFT_LIM_ALPHA, "alpha outside ALPMIN..ALPMAX: saturated"},
+    {MFT_LIM_GAMMA, "gamma outside CAMMIN..CAMMAX: saturated"},
+    {MFT_LIM_P, "P outside PRESMIN..PRESMAX: saturated"},
+    {MFT_LIM_LOW_SPEED, "|Vx| <= VXLOW: low-speed reductions"},
+    {MFT_LIM_COEFF, "a curvature factor E > 1 was clipped to 1"},
+    {MFT_LIM_MUY_NEG, "muy < 0 reported as |muy|"},
+    {MFT_LIM_NONFINITE, "MFeval gives NaN/Inf here: the non-finite outputs were replaced by 0"},
+    {MFT_LIM_RL_UNCONVERGED, "MF 6.2 loaded radius solve did not converge"},
 };
 
 /* Input columns: the six MFeval requires, then the two it takes optionally. */
@@ -47,7 +72,8 @@ static const struct {
 
 static void usage(FILE *f)
 {
-    fputs("usage: mft-eval [--mode NNN] [--side left|right] [--check] TIR [INPUT.csv]\n"
+    fputs("usage: mft-eval [--mode NNN] [--side left|right] [--limits] [--force] TIR [INPUT.csv]\n"
+          "       mft-eval --check TIR\n"
           "       mft-eval --help\n",
           f);
 }
@@ -76,6 +102,13 @@ static void help(void)
         "                      One line per issue, \"KEY: error: reason\" (the model is\n"
         "                      wrong somewhere in the file's ranges) or \"KEY: warning:\n"
         "                      reason\" (e.g. a curvature factor clipped to 1), or \"no issues\".\n"
+        "                      Issues on \"turn slip\" concern modes xx2 only.\n"
+        "  --limits            add a 31st column \"limits\": the limit flags of each row (an\n"
+        "                      integer, the sum of the bits listed below). Without it the\n"
+        "                      output is MFeval's 30 columns.\n"
+        "  --force             evaluate a file that the coefficient check finds errors in\n"
+        "                      (they are printed as warnings); without it such a file is\n"
+        "                      refused with exit status 3.\n"
         "  --help              this text.\n"
         "\n"
         "Conventions: SI units throughout; ISO-W (TYDEX W) contact-patch axes: x forward along\n"
@@ -93,12 +126,25 @@ static void help(void)
 #undef HELP_OUTPUT_
     puts("iKya is dFy/dalpha at each point (central difference: two more evaluations).\n"
          "\n"
-         "Diagnostics on stderr: reader warnings prefixed \"warning: \", and every key the\n"
-         "model uses that the file does not give (MFeval's default is used).\n"
+         "Limit flags (--limits column, and the summary line):");
+    for (size_t i = 0; i < sizeof limit_bits / sizeof limit_bits[0]; ++i)
+        printf("  %5u  %s\n", limit_bits[i].bit, limit_bits[i].doc);
+    puts("\n"
+         "Output is streamed: each row is written as soon as its input row is read. When a\n"
+         "row is bad, the rows before it have already been written; the bad one is not, the\n"
+         "run stops with exit status 1 and stderr names the line. Discard the output of a run\n"
+         "that did not exit 0.\n"
+         "\n"
+         "Diagnostics on stderr: reader warnings prefixed \"warning: \"; every key the model\n"
+         "uses that the file does not give (MFeval's default is used); the coefficient check's\n"
+         "errors (the file is refused unless --force); in modes xx2 the turn-slip warnings\n"
+         "(e.g. no turn-slip data: that part of the model has no turn-slip effect); and at the\n"
+         "end one line \"mft-eval: N rows: ...\" counting the rows that were saturated to the\n"
+         "file's ranges, reduced at low speed, or had a NaN/Inf replaced by 0, when any was.\n"
          "\n"
          "Exit status: 0 success; 1 unreadable tyre file, bad input line (its line number and\n"
          "what is wrong are printed) or evaluation error; 2 bad command line; 3 --check found\n"
-         "errors (warnings alone exit 0).");
+         "errors (warnings alone exit 0), or the file to evaluate has errors (see --force).");
 }
 
 static void print_warning(void *user, const char *file, int line, const char *message)
@@ -271,6 +317,13 @@ static int parse_row(char *line, const char *src, long lineno, const int *map, i
             fprintf(stderr, "%s:%ld: column %s: %s is not finite\n", src, lineno, name, fields[i]);
             return 0;
         }
+        /* 1e-999 is not 0: a non-zero number that underflows to zero is refused (a subnormal,
+         * which strtod also flags with ERANGE, is kept: it is the nearest double) */
+        if (x == 0 && errno == ERANGE) {
+            fprintf(stderr, "%s:%ld: column %s: %s is too small for a double (it would be 0)\n",
+                    src, lineno, name, fields[i]);
+            return 0;
+        }
         v[map[i]] = x;
     }
     in->Fz = v[COL_FZ];
@@ -317,12 +370,81 @@ static int run_check(const mft_params *p)
     return errors ? EXIT_ISSUES : EXIT_OK;
 }
 
-static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode)
+/* Rows that limits acted on, for the summary line. */
+typedef struct row_counts {
+    long rows, saturated, low_speed, clipped, substituted, muy_neg, unconverged;
+} row_counts;
+
+static void count_row(row_counts *n, unsigned lim)
+{
+    ++n->rows;
+    n->saturated += (lim & LIM_SATURATED) != 0;
+    n->low_speed += (lim & MFT_LIM_LOW_SPEED) != 0;
+    n->clipped += (lim & MFT_LIM_COEFF) != 0;
+    n->substituted += (lim & MFT_LIM_NONFINITE) != 0;
+    n->muy_neg += (lim & MFT_LIM_MUY_NEG) != 0;
+    n->unconverged += (lim & MFT_LIM_RL_UNCONVERGED) != 0;
+}
+
+/* One line on stderr when a limit acted on any row: a row whose inputs were saturated or whose
+ * outputs were substituted must not pass for a plain result. */
+static void print_summary(const row_counts *n)
+{
+    if (!(n->saturated || n->low_speed || n->clipped || n->substituted || n->muy_neg ||
+          n->unconverged))
+        return;
+    fprintf(stderr,
+            "mft-eval: %ld row%s: %ld saturated to the file's ranges, %ld low-speed-reduced, %ld "
+            "substituted (NaN/Inf replaced by 0)",
+            n->rows, n->rows == 1 ? "" : "s", n->saturated, n->low_speed, n->substituted);
+    if (n->clipped)
+        fprintf(stderr, ", %ld with a curvature factor clipped to 1", n->clipped);
+    if (n->muy_neg)
+        fprintf(stderr, ", %ld with muy < 0 reported as |muy|", n->muy_neg);
+    if (n->unconverged)
+        fprintf(stderr, ", %ld with an unconverged loaded radius", n->unconverged);
+    fputs("; --limits shows the flags of each row\n", stderr);
+}
+
+/* Before evaluating: the coefficient check's errors refuse the file (or, with --force, are
+ * printed as warnings), and in turn-slip modes its turn-slip warnings are printed. Returns 0
+ * when the file is refused. */
+static int screen(const mft_params *p, const char *tir, mft_mode mode, int force)
+{
+    mft_check_issue issues[MAX_CHECK_ISSUES];
+    const int n = mft_check_params(p, issues, MAX_CHECK_ISSUES);
+    const int shown = n < MAX_CHECK_ISSUES ? n : MAX_CHECK_ISSUES;
+    int errors = 0;
+    for (int i = 0; i < shown; ++i) {
+        const mft_check_issue *is = &issues[i];
+        if (is->severity == MFT_CHECK_ERROR) {
+            ++errors;
+            fprintf(stderr, "%s%s: %s: %s\n", force ? "warning: " : "mft-eval: error: ", tir,
+                    is->key, is->reason);
+        } else if (mode.turn_slip && strcmp(is->key, "turn slip") == 0) {
+            fprintf(stderr, "warning: %s: turn slip: %s\n", tir, is->reason);
+        }
+    }
+    if (errors && !force) {
+        fprintf(stderr,
+                "mft-eval: %s: %d error%s in the coefficients (mft-eval --check lists them): not "
+                "evaluated; --force evaluates it anyway\n",
+                tir, errors, errors == 1 ? "" : "s");
+        return 0;
+    }
+    if (errors)
+        fprintf(stderr, "warning: %s: %d coefficient error%s, evaluated anyway (--force)\n", tir,
+                errors, errors == 1 ? "" : "s");
+    return 1;
+}
+
+static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode, int limits_col)
 {
     char *line = NULL;
     size_t cap = 0;
     long lineno = 0, len;
     int map[MAX_HEADER_COLS], ncols = 0, have_header = 0, rc = EXIT_OK;
+    row_counts counts = {0};
 
     while ((len = read_line(f, &line, &cap)) >= 0) {
         ++lineno;
@@ -339,9 +461,13 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
                 break;
             }
             have_header = 1;
-            /* The output header only once the input's is good: a failed run prints no CSV. */
+            /* The output header only once the input's is good: a bad header prints no CSV.
+             * From here on the output is streamed: a bad row later stops the run after the
+             * rows before it (exit 1; --help says so). */
             for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
                 printf("%s%s", i ? "," : "", mft_output_name(i));
+            if (limits_col)
+                fputs(",limits", stdout);
             putchar('\n');
             continue;
         }
@@ -365,8 +491,12 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
                 putchar(',');
             print_value(stdout, mft_output_get(&out, i));
         }
+        if (limits_col)
+            printf(",%u", out.limits);
         putchar('\n');
+        count_row(&counts, out.limits);
     }
+    print_summary(&counts);
     if (len == -2) {
         fprintf(stderr, "%s:%ld: out of memory reading the line\n", src, lineno + 1);
         rc = EXIT_FAIL;
@@ -391,7 +521,7 @@ static int evaluate(FILE *f, const char *src, const mft_params *p, mft_mode mode
 
 int main(int argc, char **argv)
 {
-    int code = 111, check = 0;
+    int code = 111, check = 0, limits_col = 0, force = 0;
     mft_side side = MFT_SIDE_ASIS;
     const char *tir = NULL, *input = NULL;
 
@@ -402,6 +532,10 @@ int main(int argc, char **argv)
             return EXIT_OK;
         } else if (strcmp(a, "--check") == 0) {
             check = 1;
+        } else if (strcmp(a, "--limits") == 0) {
+            limits_col = 1;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
         } else if (strcmp(a, "--mode") == 0 || strcmp(a, "--side") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "mft-eval: %s needs a value\n", a);
@@ -465,6 +599,8 @@ int main(int argc, char **argv)
     if (check)
         return run_check(&params);
     mft_params_report_defaults(&params, mode.turn_slip, print_warning, NULL);
+    if (!screen(&params, tir, mode, force))
+        return EXIT_ISSUES;
 
     FILE *f = stdin;
     const char *src = "<stdin>";
@@ -476,7 +612,7 @@ int main(int argc, char **argv)
         }
         src = input;
     }
-    int rc = evaluate(f, src, &params, mode);
+    int rc = evaluate(f, src, &params, mode, limits_col);
     if (f != stdin)
         fclose(f);
     return rc;

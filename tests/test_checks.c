@@ -32,10 +32,19 @@ static void ranges_given(mft_params *p, int given)
 }
 
 /* MFeval's defaults (params.def) as MF 6.1, with the ranges marked as given by the file (so a
- * finding is judged over them, not demoted as a defaults-only one): these pass every check. */
+ * finding is judged over them, not demoted as a defaults-only one): these pass every check.
+ * The defaults have no camber stiffness of the residual moment (QDZ9 = QDZ10 = QDZ11 = 0), so
+ * their turn-slip spin moment has no data (a warning, test_turn_slip_data); QDZ10 gives it
+ * one that does not change sign. */
+#define BASE_QDZ10 0.01
+/* MF 5.2's sigma_y divides by PTY2 Fz0', and PTY2's default is 0: MagicFormula52's value. */
+#define BASE_PTY2 1.9
+
 static void base(mft_params *p)
 {
     mft_params_default(p);
+    p->QDZ10 = BASE_QDZ10;
+    p->PTY2 = BASE_PTY2;
     p->FITTYP = 61;
     p->given[MFT_P_FITTYP] = 1;
     ranges_given(p, 1);
@@ -685,7 +694,7 @@ static void test_shipped_files_pass(void)
         const char *name;
         int clean; /* no warning either */
     } good[] = {{"MagicFormula61_Paramerters.tir", 1}, {"MagicFormula62_Paramerters.tir", 1},
-                {"PacejkaBook_Defaults.tir", 1},       {"FSAE_Defaults.tir", 1},
+                {"PacejkaBook_Defaults.tir", 0},       {"FSAE_Defaults.tir", 0},
                 {"MagicFormula52_Paramerters.tir", 0}, {"HoosierR20.tir", 0}};
     for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
         mft_params p;
@@ -720,7 +729,7 @@ static void test_mf52_findings(void)
     int n = run(&p);
     print_issues("MagicFormula52_Paramerters.tir", n);
     const mft_check_issue *is;
-    expect_keys("MagicFormula52_Paramerters.tir", n, "Ex Ey Et Exa Gxa Gyk");
+    expect_keys("MagicFormula52_Paramerters.tir", n, "Ex Ey Et Exa Gxa Gyk turn slip");
     /* All warnings: four clipped curvatures, and Gxa/Gyk negative only in the outer tenth of
      * the slip ranges (Gyk from |kappa| = 1.35 of 1.5, at alpha = 0). */
     CHECK_INT(errors_of(n), 0);
@@ -757,12 +766,13 @@ static void test_hoosier_findings(void)
         return;
     int n = run(&p);
     print_issues("HoosierR20.tir", n);
-    expect_keys("HoosierR20.tir", n, "Dy Ey");
+    expect_keys("HoosierR20.tir", n, "Dy Ey PPY2 turn slip turn slip");
     /* Both found only over the defaults (at Fz0 = FNOMIN, NOMPRES and no camber they pass):
      * warnings, Dy although negative friction is otherwise an error. */
     CHECK_INT(errors_of(n), 0);
     for (int i = 0; i < n && i < MAX_ISSUES; ++i) {
-        CHECK_STR_CONTAINS(found[i].reason, "[defaults: ");
+        if (strcmp(found[i].key, "turn slip") != 0) /* no turn-slip data: not range-bound */
+            CHECK_STR_CONTAINS(found[i].reason, "[defaults: ");
         expect_severity(&found[i], MFT_CHECK_WARNING, "HoosierR20.tir");
     }
     const mft_check_issue *dy = issue_of(n, "Dy");
@@ -778,7 +788,7 @@ static void test_hoosier_findings(void)
     p.CAMMIN = p.CAMMAX = 0;
     ranges_given(&p, 1);
     n = run(&p);
-    expect_keys("HoosierR20.tir, own ranges", n, "Ey");
+    expect_keys("HoosierR20.tir, own ranges", n, "Ey turn slip turn slip");
     const mft_check_issue *is = issue_of(n, "Ey");
     expect_severity(is, MFT_CHECK_WARNING, "HoosierR20.tir, own ranges");
     if (is) {
@@ -788,7 +798,272 @@ static void test_hoosier_findings(void)
         CHECK_STR_CONTAINS(is->reason, "Fz = 0 N");
     }
     p.FZMIN = 600;
-    CHECK_INT(run(&p), 0);
+    CHECK_INT(run(&p), 2); /* the two turn-slip groups without data */
+}
+
+/* --- domains: every example of issue 11 is an error of --check ------------------------------ */
+
+/* An issue on key with severity sev among the findings of p (others may be there too). */
+static void expect_has(const mft_params *p, const char *key, mft_check_severity sev,
+                       const char *case_name)
+{
+    int n = run(p);
+    const mft_check_issue *is = issue_of(n, key);
+    CHECK_MSG(is != NULL, "%s: no issue on %s", case_name, key);
+    if (!is)
+        print_issues(case_name, n);
+    expect_severity(is, sev, case_name);
+}
+
+/* Each of these made the evaluator replace a NaN/Inf by 0 (or answer nonsense) on the example
+ * files with no error from the check before issue 11 (QSY7 = -1 ... BREFF = 1e300). */
+static void test_domains(void)
+{
+    static const struct {
+        const char *file, *key;
+        double v;
+        const char *blamed; /* the issue's key */
+    } cases[] = {
+        {"MagicFormula61_Paramerters.tir", "Q_RE0", 0, "Q_RE0"},
+        {"MagicFormula61_Paramerters.tir", "PKY2", 0, "PKY2"},
+        {"MagicFormula61_Paramerters.tir", "LONGITUDINAL_STIFFNESS", 0, "LONGITUDINAL_STIFFNESS"},
+        {"MagicFormula61_Paramerters.tir", "LATERAL_STIFFNESS", 0, "LATERAL_STIFFNESS"},
+        {"MagicFormula61_Paramerters.tir", "QSY7", -1, "QSY7"},
+        {"MagicFormula61_Paramerters.tir", "PECP2", -1, "turn slip"},
+        {"MagicFormula61_Paramerters.tir", "Q_V2", -1, "Q_V2"},
+        {"MagicFormula61_Paramerters.tir", "Q_FCX", -1, "Fz correction"},
+        {"MagicFormula61_Paramerters.tir", "Q_FCY", -1, "Fz correction"},
+        {"MagicFormula61_Paramerters.tir", "RIM_RADIUS", 0.5, "RIM_RADIUS"},
+        {"MagicFormula61_Paramerters.tir", "PFZ1", -2, "PFZ1"},
+        {"MagicFormula61_Paramerters.tir", "Q_FZ2", -1000, "Q_FZ2"},
+        {"MagicFormula61_Paramerters.tir", "PDY1", 1e300, "Fz correction"},
+        {"MagicFormula61_Paramerters.tir", "RVY5", -1, "evaluation"},
+        {"MagicFormula61_Paramerters.tir", "UNLOADED_RADIUS", 1e300, "evaluation"},
+        {"MagicFormula62_Paramerters.tir", "Q_RE0", 0, "Q_RE0"},
+        {"MagicFormula62_Paramerters.tir", "PKY2", 0, "PKY2"},
+        {"MagicFormula52_Paramerters.tir", "PTY2", 0, "PTY2"},
+        {"MagicFormula52_Paramerters.tir", "Q_RE0", 0, "Q_RE0"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        mft_params p;
+        if (!load_shipped(cases[i].file, &p))
+            continue;
+        set(&p, cases[i].key, cases[i].v);
+        char name[160];
+        snprintf(name, sizeof name, "%s, %s = %g", cases[i].file, cases[i].key, cases[i].v);
+        expect_has(&p, cases[i].blamed, MFT_CHECK_ERROR, name);
+    }
+    /* Q_RE0 = 0: Re printed is R_omega minus the deflection, negative. */
+    mft_params p;
+    if (load_shipped("MagicFormula61_Paramerters.tir", &p)) {
+        p.Q_RE0 = 0;
+        int n = run(&p);
+        const mft_check_issue *is = issue_of(n, "Q_RE0");
+        if (is)
+            CHECK(value_after(is->reason, "Re = ") < 0);
+    }
+}
+
+/* Turn slip without data (HoosierR20 and others: PHYP1 = QDRP1 = QCRP1 = 0): warnings that name
+ * the keys, on "turn slip" (mft-eval prints them in modes xx2). */
+static void test_turn_slip_data(void)
+{
+    mft_params p;
+    base(&p);
+    p.PHYP1 = 0;
+    const mft_check_issue *is = expect_one(&p, "turn slip", "PHYP1", MFT_CHECK_WARNING, "PHYP1");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "PHYP1 = 0");
+    base(&p);
+    p.QDRP1 = 0;
+    is = expect_one(&p, "turn slip", "QDRP1", MFT_CHECK_WARNING, "QDRP1");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "QDRP1 = 0");
+    base(&p);
+    p.QCRP1 = 0;
+    expect_one(&p, "turn slip", "QCRP1", MFT_CHECK_WARNING, "QCRP1");
+    /* MFeval's defaults: no camber stiffness of the residual moment, Kzgr0 = 0 throughout */
+    base(&p);
+    p.QDZ10 = 0;
+    is = expect_one(&p, "turn slip", NULL, MFT_CHECK_WARNING, "Kzgr0 = 0");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "QDZ10");
+    /* Kzgr0 through zero inside the load range (MagicFormula52: at Fz0') */
+    base(&p);
+    p.QDZ10 = 0;
+    p.QDZ8 = -0.1;
+    p.QDZ9 = -0.04;
+    is = expect_one(&p, "turn slip", NULL, MFT_CHECK_WARNING, "Kzgr0 crossing");
+    if (is)
+        CHECK_STR_CONTAINS(is->reason, "takes the value 0");
+    /* 1 - eps_gamma = 0 at zero load: an error */
+    base(&p);
+    p.PECP2 = -1;
+    expect_one(&p, "turn slip", "PECP2", MFT_CHECK_ERROR, "PECP2");
+}
+
+/* A parameter set that passes mft_check_params (no error) never needs a substitute anywhere in
+ * its ranges: dense random sampling of each shipped file and of random one-coefficient
+ * perturbations, in all eight use modes, over the checked domain (docs/checks.md: loads 0 to
+ * FZMAX, the file's slip, camber and pressure ranges with a bound it does not give at the
+ * nominal point, Vx from -LONGVL to 3 LONGVL, |phit| <= 1/R0, omega estimated or given).
+ * The one documented exception, turn-slip points where Kzgr0 is exactly 0 (warned), random
+ * points do not hit. */
+#define SWEEP_POINTS 1500
+#define PERTURB_POINTS 250
+#define PERTURBATIONS 15
+
+static double urand01(unsigned *seed)
+{
+    *seed = *seed * 1103515245u + 12345u;
+    return ((*seed >> 8) & 0xFFFFFF) / (double)0x1000000;
+}
+
+static double in_range(unsigned *seed, double lo, double hi)
+{
+    return lo + (hi - lo) * urand01(seed);
+}
+
+/* Bound of range key id: as given, or the nominal value when the file did not give it. */
+static double trusted(const mft_params *p, int id, double nominal, double lo, double hi)
+{
+    const double v = *mft_param_cptr(p, id);
+    if (p->given[id])
+        return v;
+    return nominal < lo ? lo : nominal > hi ? hi : nominal;
+}
+
+/* Number of points (of n, in each of the 8 modes) that needed a substitute. */
+static int substitutes(const mft_params *p, int n, unsigned seed, mft_input *first, int *first_mode)
+{
+    static const int codes[] = {111, 121, 211, 221, 112, 122, 212, 222};
+    const double Fz0 = p->LFZO * p->FNOMIN, V0 = p->LONGVL, R0 = p->UNLOADED_RADIUS;
+    const double fz_hi = trusted(p, MFT_P_FZMAX, Fz0, p->FZMIN, p->FZMAX);
+    const double k_lo = trusted(p, MFT_P_KPUMIN, 0, p->KPUMIN, p->KPUMAX),
+                 k_hi = trusted(p, MFT_P_KPUMAX, 0, p->KPUMIN, p->KPUMAX);
+    const double a_lo = trusted(p, MFT_P_ALPMIN, 0, p->ALPMIN, p->ALPMAX),
+                 a_hi = trusted(p, MFT_P_ALPMAX, 0, p->ALPMIN, p->ALPMAX);
+    const double g_lo = trusted(p, MFT_P_CAMMIN, 0, p->CAMMIN, p->CAMMAX),
+                 g_hi = trusted(p, MFT_P_CAMMAX, 0, p->CAMMIN, p->CAMMAX);
+    const double p_lo = trusted(p, MFT_P_PRESMIN, p->NOMPRES, p->PRESMIN, p->PRESMAX),
+                 p_hi = trusted(p, MFT_P_PRESMAX, p->NOMPRES, p->PRESMIN, p->PRESMAX);
+    int bad = 0;
+    for (int i = 0; i < n; ++i) {
+        mft_input in = {in_range(&seed, 0, fz_hi),        in_range(&seed, k_lo, k_hi),
+                        in_range(&seed, a_lo, a_hi),      in_range(&seed, g_lo, g_hi),
+                        in_range(&seed, -1 / R0, 1 / R0), in_range(&seed, -V0, 3 * V0),
+                        in_range(&seed, p_lo, p_hi),      0};
+        const double r = urand01(&seed);
+        if (r < 0.1)
+            in.Vx = 0; /* standstill and the low-speed band: measure zero otherwise */
+        else if (r < 0.2)
+            in.Vx = in_range(&seed, -p->VXLOW, p->VXLOW);
+        if (urand01(&seed) < 0.1)
+            in.phit = 0;
+        if (urand01(&seed) < 0.05)
+            in.Fz = 0;
+        if (urand01(&seed) < 0.25)
+            in.omega = (1 + in.kappa) * in.Vx / R0;
+        for (int m = 0; m < 8; ++m) {
+            mft_mode mode;
+            mft_mode_decode(codes[m], &mode, NULL);
+            mft_output o;
+            if (mft_eval(p, &in, mode, &o, NULL) != MFT_OK || (o.limits & MFT_LIM_NONFINITE)) {
+                if (!bad++) {
+                    *first = in;
+                    *first_mode = codes[m];
+                }
+            }
+        }
+    }
+    return bad;
+}
+
+static void expect_no_substitute(const mft_params *p, int n, unsigned seed, const char *what)
+{
+    mft_input x = {0};
+    int mode = 0;
+    const int bad = substitutes(p, n, seed, &x, &mode);
+    CHECK_MSG(bad == 0,
+              "%s passes the check but %d points need a substitute, first Fz %g kappa %g alpha "
+              "%g gamma %g phit %g Vx %g P %g omega %g mode %d",
+              what, bad, x.Fz, x.kappa, x.alpha, x.gamma, x.phit, x.Vx, x.P, x.omega, mode);
+}
+
+static void test_passing_never_substitutes(void)
+{
+    static const char *const files[] = {"MagicFormula61_Paramerters.tir",
+                                        "MagicFormula62_Paramerters.tir",
+                                        "MagicFormula52_Paramerters.tir",
+                                        "PacejkaBook_Defaults.tir",
+                                        "FSAE_Defaults.tir",
+                                        "HoosierR20.tir"};
+    /* Values a coefficient is set to: the issue's extremes and scalings of its own value. */
+    static const double absolute[] = {0, -1, 1, 1e300, -1e300, 1e-300};
+    static const double scale[] = {-1, 10, 0.1, 2, -3};
+    unsigned seed = 20261217u;
+    int passed = 0, caught = 0;
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; ++f) {
+        mft_params p0;
+        if (!load_shipped(files[f], &p0))
+            continue;
+        CHECK_MSG(errors_of(run(&p0)) == 0, "%s has errors", files[f]);
+        expect_no_substitute(&p0, SWEEP_POINTS, seed + (unsigned)f, files[f]);
+        if (f >= 3)
+            continue; /* perturb the three MFeval examples (61, 62, 5.2), as the issue did */
+        for (int k = 0; k < PERTURBATIONS; ++k) {
+            mft_params p = p0;
+            int id;
+            do
+                id = (int)(urand01(&seed) * MFT_PARAM_COUNT);
+            while (!mft_param_used(p.model, 1, id) || id == MFT_P_FITTYP);
+            double *v = mft_param_ptr(&p, id);
+            const double r = urand01(&seed);
+            if (r < 0.5)
+                *v = absolute[(int)(urand01(&seed) * 6) % 6];
+            else
+                *v *= scale[(int)(urand01(&seed) * 5) % 5];
+            if (errors_of(run(&p)) > 0) {
+                ++caught;
+                continue;
+            }
+            ++passed;
+            char what[160];
+            snprintf(what, sizeof what, "%s with %s = %g", files[f], mft_param_info_get(id)->name,
+                     *v);
+            expect_no_substitute(&p, PERTURB_POINTS, seed, what);
+        }
+    }
+    /* The issue's examples not asserted as errors in test_domains: refused, or never a
+     * substitute (BREFF = 1e300 is harmless here: atan saturates; PHYP1 = 0 is a turn-slip
+     * group without data). */
+    static const struct {
+        const char *key;
+        double v;
+    } examples[] = {{"BREFF", 1e300}, {"PHYP1", 0}, {"RVY5", -1},
+                    {"PDY1", 1e300},  {"QSY7", -1}, {"UNLOADED_RADIUS", 1e300}};
+    for (size_t f = 0; f < 3; ++f) {
+        mft_params p0;
+        if (!load_shipped(files[f], &p0))
+            continue;
+        for (size_t k = 0; k < sizeof examples / sizeof examples[0]; ++k) {
+            mft_params p = p0;
+            set(&p, examples[k].key, examples[k].v);
+            if (errors_of(run(&p)) > 0) {
+                ++caught;
+                continue;
+            }
+            ++passed;
+            char what[160];
+            snprintf(what, sizeof what, "%s with %s = %g", files[f], examples[k].key,
+                     examples[k].v);
+            expect_no_substitute(&p, PERTURB_POINTS, seed + (unsigned)k, what);
+        }
+    }
+    printf("test_passing_never_substitutes: %d perturbed sets passed the check (each sampled), "
+           "%d were refused\n",
+           passed, caught);
+    CHECK(passed >= 10 && caught >= 3); /* both kinds are exercised */
 }
 
 /* The other public files (../shared, tests only): printed, not asserted. */
@@ -863,6 +1138,9 @@ int main(void)
     test_shipped_files_pass();
     test_mf52_findings();
     test_hoosier_findings();
+    test_domains();
+    test_turn_slip_data();
+    test_passing_never_substitutes();
     print_extra_files();
     return check_report("test_checks");
 }

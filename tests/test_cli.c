@@ -233,6 +233,9 @@ static void test_bad_input(void)
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\nnan,0,0,0,0,16\n",
                     "bad.csv:2:", "Fz: nan is not finite");
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n1e999,0,0,0,0,16\n", "bad.csv:2:", "not finite");
+    /* underflow of a non-zero number to 0 is an error too (issue 11) */
+    check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n4000,1e-999,0,0,0,16\n",
+                    "bad.csv:2:", "kappa: 1e-999 is too small for a double");
     check_bad_input("# only a comment\n", "no header line", NULL);
     check_bad_input("Fz,kappa,alpha,gamma,phit,Vx\n0x10,0,0,0,0,16\n",
                     "bad.csv:2:", "Fz: \"0x10\" is not a number");
@@ -345,6 +348,152 @@ static void test_check_and_help(void)
     CHECK_STR_CONTAINS(result.out, "N/rad");
 }
 
+/* Issue 11: no silent wrong answers from mft-eval. */
+
+/* The last line of the last run's stdout that starts with a digit or sign: its fields. */
+static int last_row_fields(double *v, int max)
+{
+    const char *s = result.out, *row = NULL;
+    for (const char *l = s; *l;) {
+        if ((*l >= '0' && *l <= '9') || *l == '-')
+            row = l;
+        const char *nl = strchr(l, '\n');
+        if (!nl)
+            break;
+        l = nl + 1;
+    }
+    int n = 0;
+    while (row && n < max) {
+        char *end;
+        v[n++] = strtod(row, &end);
+        if (*end != ',')
+            break;
+        row = end + 1;
+    }
+    return n;
+}
+
+static void test_limits_column_and_summary(void)
+{
+    /* kappa = 3 is beyond KPUMAX (saturated), Vx = 0.5 below VXLOW (low-speed) */
+    write_file(MFT_CLI_TMP "/lim.csv",
+               "Fz,kappa,alpha,gamma,phit,Vx\n4000,3,0.05,0,0,16\n4000,0.05,0.05,0,0,0.5\n"
+               "4000,0.05,0.05,0,0,16\n");
+    mft_params p;
+    CHECK(mft_tir_load(TYRE61, NULL, &p, NULL) == MFT_OK);
+    /* default: MFeval's 30 columns, and the summary on stderr */
+    CHECK_INT(run("\"" TYRE61 "\" \"" MFT_CLI_TMP "/lim.csv\"", NULL), EXIT_OK);
+    char header[1024];
+    expected_header(header, sizeof header);
+    CHECK(strncmp(result.out, header, strlen(header)) == 0 && result.out[strlen(header)] == '\n');
+    CHECK_STR_CONTAINS(result.err, "mft-eval: 3 rows: 1 saturated to the file's ranges, 1 "
+                                   "low-speed-reduced, 0 substituted");
+    /* --limits: a 31st column "limits" with the library's flags */
+    CHECK_INT(run("--limits \"" TYRE61 "\" \"" MFT_CLI_TMP "/lim.csv\"", NULL), EXIT_OK);
+    CHECK(strncmp(result.out, header, strlen(header)) == 0);
+    CHECK(strncmp(result.out + strlen(header), ",limits\n", 8) == 0);
+    double v[MFT_OUTPUT_COUNT + 2];
+    CHECK_INT(last_row_fields(v, MFT_OUTPUT_COUNT + 2), MFT_OUTPUT_COUNT + 1);
+    mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
+    mft_output o;
+    mft_mode mode = mft_mode_default();
+    mode.want_iKya = 1;
+    mft_eval(&p, &in, mode, &o, NULL);
+    CHECK_NEAR(v[MFT_OUTPUT_COUNT], (double)o.limits, 0, 0);
+    /* the first row's flags say "kappa saturated" */
+    const char *row1 = strchr(result.out, '\n') + 1;
+    const char *end1 = strchr(row1, '\n');
+    const char *last_comma = row1;
+    for (const char *c = row1; c < end1; ++c)
+        if (*c == ',')
+            last_comma = c;
+    CHECK((strtoul(last_comma + 1, NULL, 10) & MFT_LIM_KAPPA) != 0);
+    /* nothing limited: no summary line */
+    write_file(MFT_CLI_TMP "/plain.csv", "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.05,0,0,16\n");
+    CHECK_INT(run("\"" TYRE61 "\" \"" MFT_CLI_TMP "/plain.csv\"", NULL), EXIT_OK);
+    CHECK(strstr(result.err, "rows:") == NULL && strstr(result.err, "row:") == NULL);
+}
+
+static void test_refuses_errors(void)
+{
+    const char *unstable = MFT_SOURCE_DIR "/tyres/Model_Unstable.tir";
+    write_file(MFT_CLI_TMP "/one.csv", "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.05,0,0,16\n");
+    char args[1024];
+    snprintf(args, sizeof args, "\"%s\" \"%s/one.csv\"", unstable, MFT_CLI_TMP);
+    CHECK_INT(run(args, NULL), EXIT_ISSUES);
+    CHECK_INT((long)strlen(result.out), 0);
+    CHECK_STR_CONTAINS(result.err, "VERTICAL_STIFFNESS");
+    CHECK_STR_CONTAINS(result.err, "not evaluated; --force");
+    /* --force: evaluated, the errors as warnings, the substitutes counted and flagged */
+    snprintf(args, sizeof args, "--force --limits \"%s\" \"%s/one.csv\"", unstable, MFT_CLI_TMP);
+    CHECK_INT(run(args, NULL), EXIT_OK);
+    CHECK_STR_CONTAINS(result.err, "evaluated anyway (--force)");
+    CHECK_STR_CONTAINS(result.err, "1 substituted (NaN/Inf replaced by 0)");
+    double v[MFT_OUTPUT_COUNT + 2];
+    CHECK_INT(last_row_fields(v, MFT_OUTPUT_COUNT + 2), MFT_OUTPUT_COUNT + 1);
+    CHECK(((unsigned)v[MFT_OUTPUT_COUNT] & MFT_LIM_NONFINITE) != 0);
+    /* each structural zero of the issue is refused: FNOMIN, NOMPRES, VERTICAL_STIFFNESS,
+     * UNLOADED_RADIUS, VXLOW = 0 in an otherwise good file */
+    static const char *const keys[] = {"FNOMIN", "NOMPRES", "VERTICAL_STIFFNESS", "UNLOADED_RADIUS",
+                                       "VXLOW"};
+    static char text[MAX_TEXT];
+    slurp(TYRE61, text, sizeof text);
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; ++k) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/zero_%s.tir", MFT_CLI_TMP, keys[k]);
+        FILE *f = fopen(path, "wb");
+        CHECK(f != NULL);
+        if (!f)
+            continue;
+        /* the last assignment wins (the reader warns about the duplicate) */
+        fputs(text, f);
+        fprintf(f, "\n[%s]\n%s = 0\n",
+                strcmp(keys[k], "VXLOW") == 0                ? "MODEL"
+                : strcmp(keys[k], "NOMPRES") == 0            ? "OPERATING_CONDITIONS"
+                : strcmp(keys[k], "FNOMIN") == 0             ? "VERTICAL"
+                : strcmp(keys[k], "VERTICAL_STIFFNESS") == 0 ? "VERTICAL"
+                                                             : "DIMENSION",
+                keys[k]);
+        fclose(f);
+        snprintf(args, sizeof args, "\"%s\" \"%s/one.csv\"", path, MFT_CLI_TMP);
+        CHECK_MSG(run(args, NULL) == EXIT_ISSUES, "%s = 0: exit %d", keys[k], result.status);
+        CHECK_STR_CONTAINS(result.err, keys[k]);
+    }
+}
+
+static void test_turn_slip_without_data(void)
+{
+    /* HoosierR20 has no turn-slip data: mode 112 warns naming the keys and gives mode 111's
+     * Mz (it was 0: 0/0 in DDrp replaced by 0, silently). */
+    const char *hoosier = MFT_SOURCE_DIR "/tyres/HoosierR20.tir";
+    write_file(MFT_CLI_TMP "/ts.csv", "Fz,kappa,alpha,gamma,phit,Vx\n1500,0.1,0.1,0,0.1,20\n");
+    char args[1024];
+    snprintf(args, sizeof args, "--mode 112 \"%s\" \"%s/ts.csv\"", hoosier, MFT_CLI_TMP);
+    CHECK_INT(run(args, NULL), EXIT_OK);
+    CHECK_STR_CONTAINS(result.err, "turn slip: PHYP1 = 0");
+    CHECK_STR_CONTAINS(result.err, "QDRP1 = 0");
+    double v112[MFT_OUTPUT_COUNT + 1], v111[MFT_OUTPUT_COUNT + 1];
+    CHECK_INT(last_row_fields(v112, MFT_OUTPUT_COUNT + 1), MFT_OUTPUT_COUNT);
+    snprintf(args, sizeof args, "--mode 111 \"%s\" \"%s/ts.csv\"", hoosier, MFT_CLI_TMP);
+    CHECK_INT(run(args, NULL), EXIT_OK);
+    CHECK(strstr(result.err, "turn slip") == NULL); /* not a turn-slip mode: not printed */
+    CHECK_INT(last_row_fields(v111, MFT_OUTPUT_COUNT + 1), MFT_OUTPUT_COUNT);
+    CHECK_NEAR(v112[5], v111[5], 0, 0); /* Mz */
+    CHECK(fabs(v112[5]) > 10);
+    /* --check says so too */
+    snprintf(args, sizeof args, "--check \"%s\"", hoosier);
+    CHECK_INT(run(args, NULL), EXIT_OK);
+    CHECK_STR_CONTAINS(result.out, "turn slip: warning: QDRP1 = 0");
+}
+
+static void test_streaming_documented(void)
+{
+    CHECK_INT(run("--help", NULL), EXIT_OK);
+    CHECK_STR_CONTAINS(result.out, "Output is streamed");
+    CHECK_STR_CONTAINS(result.out, "--limits");
+    CHECK_STR_CONTAINS(result.out, "--force");
+}
+
 int main(void)
 {
     test_eval_matches_library();
@@ -354,6 +503,10 @@ int main(void)
     test_bad_tyre();
     test_defaults_reported();
     test_check_and_help();
+    test_limits_column_and_summary();
+    test_refuses_errors();
+    test_turn_slip_without_data();
+    test_streaming_documented();
     return check_report("test_cli");
 }
 

@@ -228,6 +228,72 @@ static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
     CHECK(o.rho > 0.005 && o.rho < 0.05);
 }
 
+/* Turn slip on a file without turn-slip data (issue 11): HoosierR20 has every turn-slip
+ * coefficient 0. Before, its Mz and Mzr were 0 at every turn-slip point (0/0 in DDrp, replaced
+ * by 0). Without data there is no turn-slip effect: mode 112 gives mode 111's numbers,
+ * exactly, at any phit. PacejkaBook (Kzgr0 = 0: no spin-moment data, MFeval's Mz is NaN) at
+ * phi = 0 (no turn slip, no camber) likewise, and is never flagged as substituted. */
+#define TURN_SLIP_SAME_TOL 0.0 /* the same operations: bit-identical */
+
+static void test_turn_slip_without_data(const mft_params *book)
+{
+    mft_params h;
+    if (!load("HoosierR20.tir", &h))
+        return;
+    mft_mode m111, m112;
+    mft_mode_decode(111, &m111, NULL);
+    mft_mode_decode(112, &m112, NULL);
+    unsigned seed = 11;
+    int differ = 0, flagged = 0;
+    for (int i = 0; i < 400; ++i) {
+        mft_input in = {urand(&seed, 0, 2 * h.FNOMIN),
+                        urand(&seed, -0.3, 0.3),
+                        urand(&seed, -0.3, 0.3),
+                        urand(&seed, -0.1, 0.1),
+                        urand(&seed, -0.5, 0.5),
+                        urand(&seed, -5, 30),
+                        0,
+                        0};
+        mft_output a, b;
+        CHECK_INT(mft_eval(&h, &in, m111, &a, NULL), MFT_OK);
+        CHECK_INT(mft_eval(&h, &in, m112, &b, NULL), MFT_OK);
+        for (int k = 0; k < MFT_OUTPUT_COUNT; ++k)
+            differ += fabs(mft_output_get(&a, k) - mft_output_get(&b, k)) > TURN_SLIP_SAME_TOL;
+        flagged += (b.limits & MFT_LIM_NONFINITE) != 0;
+    }
+    CHECK_INT(differ, 0);
+    CHECK_INT(flagged, 0);
+    /* the point of the issue: Mz = 97.0 N m in both modes (it was 0 in mode 112) */
+    mft_input x = {1500, 0.1, 0.1, 0, 0.1, 20, 0, 0};
+    mft_output a, b;
+    mft_eval(&h, &x, m111, &a, NULL);
+    mft_eval(&h, &x, m112, &b, NULL);
+    CHECK_NEAR(b.Mz, a.Mz, TURN_SLIP_SAME_TOL, 0);
+    CHECK(fabs(b.Mz) > 10);
+    /* PacejkaBook: no spin-moment data; with phi = 0 mode 112 is mode 111 */
+    int book_differ = 0, book_flagged = 0;
+    for (int i = 0; i < 200; ++i) {
+        mft_input in = {urand(&seed, 100, 8000),
+                        urand(&seed, -0.3, 0.3),
+                        urand(&seed, -0.3, 0.3),
+                        0,
+                        0,
+                        urand(&seed, 1, 30),
+                        0,
+                        0};
+        mft_output c, d;
+        mft_eval(book, &in, m111, &c, NULL);
+        mft_eval(book, &in, m112, &d, NULL);
+        book_differ += fabs(c.Mz - d.Mz) > 1e-9 * (1 + fabs(c.Mz)) ||
+                       fabs(c.Mzr - d.Mzr) > 1e-9 * (1 + fabs(c.Mzr));
+        in.phit = urand(&seed, -0.5, 0.5);
+        mft_eval(book, &in, m112, &d, NULL);
+        book_flagged += (d.limits & MFT_LIM_NONFINITE) != 0;
+    }
+    CHECK_INT(book_differ, 0);
+    CHECK_INT(book_flagged, 0);
+}
+
 /* A degenerate file (Model_Unstable: VERTICAL_STIFFNESS = 0, WIDTH = 0) makes MFeval divide
  * by zero (Re, rho, the patch): ours are 0 and flagged, never NaN. */
 static void test_degenerate_file(void)
@@ -329,11 +395,15 @@ static void test_batch(const mft_params *p)
     in[10].Vx = NAN;
     mft_mode mode = mft_mode_default();
     CHECK_INT(mft_eval_batch(p, in, N, mode, ob, st), MFT_ERR_INPUT);
-    int none[MFT_OUTPUT_COUNT] = {0};
+    /* The batch path is the lane-parallel evaluator where the CPU has one (docs/simd.md): the
+     * scalar mft_eval is the reference, within 1e-12 relative (the issue's bound; measured
+     * worst 2e-14) with the same flags and statuses; bit for bit with MFT_SIMD=scalar. */
     for (int i = 0; i < N; ++i) {
         mft_status s = mft_eval(p, &in[i], mode, &os, NULL);
         CHECK_INT(st[i], s);
-        CHECK(same_output(&os, &ob[i], none));
+        CHECK_INT(ob[i].limits, os.limits);
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+            CHECK_NEAR(mft_output_get(&ob[i], j), mft_output_get(&os, j), 1e-12, 1e-12);
     }
     CHECK_INT(mft_eval_batch(p, in, 0, mode, NULL, NULL), MFT_OK);
 }
@@ -416,19 +486,19 @@ static void test_threads(const mft_params *p)
     CHECK_INT(mismatches, 0);
 }
 
-/* Every file that loads evaluates over its own ranges in all six modes without a substitute
- * for a non-finite value, except where documented: turn-slip modes of files whose Kzgr0 is
- * zero (MFeval's Mz is NaN there, docs/mfeval-choices.md) or at zero load, and the deliberately
- * degenerate Model_Unstable. Returns the files evaluated. */
+/* Every file that loads evaluates over its own ranges in all eight modes without a substitute
+ * for a non-finite value (turn slip included: a file without turn-slip data has no turn-slip
+ * effect there, docs/mfeval-choices.md), except the deliberately degenerate Model_Unstable.
+ * Returns the files evaluated. */
 static int sweep_file(const char *path, const char *name)
 {
     mft_params p;
     if (mft_tir_load(path, NULL, &p, NULL) != MFT_OK)
         return 0;
-    const int codes[] = {111, 121, 211, 221, 112, 122};
+    const int codes[] = {111, 121, 211, 221, 112, 122, 212, 222};
     const int degenerate = strstr(name, "Model_Unstable") != NULL;
     int flagged_plain = 0, unconverged = 0;
-    for (int m = 0; m < 6; ++m) {
+    for (int m = 0; m < 8; ++m) {
         mft_mode mode;
         mft_mode_decode(codes[m], &mode, NULL);
         for (int i = 0; i < 300; ++i) {
@@ -446,7 +516,7 @@ static int sweep_file(const char *path, const char *name)
             mft_output o;
             CHECK_INT(mft_eval(&p, &in, mode, &o, NULL), MFT_OK);
             CHECK(all_finite(&o));
-            if ((o.limits & MFT_LIM_NONFINITE) && !mode.turn_slip)
+            if (o.limits & MFT_LIM_NONFINITE)
                 ++flagged_plain;
             if (o.limits & MFT_LIM_RL_UNCONVERGED)
                 ++unconverged;
@@ -484,7 +554,7 @@ static void test_all_files(void)
         }
         closedir(dir);
     }
-    printf("test_mf: %d tyre files evaluated over their ranges in all six modes\n", files);
+    printf("test_mf: %d tyre files evaluated over their ranges in all eight modes\n", files);
     CHECK(files >= 7); /* the shipped MF files at least */
 }
 
@@ -554,6 +624,7 @@ int main(void)
     test_bad_inputs(&p61);
     test_mirror(&p61);
     test_mfeval_nonfinite(&p61, &book);
+    test_turn_slip_without_data(&book);
     test_limits(&p61);
     test_degenerate_file();
     test_ikya();

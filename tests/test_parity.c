@@ -27,6 +27,9 @@
  * README); RL_SLACK allows for its last step overshooting by as much again. */
 #define RL_STOP 1e-6
 #define RL_SLACK 2.0
+/* mft_eval_batch against mft_eval: the vector path's agreement (docs/simd.md), of each
+ * column's scale (the larger of the value and the file's largest |reference|). */
+#define BATCH_TOL 1e-12
 
 #define MAX_INPUTS 8
 #define MAX_FIELDS (MAX_INPUTS + MFT_OUTPUT_COUNT)
@@ -295,6 +298,22 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     long second_root = 0;
     int first_nonfinite_col = 0;
 
+    /* The batch path (mft_eval_batch: the lane-parallel evaluator where the CPU has one) on
+     * every row: it must give what mft_eval gives, within BATCH_TOL of each column's scale,
+     * so every comparison with MFeval below holds for it too. */
+    mft_input *bin = malloc((size_t)(nrows > 0 ? nrows : 1) * sizeof *bin);
+    mft_output *bout = malloc((size_t)(nrows > 0 ? nrows : 1) * sizeof *bout);
+    long batch_diff = 0;
+    for (long r = 0; bin && bout && ref && r < nrows; ++r) {
+        const double *row = &ref[r * MAX_FIELDS];
+        bin[r] = (mft_input){row[0], row[1], row[2], row[3], row[4], row[5],
+                             e->ninputs > 6 ? row[6] : 0.0, e->ninputs > 7 ? row[7] : 0.0};
+        if (isnan(row[0]))
+            bin[r] = (mft_input){0};
+    }
+    if (bin && bout && ref)
+        mft_eval_batch(&p, bin, (size_t)nrows, mode, bout, NULL);
+
     for (long r = 0; ref && rlok && r < nrows; ++r) {
         const double *row = &ref[r * MAX_FIELDS];
         if (isnan(row[0]))
@@ -314,6 +333,13 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
                 fprintf(stderr, "%s row %ld: mft_eval: %s\n", e->file, r + 1,
                         mft_error_format(&err, msg, sizeof msg));
             continue;
+        }
+        for (int c = 0; bout && c < MFT_OUTPUT_COUNT; ++c) {
+            const double a = mft_output_get(&bout[r], c), b = mft_output_get(&out, c);
+            const double scale = c == OUT_IKYA ? 0 : fmax(fabs(b), colmax[c]);
+            if (!(a == b || fabs(a - b) <= BATCH_TOL * scale) && batch_diff++ == 0)
+                fprintf(stderr, "%s row %ld: batch %s %.17g, mft_eval %.17g\n", e->file, r + 1,
+                        mft_output_name(c), a, b);
         }
         for (int c = 0; c < MFT_OUTPUT_COUNT; ++c) {
             if (c == OUT_IKYA)
@@ -366,6 +392,10 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     }
     CHECK_MSG(eval_failures == 0, "%s: mft_eval failed on %ld of %ld rows", e->file, eval_failures,
               nrows);
+    CHECK_MSG(bin && bout && batch_diff == 0, "%s: mft_eval_batch differs on %ld outputs",
+              e->file, batch_diff);
+    free(bin);
+    free(bout);
     CHECK_MSG(nonfinite == 0, "%s: %ld non-finite outputs (first: row %ld column %s)", e->file,
               nonfinite, first_nonfinite_row, mft_output_name(first_nonfinite_col));
 

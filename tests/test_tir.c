@@ -866,14 +866,50 @@ static void test_propfile_reader(void)
         CHECK_INT(e1.line, e2.line);
         CHECK(strcmp(e1.message, e2.message) == 0);
     }
-    /* A non-zero coefficient that underflows to zero is read as 0, as the .tir reader always did
-     * (the vehicle reader refuses it), without a warning. */
-    warnings w;
+}
+
+/* Issue 11, the reader's small ones. */
+static void test_no_silent_values(void)
+{
+    /* A non-zero number that underflows to zero is refused like one that overflows (it was
+     * read as 0 without a word): an error for a key the model uses, with its line... */
+    expect_error(HEAD "[VERTICAL]\nFNOMIN = 1e-999\n", MFT_ERR_VALUE, 6,
+                 "FNOMIN = 1e-999 is not 0 but too small for a double");
+    expect_error(HEAD "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = -2.5e-400\n", MFT_ERR_VALUE, 6,
+                 "PCX1 = -2.5e-400");
+    /* ... also when only the conversion to SI makes it 0 (1e-320 mm is 1e-323 m: subnormal,
+     * kept; 1e-322 mm is below the smallest subnormal once divided by 1000) */
+    expect_error("[UNITS]\nLENGTH = 'mm'\n[MODEL]\nFITTYP = 61\n[DIMENSION]\n"
+                 "UNLOADED_RADIUS = 1e-322\n",
+                 MFT_ERR_VALUE, 6, "too small for a double once converted to m");
+    /* ... a warning for a key the model does not use; 0 itself and subnormals are numbers */
     mft_params p;
     mft_error err;
-    memset(&w, 0, sizeof w);
-    CHECK_INT(parse_str(HEAD "PCX1 = 1e-999\n", &w, &p, &err), MFT_OK);
-    CHECK(p.PCX1 == 0 && p.given[MFT_P_PCX1]);
+    warnings w;
+    CHECK_INT(parse_str(HEAD "[INERTIA]\nIXX = 1e-999\n", &w, &p, &err), MFT_OK);
+    CHECK(find_warning(&w, 6, "IXX = 1e-999 is not 0 but too small") >= 0);
+    CHECK_INT(
+        parse_str(HEAD "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 0e-999\nPEX1 = 4e-320\n", &w, &p, &err),
+        MFT_OK);
+    CHECK(p.PCX1 == 0 && p.given[MFT_P_PCX1] && p.PEX1 > 0);
+    CHECK_INT(w.count, 0);
+
+    /* FITTYP is printed as written: 61.0000001 is not "61" (the message used to say "FITTYP =
+     * 61 is not supported: expected 61") */
+    expect_error("[MODEL]\nFITTYP = 61.0000001\n", MFT_ERR_MODEL, 2, "FITTYP = 61.0000001 is not");
+    CHECK_INT(parse_str("[MODEL]\nFITTYP = 6.2e1\n", NULL, &p, &err), MFT_OK); /* = 62 */
+
+    /* A key in a known section other than its own is used, with a warning naming its own
+     * section; before the first section too. Keys in their sections give no warning. */
+    CHECK_INT(parse_str("[DIMENSION]\nFITTYP = 61\nUNLOADED_RADIUS = 0.3\n", &w, &p, &err), MFT_OK);
+    CHECK(p.model == MFT_MODEL_MF61 && p.UNLOADED_RADIUS == 0.3);
+    CHECK_INT(w.count, 1);
+    CHECK(find_warning(&w, 2, "FITTYP in [DIMENSION]: used, but it belongs in [MODEL]") >= 0);
+    CHECK_INT(parse_str("FITTYP = 61\n[MODEL]\n", &w, &p, &err), MFT_OK);
+    CHECK_INT(w.count, 0); /* before any section header: taken silently */
+    CHECK_INT(parse_str("[MODEL]\nFITTYP = 61\nTYRESIDE = 'LEFT'\n[VERTICAL]\nFNOMIN = 4000\n", &w,
+                        &p, &err),
+              MFT_OK);
     CHECK_INT(w.count, 0);
 }
 
@@ -890,5 +926,6 @@ int main(void)
     test_writer();
     test_locale();
     test_propfile_reader();
+    test_no_silent_values();
     return check_report("test_tir");
 }

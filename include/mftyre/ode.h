@@ -183,6 +183,13 @@ MFT_API mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_b
 /// Clears the transient state (e.g. after teleporting the body).
 MFT_API void mft_ode_wheel_reset(mft_ode_wheel *w);
 
+/// Steps n wheels (e.g. a vehicle's four) in one call: the same results, wheel by wheel, as
+/// mft_ode_wheel_step on each in array order (src/ode/wheels.c). Every wheel is stepped even
+/// when one fails; the first failing status is returned and err (may be NULL) describes it.
+/// status (may be NULL) gets each wheel's. MFT_ERR_ARGUMENT for n > 0 with a NULL array.
+MFT_API mft_status mft_ode_wheels_step(mft_ode_wheel *const *wheels, int n, double dt,
+                                       mft_status *status, mft_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -132,7 +132,16 @@ class TestParity(unittest.TestCase):
             tyre = mftyre.load(os.path.join(SRC, "tyres", tir))
             py = np.asarray(mftyre.evaluate(tyre, ref, mode, ikya=True))
             self.assertEqual(py.shape, c_out.shape)
-            self.assertTrue(np.array_equal(py, c_out), name + ": Python differs from mft-eval")
+            # The batch path may be the lane-parallel evaluator (docs/simd.md): within 1e-12 of
+            # the scalar mft_eval that mft-eval calls per row (relative, or of the column's
+            # scale); bit for bit with MFT_SIMD=scalar.
+            # iKya is a central difference of Fy over 2e-6 rad: it magnifies the 1e-14 of Fy by
+            # Fy / (Kya h) ~ 1e3, so 1e-9 there.
+            scale = np.abs(c_out).max(axis=0)
+            rel = np.full(c_out.shape[1], 1e-12)
+            rel[28] = 1e-9
+            self.assertTrue(np.all(np.abs(py - c_out) <= rel * (np.abs(c_out) + scale)),
+                            name + ": Python differs from mft-eval")
 
 
 class TestApi(unittest.TestCase):

@@ -118,6 +118,7 @@ typedef struct report {
     mft_check_issue *issues;
     int max;
     int count;
+    int errors;            /* how many of count are errors (after demotions) */
     int probe;             /* 1: only record which grid checks fail, add nothing */
     int failed[CK_COUNT];  /* the grid check failed (in this pass) */
     int index[CK_COUNT];   /* its issue number in the full pass, -1 = none */
@@ -132,6 +133,7 @@ static void add_issue(report *r, mft_check_severity sev, int param, const char *
 {
     if (r->probe)
         return;
+    r->errors += sev == MFT_CHECK_ERROR;
     if (r->issues && r->count < r->max) {
         mft_check_issue *is = &r->issues[r->count];
         is->severity = sev;
@@ -143,6 +145,12 @@ static void add_issue(report *r, mft_check_severity sev, int param, const char *
         va_end(ap);
     }
     ++r->count;
+}
+
+/* 1 when an issue so far is an error (counted whether or not the caller stores the issues). */
+static int has_error(const report *r)
+{
+    return r->errors > 0;
 }
 
 static const char *key_name(int id)
@@ -533,6 +541,519 @@ static void check_combined_y(report *r, const grid *g)
     judge(r, g, CK_GYK, &w, 1, -1, "Gyk", "Gyk", "(4.E59)", "Fy reverses sign");
 }
 
+/* --- the domains of the evaluator's divisions, roots and powers ----------------------------
+ * docs/checks.md, "Domains", lists every division, root, power and logarithm of mft_eval with
+ * its condition and the check below that covers it. The load axis of these checks runs from 0
+ * (a wheel that unloads: the evaluator takes any Fz >= 0) to FZMAX; speeds from -LONGVL to
+ * CHECK_SPEED_FACTOR LONGVL; spin speeds up to that speed at (1 + KPUMAX) over R0. */
+
+/* Forward speeds checked, in multiples of LONGVL (the file's reference speed): 3 V0 is about
+ * 180 km/h for a car file (V0 = 16.7 m/s); backward to -V0. */
+#define CHECK_SPEED_FACTOR 3.0
+/* Turn slip checked up to |phit| = CHECK_PHIT_R0 / R0: a turn of radius R0 (parking). */
+#define CHECK_PHIT_R0 1.0
+
+/* Loads 0..FZMAX for the domain checks (GRID_N points) and the matching dfz. */
+typedef struct load_axis {
+    double Fz[GRID_N], dfz[GRID_N];
+} load_axis;
+
+static void fill_loads(load_axis *L, const grid *g, double Fz0_prime)
+{
+    const double hi = fmax(g->ax[AX_FZ].v[GRID_N - 1], 0);
+    for (int i = 0; i < GRID_N; ++i) {
+        L->Fz[i] = hi * i / (GRID_N - 1);
+        L->dfz[i] = (L->Fz[i] - Fz0_prime) / Fz0_prime; /* (4.E2a) */
+    }
+}
+
+/* The largest spin speed of the checked domain (rad/s). */
+static double omega_max(const grid *g)
+{
+    const mft_params *p = g->p;
+    const double kmax = g->ax[AX_KAPPA].v[GRID_N - 1];
+    return CHECK_SPEED_FACTOR * p->LONGVL * (1 + fmax(kmax, 0)) / p->UNLOADED_RADIUS;
+}
+
+/* Cornering stiffness (4.E25) without turn slip, and the denominator of its atan argument. */
+static double Kya_of(const mft_params *p, double Fz, double Fz0_prime, double dpi, double gamma,
+                     double *den)
+{
+    *den = (p->PKY2 + p->PKY5 * gamma * gamma) * (1 + p->PPY2 * dpi);
+    return p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) * (1 - p->PKY3 * fabs(gamma)) *
+           sin(p->PKY4 * atan((Fz / Fz0_prime) / *den)) * p->LKY;
+}
+
+static void check_domains(report *r, const grid *g, mft_model model, double Fz0_prime)
+{
+    const mft_params *p = g->p;
+    const axis *P = &g->ax[AX_P], *G = &g->ax[AX_GAMMA];
+    const int mf52 = model == MFT_MODEL_MF52, mf6 = !mf52;
+    load_axis L;
+    fill_loads(&L, g, Fz0_prime);
+    const double R0 = p->UNLOADED_RADIUS, Fz0 = p->FNOMIN, wmax = omega_max(g);
+
+    /* D1: the pressure factor of the vertical stiffness, 1 + PFZ1 dpi > 0 (paper (5)): Cz,
+     * the deflection, Re and the patch divide by it. */
+    if (mf6) {
+        double lo = INFINITY, at = 0;
+        for (int m = 0; m < GRID_N; ++m)
+            if (!(1 + p->PFZ1 * g->dpi[m] >= lo)) {
+                lo = 1 + p->PFZ1 * g->dpi[m];
+                at = P->v[m];
+            }
+        if (!(lo > 0))
+            ADD_KEY(r, MFT_P_PFZ1,
+                    "1 + PFZ1*dpi = %.6g <= 0 at P = %.6g Pa (paper 5): the vertical stiffness "
+                    "divides the deflection, Re and the patch",
+                    lo, at);
+    }
+
+    /* D2: the free radius R_omega = R0 (Q_RE0 + Q_V1 (omega R0/V0)^2) > 0 (paper 1) and the
+     * effective rolling radius Re = R_omega - (Fz0/Cz)(DREFF atan(BREFF Fz/Fz0) + FREFF
+     * Fz/Fz0) > 0 (paper 7): omega = (1 + kappa) Vx / Re divides by it. */
+    {
+        double lo = INFINITY, atFz = 0, atP = 0, atw = 0;
+        for (int s = 0; s < 2; ++s) {
+            const double w = s ? wmax : 0;
+            const double Rw = mf_free_radius(p, w);
+            for (int i = 0; i < GRID_N; ++i)
+                for (int m = 0; m < GRID_N; ++m) {
+                    const double Re = Rw - mf_re_load_deflection(p, L.Fz[i], mf52 ? 0 : g->dpi[m]);
+                    if (!(Re >= lo)) {
+                        lo = Re;
+                        atFz = L.Fz[i];
+                        atP = P->v[m];
+                        atw = w;
+                    }
+                }
+        }
+        if (!(lo > 0)) {
+            const int blame = !(p->Q_RE0 > 0) ? MFT_P_Q_RE0 : -1;
+            add_issue(r, MFT_CHECK_ERROR, blame, blame >= 0 ? "Q_RE0" : "Re",
+                      "Re = %.6g m <= 0 at Fz = %.6g N, P = %.6g Pa, omega = %.6g rad/s (paper "
+                      "1, 7): the effective radius divides omega = (1+kappa) Vx/Re",
+                      lo, atFz, atP, atw);
+        }
+    }
+
+    /* D3: the vertical spring law's corrections (A3.3) / paper (4): 1 + Q_V2 |omega| R0/V0 -
+     * (Q_FCX Fx/Fz0)^2 - (Q_FCY Fy/Fz0)^2 > 0 for forces up to the peaks |mu| Fz; the
+     * deflection divides the load by it. Then, with Q_FZ2 < 0, the quadratic has a largest
+     * load Q_FZ1^2 / (4 |Q_FZ2|) Fz0 (1 + PFZ1 dpi): FZMAX must not exceed it. */
+    {
+        double lo = INFINITY, atFz = 0, atw = 0;
+        for (int i = 0; i < GRID_N; ++i)
+            for (int k = 0; k < GRID_N; k += GRID_N - 1)
+                for (int m = 0; m < GRID_N; m += GRID_N - 1)
+                    for (int s = 0; s < 2; ++s) {
+                        const double w = s ? wmax : 0, gam = G->v[k], dpi = g->dpi[m];
+                        const double Fx = fabs(mf_mux(p, L.dfz[i], dpi, gam, p->LMUX)) * L.Fz[i];
+                        const double Fy = fabs(mf_muy(p, L.dfz[i], dpi, gam, p->LMUY)) * L.Fz[i];
+                        const double corr = 1 + p->Q_V2 * (R0 / p->LONGVL) * w -
+                                            mf_sq(p->Q_FCX * Fx / Fz0) - mf_sq(p->Q_FCY * Fy / Fz0);
+                        if (!(corr >= lo)) {
+                            lo = corr;
+                            atFz = L.Fz[i];
+                            atw = w;
+                        }
+                    }
+        if (!(lo > 0)) {
+            const int blame = p->Q_V2 < 0 && atw > 0 && 1 + p->Q_V2 * (R0 / p->LONGVL) * atw <= 0
+                                  ? MFT_P_Q_V2
+                                  : -1;
+            add_issue(r, MFT_CHECK_ERROR, blame, blame >= 0 ? "Q_V2" : "Fz correction",
+                      "1 + Q_V2*|omega|*R0/V0 - (Q_FCX*Fx/Fz0)^2 - (Q_FCY*Fy/Fz0)^2 = %.6g <= 0 "
+                      "at Fz = %.6g N, omega = %.6g rad/s, |Fx|, |Fy| at their peaks (A3.3): the "
+                      "deflection divides by it",
+                      lo, atFz, atw);
+        }
+        if (p->Q_FZ2 < 0) {
+            const double q1 = mf_q_fz1(p);
+            for (int m = 0; m < GRID_N; ++m) {
+                const double Fz_top =
+                    mf_sq(q1) / (4 * -p->Q_FZ2) * Fz0 * (mf6 ? 1 + p->PFZ1 * g->dpi[m] : 1);
+                if (!(p->FZMAX <= Fz_top)) {
+                    ADD_KEY(r, MFT_P_Q_FZ2,
+                            "Q_FZ2 = %.6g < 0: the spring law (A3.3) carries at most %.6g N at P "
+                            "= %.6g Pa, less than FZMAX = %.6g N (sqrt of a negative number)",
+                            p->Q_FZ2, Fz_top, P->v[m], p->FZMAX);
+                    break;
+                }
+            }
+        }
+    }
+
+    /* D4: the rim and the bottoming offset inside the free radius: the contact patch caps the
+     * load at (R0 - RIM_RADIUS - BOTTOM_OFFST) Cz, a negative load otherwise (sqrt, (9)). */
+    if (p->RIM_RADIUS + p->BOTTOM_OFFST > R0)
+        ADD_KEY(r, MFT_P_RIM_RADIUS,
+                "RIM_RADIUS + BOTTOM_OFFST = %.6g m > UNLOADED_RADIUS = %.6g m: the contact "
+                "patch's bottoming cap gives a negative load (paper 9, 10: square root)",
+                p->RIM_RADIUS + p->BOTTOM_OFFST, R0);
+
+    /* D5: the cornering stiffness (4.E25): its atan argument divides by (PKY2 + PKY5 gamma^2)
+     * (1 + PPY2 dpi), which must be > 0, and Kya must keep one sign (no zero) for Fz > 0 over
+     * camber and pressure: a sign change turns the tyre's response around. */
+    {
+        double worst_den = INFINITY, den_g = 0, den_P = 0;
+        double nom_den;
+        const double Kya_nom = Kya_of(p, Fz0_prime, Fz0_prime, 0, 0, &nom_den);
+        const double sgn = Kya_nom < 0 ? -1 : 1;
+        double worst_k = INFINITY, k_Fz = 0, k_g = 0, k_P = 0;
+        for (int k = 0; k < GRID_N; ++k)
+            for (int m = 0; m < GRID_N; ++m) {
+                double den;
+                for (int i = 1; i < GRID_N; ++i) {
+                    const double Fz = L.Fz[i];
+                    const double K = sgn * Kya_of(p, Fz, Fz0_prime, g->dpi[m], G->v[k], &den);
+                    if (!(K >= worst_k)) {
+                        worst_k = K;
+                        k_Fz = Fz;
+                        k_g = G->v[k];
+                        k_P = P->v[m];
+                    }
+                }
+                if (!(den >= worst_den)) {
+                    worst_den = den;
+                    den_g = G->v[k];
+                    den_P = P->v[m];
+                }
+            }
+        if (!(worst_den > 0)) {
+            const double dpi_at = (den_P - p->NOMPRES) / p->NOMPRES;
+            const int blame = !(p->PKY2 > 0)                ? MFT_P_PKY2
+                              : !(1 + p->PPY2 * dpi_at > 0) ? MFT_P_PPY2
+                                                            : MFT_P_PKY5;
+            add_issue(r, MFT_CHECK_ERROR, blame, key_name(blame),
+                      "(PKY2 + PKY5*gamma^2)*(1 + PPY2*dpi) = %.6g <= 0 at gamma = %.6g rad, P = "
+                      "%.6g Pa (4.E25): Kya divides by it",
+                      worst_den, den_g, den_P);
+        } else if (!(worst_k > 0)) {
+            /* No substitute follows from it (the evaluator's epsilon keeps 1/Kya' finite), but
+             * the response turns around: an error when Kya is 0 at the nominal point, else a
+             * warning (e.g. (1 + PPY1 dpi) < 0 at an extreme of the pressure range). */
+            const int blame = Kya_nom == 0 ? (p->PKY1 == 0 ? MFT_P_PKY1 : MFT_P_LKY) : -1;
+            add_issue(r, Kya_nom == 0 ? MFT_CHECK_ERROR : MFT_CHECK_WARNING, blame,
+                      blame >= 0 ? key_name(blame) : "Kya",
+                      "Kya = %.6g N/rad at Fz = %.6g N, gamma = %.6g rad, P = %.6g Pa has not "
+                      "the sign of Kya = %.6g at the nominal point (4.E25): it changes sign",
+                      sgn * worst_k, k_Fz, k_g, k_P, Kya_nom);
+        }
+        /* MF 5.2: Kyg0 and sigma_y divide by PKY2 Fz0' and PTY2 Fz0' (equation manual). */
+        if (mf52 && p->PKY2 == 0)
+            ADD_KEY(r, MFT_P_PKY2, "PKY2 = 0: MF 5.2's Kyg0 divides by PKY2*Fz0'");
+        if (mf52 && p->PTY2 == 0)
+            ADD_KEY(r, MFT_P_PTY2, "PTY2 = 0: MF 5.2's sigma_y divides by PTY2*Fz0'");
+    }
+
+    /* D6: carcass stiffnesses Cx, Cy > 0 (paper 17, 18): the relaxation lengths (19) divide by
+     * them (MF 6.x). */
+    if (mf6) {
+        for (int lat = 0; lat < 2; ++lat) {
+            const double k0 = lat ? p->LATERAL_STIFFNESS : p->LONGITUDINAL_STIFFNESS;
+            const double c1 = lat ? p->PCFY1 : p->PCFX1, c2 = lat ? p->PCFY2 : p->PCFX2,
+                         c3 = lat ? p->PCFY3 : p->PCFX3;
+            double lo = INFINITY, atFz = 0, atP = 0;
+            for (int i = 0; i < GRID_N; ++i)
+                for (int m = 0; m < GRID_N; ++m) {
+                    const double d = L.dfz[i],
+                                 C = k0 * (1 + c1 * d + c2 * d * d) * (1 + c3 * g->dpi[m]);
+                    if (!(C >= lo)) {
+                        lo = C;
+                        atFz = L.Fz[i];
+                        atP = P->v[m];
+                    }
+                }
+            if (!(lo > 0)) {
+                const int id = lat ? MFT_P_LATERAL_STIFFNESS : MFT_P_LONGITUDINAL_STIFFNESS;
+                const int blame = k0 > 0 ? -1 : id;
+                add_issue(r, MFT_CHECK_ERROR, blame,
+                          blame >= 0 ? key_name(id)
+                          : lat      ? "Cy"
+                                     : "Cx",
+                          "%s = %.6g N/m <= 0 at Fz = %.6g N, P = %.6g Pa (paper %s): the "
+                          "relaxation length divides by it",
+                          lat ? "Cy" : "Cx", lo, atFz, atP, lat ? "18" : "17");
+            }
+        }
+    }
+
+    /* D7: rolling resistance (A48): (Fz/Fz0)^QSY7 at Fz = 0 is infinite for QSY7 < 0, and
+     * (P/pi0)^QSY8 needs P > 0 over the pressure range. */
+    if (mf6 && p->QSY7 < 0)
+        ADD_KEY(r, MFT_P_QSY7, "QSY7 = %.6g < 0: (Fz/Fz0)^QSY7 (A48) is infinite at Fz = 0",
+                p->QSY7);
+    if (mf6 && p->QSY8 != 0 && !(p->PRESMIN > 0))
+        ADD_KEY(r, MFT_P_PRESMIN,
+                "PRESMIN = %.6g <= 0 with QSY8 = %.6g: (P/NOMPRES)^QSY8 (A48) needs P > 0",
+                p->PRESMIN, p->QSY8);
+
+    /* D8: combined-slip denominators Gxa0 (4.E52) and Gyk0 (4.E60) > 0. */
+    if (p->RBX1 != 0 || p->RBX3 != 0) {
+        double lo = INFINITY;
+        for (int i = 0; i < GRID_N; ++i) {
+            const double Exa = fmin(Exa_of(p, g->dfz[i]), 1);
+            for (int j = 0; j < GRID_N; ++j)
+                for (int k = 0; k < GRID_N; ++k)
+                    lo = fmin(lo, weighting(Bxa_of(p, g->ax[AX_KAPPA].v[j], G->v[k]), p->RCX1, Exa,
+                                            p->RHX1));
+        }
+        if (!(lo > 0))
+            add_issue(r, MFT_CHECK_ERROR, -1, "Gxa0",
+                      "Gxa0 = %.6g <= 0 (4.E52): Gxa divides by it (RHX1 = %.6g, RCX1 = %.6g)", lo,
+                      p->RHX1, p->RCX1);
+    }
+    if (p->RBY1 != 0 || p->RBY3 != 0 || p->RBY4 != 0) {
+        double lo = INFINITY;
+        for (int i = 0; i < GRID_N; ++i) {
+            const double Eyk = fmin(Eyk_of(p, g->dfz[i]), 1);
+            const double SHyk = p->RHY1 + p->RHY2 * g->dfz[i]; /* (4.E65) */
+            for (int a = 0; a < GRID_N; ++a)
+                for (int k = 0; k < GRID_N; ++k)
+                    lo = fmin(lo, weighting(Byk_of(p, g->ax[AX_ALPHA].v[a], G->v[k]), p->RCY1, Eyk,
+                                            SHyk));
+        }
+        if (!(lo > 0))
+            add_issue(r, MFT_CHECK_ERROR, -1, "Gyk0",
+                      "Gyk0 = %.6g <= 0 (4.E60): Gyk divides by it (RHY1 = %.6g, RCY1 = %.6g)", lo,
+                      p->RHY1, p->RCY1);
+    }
+}
+
+/* --- turn slip (modes xx2) --------------------------------------------------------------------
+ * The groups the evaluator leaves without turn-slip effect when the file has no data for them
+ * (mf.c, turn_slip_data; docs/mfeval-choices.md), and the one division by 1 - eps_gamma. */
+static void check_turn_slip(report *r, const grid *g, double Fz0_prime)
+{
+    const mft_params *p = g->p;
+    const int shift = p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0);
+    const int kz = !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0);
+    const int spin = p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && kz;
+    if (!shift)
+        add_issue(r, MFT_CHECK_WARNING, p->PHYP1 == 0 ? MFT_P_PHYP1 : MFT_P_PHYP2, "turn slip",
+                  "%s: no data for the turn-slip shift SHyp (4.80, 4.85-4.88; MFeval: NaN); in "
+                  "modes xx2 Fy's camber shift is that of modes xx1",
+                  p->PHYP1 == 0 ? "PHYP1 = 0" : "PHYP2 = PHYP3 = 0");
+    if (!spin) {
+        char keys[96];
+        size_t n = 0;
+        keys[0] = '\0';
+        if (sin(0.5 * M_PI * p->QDRP1) == 0)
+            n += (size_t)snprintf(keys + n, sizeof keys - n, "QDRP1 = %.6g, ", p->QDRP1);
+        if (p->QCRP1 == 0 && n < sizeof keys)
+            n += (size_t)snprintf(keys + n, sizeof keys - n, "QCRP1 = 0, ");
+        if (p->LMP == 0 && n < sizeof keys)
+            n += (size_t)snprintf(keys + n, sizeof keys - n, "LMP = 0, ");
+        if (!kz && n < sizeof keys)
+            n += (size_t)snprintf(keys + n, sizeof keys - n, "QDZ8*QDZ9 = QDZ10 = QDZ11 = 0, ");
+        if (n >= 2 && n < sizeof keys)
+            keys[n - 2] = '\0';
+        const int blame = sin(0.5 * M_PI * p->QDRP1) == 0 ? MFT_P_QDRP1
+                          : p->QCRP1 == 0                 ? MFT_P_QCRP1
+                          : p->LMP == 0                   ? MFT_P_LMP
+                                                          : -1;
+        add_issue(r, MFT_CHECK_WARNING, blame, "turn slip",
+                  "%s: no data for the spin moment (4.94-4.99; MFeval: Mz NaN); in modes xx2 "
+                  "Mzr is that of modes xx1",
+                  keys);
+    }
+    if (!shift && !spin)
+        return;
+    load_axis L;
+    fill_loads(&L, g, Fz0_prime);
+    /* Kzgr0 (4.99, as MFeval has it: QDZ8 QDZ9 dfz + QDZ10 + QDZ11 dfz |gamma|) that changes
+     * sign over load and camber: where it is 0 the spin moment's zeta7 has no value (Drp = 0,
+     * Mzp90 > 0), and Mzr grows without bound near it. MagicFormula52 has it at Fz = Fz0'
+     * (QDZ10 = QDZ11 = 0). Such points are flagged MFT_LIM_NONFINITE; the probe skips them. */
+    if (spin) {
+        double kmin = INFINITY, kmax = -INFINITY;
+        for (int i = 1; i < GRID_N; ++i)
+            for (int k = 0; k < GRID_N; ++k) {
+                const double d = L.dfz[i], ag = fabs(g->ax[AX_GAMMA].v[k]);
+                const double v = p->QDZ8 * p->QDZ9 * d + p->QDZ10 + p->QDZ11 * d * ag;
+                kmin = fmin(kmin, v);
+                kmax = fmax(kmax, v);
+            }
+        if (!(kmin > 0) && !(kmax < 0))
+            add_issue(r, MFT_CHECK_WARNING, -1, "turn slip",
+                      "Kzgr0/(Fz R0 LKZC) = QDZ8*QDZ9*dfz + QDZ10 + QDZ11*dfz*|gamma| takes the "
+                      "value 0 in the ranges (4.99): there zeta7 has no value in modes xx2 "
+                      "(substituted, flagged)");
+    }
+    /* 1 - eps_gamma (4.90) divides KyRp0 (4.89) and BDrp: one sign, no zero, for Fz >= 0. */
+    double lo = INFINITY, hi = -INFINITY, at_lo = 0;
+    for (int i = 0; i < GRID_N; ++i) {
+        const double v = 1 - p->PECP1 * (1 + p->PECP2 * L.dfz[i]);
+        if (!(v >= lo)) {
+            lo = v;
+            at_lo = L.Fz[i];
+        }
+        hi = fmax(hi, v);
+    }
+    if (!(lo > 0) && !(hi < 0))
+        add_issue(r, MFT_CHECK_ERROR, p->PECP2 != 0 ? MFT_P_PECP2 : MFT_P_PECP1, "turn slip",
+                  "1 - eps_gamma = 1 - PECP1*(1 + PECP2*dfz) = %.6g at Fz = %.6g N reaches 0 "
+                  "(4.89, 4.90): KyRp0 and BDrp divide by it",
+                  lo, at_lo);
+}
+
+/* The domain and turn-slip checks over the full ranges, with the rule of the factor checks for
+ * what only defaulted bounds produce: a finding that the trusted ranges do not reproduce is a
+ * warning with "[defaults: ...]" naming the file's defaulted bounds. Both passes write to
+ * buffers of their own, so that the severities and the count do not depend on the caller's. */
+#define DOMAIN_MAX 24
+
+static void domain_checks(report *r, const grid *full, const grid *trusted, mft_model model,
+                          double Fz0_prime)
+{
+    mft_check_issue got[DOMAIN_MAX], again[DOMAIN_MAX];
+    report a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    a.issues = got;
+    b.issues = again;
+    a.max = b.max = DOMAIN_MAX;
+    check_domains(&a, full, model, Fz0_prime);
+    check_turn_slip(&a, full, Fz0_prime);
+    int any_error = 0;
+    for (int i = 0; i < a.count && i < DOMAIN_MAX; ++i)
+        any_error |= got[i].severity == MFT_CHECK_ERROR;
+    if (any_error) {
+        check_domains(&b, trusted, model, Fz0_prime);
+        check_turn_slip(&b, trusted, Fz0_prime);
+    }
+    char note[96];
+    size_t n = 0;
+    note[0] = '\0';
+    static const int bounds[] = {MFT_P_FZMAX,  MFT_P_KPUMAX,  MFT_P_CAMMIN,
+                                 MFT_P_CAMMAX, MFT_P_PRESMIN, MFT_P_PRESMAX};
+    const char *sep = " [defaults: ";
+    for (size_t k = 0; k < sizeof bounds / sizeof bounds[0] && n < sizeof note; ++k)
+        if (!full->p->given[bounds[k]]) {
+            n += (size_t)snprintf(note + n, sizeof note - n, "%s%s", sep, key_name(bounds[k]));
+            sep = ", ";
+        }
+    if (n > 0 && n < sizeof note)
+        snprintf(note + n, sizeof note - n, "]");
+    for (int i = 0; i < a.count && i < DOMAIN_MAX; ++i) {
+        mft_check_issue *is = &got[i];
+        if (is->severity == MFT_CHECK_ERROR && n > 0) {
+            int reproduced = 0;
+            for (int j = 0; j < b.count && j < DOMAIN_MAX; ++j)
+                reproduced |=
+                    strcmp(again[j].key, is->key) == 0 && again[j].severity == MFT_CHECK_ERROR;
+            if (!reproduced) {
+                is->severity = MFT_CHECK_WARNING;
+                const size_t len = strlen(is->reason);
+                snprintf(is->reason + len, sizeof is->reason - len, "%s", note);
+            }
+        }
+        add_issue(r, is->severity, is->param, is->key, "%s", is->reason);
+    }
+}
+
+/* --- the evaluator itself over the checked domain ---------------------------------------------
+ * The analytic domain checks above name the coefficient; this probe is the safety net for what
+ * they cannot bound (absurd magnitudes that overflow, 1e300 and the like, and combinations): it
+ * evaluates the model at the corners and centres of the checked domain in six use modes and
+ * reports the first point where mft_eval would need a finite substitute (MFT_LIM_NONFINITE). */
+
+/* Values per axis: Fz 0, FZMIN, Fz0', FZMAX; kappa, alpha, gamma: MIN, 0, MAX; P: PRESMIN,
+ * NOMPRES, PRESMAX; Vx: -V0, 0, VXLOW/2, 3 V0; phit (modes xx2): 0, -1/R0. In five use modes
+ * (limits on and off, alpha* once, turn slip with both): 10368 evaluations, about 40 ms. */
+#define PROBE_FZ 4
+#define PROBE_3 3
+#define PROBE_VX 4
+#define PROBE_PHIT 2
+
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* 1 when Kzgr0 (4.99) is exactly 0 at the load and camber the aligning moment of mode uses
+ * (limit modes: FZMIN as the floor, gamma saturated): its spin moment has no value there. */
+static int kzgr0_zero(const mft_params *p, const mft_input *in, mft_mode mode)
+{
+    double Fz = in->Fz, gamma = in->gamma;
+    if (mode.limits) {
+        Fz = Fz <= 0 ? 0 : fmax(fmin(Fz, p->FZMAX), p->FZMIN);
+        gamma = clampd(gamma, p->CAMMIN, p->CAMMAX);
+    }
+    /* dfz is that of the forces: Fz saturated at FZMAX in limit modes, no floor */
+    const double Fz_forces = mode.limits ? fmin(fmax(in->Fz, 0), p->FZMAX) : fmax(in->Fz, 0);
+    const double Fz0_prime = p->LFZO * p->FNOMIN, dfz = (Fz_forces - Fz0_prime) / Fz0_prime;
+    return Fz > 0 && p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma)) == 0;
+}
+
+/* Probes the evaluator over the ends and centres of g's ranges; returns how many points needed a
+ * substitute and the first one (input and mode). */
+static int probe_grid(const grid *g, double Fz0_prime, mft_input *first, int *first_mode)
+{
+    static const int codes[] = {111, 211, 112, 212, 122};
+    const mft_params *p = g->p;
+    const axis *ax = g->ax;
+    const double Fz_hi = fmax(ax[AX_FZ].v[GRID_N - 1], 0);
+    const double Fz[PROBE_FZ] = {0, fmax(ax[AX_FZ].v[0], 0), clampd(Fz0_prime, 0, Fz_hi), Fz_hi};
+    double v3[AX_COUNT][PROBE_3];
+    for (int a = AX_KAPPA; a < AX_COUNT; ++a) {
+        const double lo = ax[a].v[0], hi = ax[a].v[GRID_N - 1];
+        v3[a][0] = lo;
+        v3[a][1] = clampd(a == AX_P ? p->NOMPRES : 0, lo, hi);
+        v3[a][2] = hi;
+    }
+    const double V0 = p->LONGVL;
+    const double Vx[PROBE_VX] = {-V0, 0, 0.5 * p->VXLOW, CHECK_SPEED_FACTOR * V0};
+    const double phit[PROBE_PHIT] = {0, -CHECK_PHIT_R0 / p->UNLOADED_RADIUS};
+    mft_params q = *p;
+    if (q.model == MFT_MODEL_NONE)
+        q.model = MFT_MODEL_MF61; /* as the checks read an unfinalized set */
+    int bad = 0;
+    for (size_t c = 0; c < sizeof codes / sizeof codes[0]; ++c) {
+        mft_mode mode;
+        mft_mode_decode(codes[c], &mode, NULL);
+        const int nphit = mode.turn_slip ? PROBE_PHIT : 1;
+        for (int a = 0; a < PROBE_FZ; ++a)
+            for (int b = 0; b < PROBE_3; ++b)
+                for (int d = 0; d < PROBE_3; ++d)
+                    for (int e = 0; e < PROBE_3; ++e)
+                        for (int f = 0; f < PROBE_3; ++f)
+                            for (int v = 0; v < PROBE_VX; ++v)
+                                for (int t = 0; t < nphit; ++t) {
+                                    const mft_input in = {
+                                        Fz[a],   v3[AX_KAPPA][b], v3[AX_ALPHA][d], v3[AX_GAMMA][e],
+                                        phit[t], Vx[v],           v3[AX_P][f],     0};
+                                    if (mode.turn_slip && kzgr0_zero(&q, &in, mode))
+                                        continue; /* warned by check_turn_slip */
+                                    mft_output o;
+                                    if (mft_eval(&q, &in, mode, &o, NULL) != MFT_OK ||
+                                        (o.limits & MFT_LIM_NONFINITE)) {
+                                        if (!bad++) {
+                                            *first = in;
+                                            *first_mode = codes[c];
+                                        }
+                                    }
+                                }
+    }
+    return bad;
+}
+
+static void check_probe(report *r, const grid *full, const grid *trusted, double Fz0_prime)
+{
+    mft_input first = {0}, first_t = {0};
+    int mode = 0, mode_t = 0;
+    const int bad = probe_grid(full, Fz0_prime, &first, &mode);
+    if (!bad)
+        return;
+    const int bad_t = probe_grid(trusted, Fz0_prime, &first_t, &mode_t);
+    add_issue(r, bad_t ? MFT_CHECK_ERROR : MFT_CHECK_WARNING, -1, "evaluation",
+              "%d probe points need a NaN/Inf substitute, first at Fz = %.6g N, kappa = %.6g, "
+              "alpha = %.6g, gamma = %.6g, P = %.6g, Vx = %.6g, phit = %.6g, mode %d%s",
+              bad, first.Fz, first.kappa, first.alpha, first.gamma, first.P, first.Vx, first.phit,
+              mode, bad_t ? "" : " [defaults]");
+}
+
 /* --- structure ------------------------------------------------------------------------------ */
 
 static void check_positive(report *r, const mft_params *p, int id, const char *why)
@@ -631,7 +1152,10 @@ static void mark_defaults_only(report *r, const grid *full, const grid *trusted)
     r->probe = 0;
     for (int id = 0; id < CK_COUNT; ++id) {
         const int i = r->index[id];
-        if (!failed_full[id] || r->failed[id] || i < 0 || !r->issues || i >= r->max)
+        if (!failed_full[id] || r->failed[id] || i < 0)
+            continue;
+        r->errors -= severity_of(check_rule[id], r->where[id].edge_only, 0) == MFT_CHECK_ERROR;
+        if (!r->issues || i >= r->max)
             continue;
         mft_check_issue *is = &r->issues[i];
         is->severity = severity_of(check_rule[id], r->where[id].edge_only, 1);
@@ -728,5 +1252,14 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     run_factor_checks(r, &full);
     fill_grid(&trusted, p, mf52, Fz0_prime, 1);
     mark_defaults_only(r, &full, &trusted);
+
+    /* The domains of the evaluator's divisions, roots and powers over the checked domain, the
+     * turn-slip data; then, when nothing so far is an error, the evaluator itself. */
+    if (p->UNLOADED_RADIUS > 0 && p->VERTICAL_STIFFNESS > 0 && p->FNOMIN > 0 && p->LONGVL > 0 &&
+        p->FZMAX > 0) {
+        domain_checks(r, &full, &trusted, model, Fz0_prime);
+        if (!has_error(r) && p->VXLOW > 0)
+            check_probe(r, &full, &trusted, Fz0_prime);
+    }
     return r->count;
 }

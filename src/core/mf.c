@@ -20,6 +20,7 @@
 #include "mftyre/mftyre.h"
 #include "core_internal.h"
 #include "mf_factors.h"
+#include "mf_simd.h"
 #include "vertical.h"
 
 /* (4.E6a): small numbers that keep the low-speed and zero-load singularities away. */
@@ -52,6 +53,9 @@ typedef struct mf_point {
     double uFz, Fz, Fz_low, ukappa, kappa, kappa_low, ualpha, alpha, ugamma, gamma, phit;
     double Vcx, P, omega, phi, epsilong;
     int low_speed;
+    /* turn slip with the file's data for the lateral shift SHyp and the spin moment of Mz;
+     * without it the factor has no turn-slip effect (turn_slip_data, docs/mfeval-choices.md) */
+    int ts_shift, ts_spin;
     double reduction_smooth;
     /* calculateBasic */
     double Fz0_prime, dfz, dpi, alpha_star, gamma_star, cos_alpha_prime, tan_alpha, LMUX_star,
@@ -175,12 +179,26 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->LMUY_prime = AMU * c->LMUY_star / (1 + (AMU - 1) * c->LMUY_star);
 }
 
+/* Which turn-slip groups have data. A file fitted without turn-slip measurements leaves their
+ * coefficients 0, and then MFeval's equations are 0/0 (NaN): BHyp (4.88) divides by CHyp DHyp,
+ * DDrp (4.94) by sin(pi/2 QDRP1), zeta7 by Drp, which is identically 0 when Kzgr0 (4.99) or
+ * Mzp_inf (4.95) is. Such a group has no turn-slip effect: SHy and Mzr are those of the modes
+ * without turn slip (zeta0 = zeta4 = 1; zeta0 = zeta7 = zeta8 = 1), the other turn-slip factors
+ * (zeta1-3, 5, 6), which have their own data, stay. mft_check_params names the keys. */
+static void turn_slip_data(const mft_params *p, int *shift, int *spin)
+{
+    *shift = p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0); /* CHyp, DHyp (4.85), (4.86) */
+    *spin = p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && /* (4.94) */
+            !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0);       /* (4.99) */
+}
+
 /* Spin phi for turn slip (4.75)-(4.76), after omega is known. Vc' is the speed of the contact
  * centre (as the equation manual has it), kept at least VXLOW (text p. 184). z up: no minus
  * sign on the camber term (MFeval). */
 static void turn_slip_spin(mf_point *c)
 {
     const mft_params *p = c->p;
+    turn_slip_data(p, &c->ts_shift, &c->ts_spin);
     c->epsilong = p->PECP1 * (1 + p->PECP2 * c->dfz); /* (4.90) */
     const double Vsy = -c->tan_alpha * fabs(c->Vcx);
     double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);
@@ -273,9 +291,10 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
     } else {
         Kyg0 = Fz * (p->PKY6 + p->PKY7 * dfz) * (1 + p->PPY5 * dpi) * p->LKYC; /* (4.E30) */
     }
-    if (c->turn_slip && same) {
+    const int shift = c->turn_slip && c->ts_shift;
+    if (shift && same) {
         SHyp = same->SHyp;
-    } else if (c->turn_slip) {
+    } else if (shift) {
         /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
         const double Kya0 =
             p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
@@ -296,7 +315,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
             SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) *
                    mf_sign_m(c->Vcx); /* (4.80) */
     }
-    if (c->turn_slip) {
+    if (shift) {
         const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya); /* (4.E39) */
         zeta0 = 0;                                                  /* (4.83) */
         zeta4 = 1 + SHyp - SVyg / Kya_prime;                        /* (4.84) */
@@ -552,9 +571,10 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     }
     double zeta0 = 1, zeta6 = 1, zeta8 = 1, Cr_arg = 1; /* Cr = zeta7 = (2/pi) acos(Cr_arg) */
     int Cr_is_one = 1;
-    if (c->turn_slip) {
-        zeta0 = 0;
+    if (c->turn_slip)
         zeta6 = mf_cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
+    if (c->turn_slip && c->ts_spin) {
+        zeta0 = 0;
         double Mzp_inf =
             p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
         if (Mzp_inf < 0)
@@ -570,11 +590,22 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
             Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
         double x = Mzp90 / fabs(Drp);
         if (Drp == 0 || !isfinite(x)) {
-            /* MFeval: 0/0 or x/0 -> NaN. Take the limit phit -> 0 of the ratio (both vanish
-             * linearly in phit), and the saturated argument 1 (Cr = 0) when that has none. */
-            double lim = Mzp_inf * (2 / M_PI) * p->QCRP2 * Gyk * (1 - c->epsilong) / fabs(Kzgr0);
-            x = isfinite(lim) && Kzgr0 != 0 ? lim : 1;
-            c->flags |= MFT_LIM_NONFINITE;
+            /* MFeval: 0/0 or x/0 -> NaN. At phit = 0 take the limit phit -> 0 of the ratio
+             * (both vanish linearly in phit): Mz is continuous in phit, an exact value, not a
+             * substitute. Without load or friction there is no spin moment (Mzp_inf = 0: the
+             * ratio's limit is 0). Only where Kzgr0 itself is 0 at this point (its load and
+             * camber terms cancel) is there no limit: the saturated argument 1 (Cr = 0) is a
+             * substitute and flagged. */
+            const double lim =
+                Mzp_inf * (2 / M_PI) * p->QCRP2 * Gyk * (1 - c->epsilong) / fabs(Kzgr0);
+            if (Mzp_inf == 0) {
+                x = 0;
+            } else if (Kzgr0 != 0 && isfinite(lim)) {
+                x = lim;
+            } else {
+                x = 1;
+                c->flags |= MFT_LIM_NONFINITE;
+            }
         }
         Cr_arg = x;
         Cr_is_one = 0;
@@ -758,17 +789,9 @@ mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft
 mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
                           mft_output *out, mft_status *status)
 {
-    if (n > 0 && (!in || !out))
-        return MFT_ERR_ARGUMENT;
-    mft_status first = MFT_OK;
-    for (size_t i = 0; i < n; ++i) {
-        mft_status s = mft_eval(p, &in[i], mode, &out[i], NULL);
-        if (status)
-            status[i] = s;
-        if (s != MFT_OK && first == MFT_OK)
-            first = s;
-    }
-    return first;
+    /* the lane-parallel evaluator where the CPU has one, else this file's mft_eval point by
+     * point (mf_simd.c; docs/simd.md): the same results to 1e-12, the same statuses */
+    return mf_simd_eval_batch(mf_simd_level_default(), p, in, n, mode, out, status);
 }
 
 double mft_output_get(const mft_output *o, int i)

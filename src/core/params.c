@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "mftyre/mftyre.h"
@@ -192,6 +193,17 @@ int mft_parse_side(const char *text, mft_side *side)
     return 0;
 }
 
+/* The shortest "%.Ng" that reads back as v: FITTYP = 61.0000001 is printed as that, not as
+ * "61" (which is what %g makes of it, and what the message says is expected). */
+static void format_shortest(double v, char *buf, size_t size)
+{
+    for (int prec = 6; prec <= 17; ++prec) {
+        snprintf(buf, size, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
 mft_status mft_params_finalize(mft_params *p, mft_error *err)
 {
     if (!p) {
@@ -220,10 +232,12 @@ mft_status mft_params_finalize(mft_params *p, mft_error *err)
     else {
         p->model = MFT_MODEL_NONE;
         const char *why = f == 5 ? " (MF-Tyre 5.0/5.1)" : f == 60 ? " (MF-Tyre 6.0)" : "";
+        char num[32];
+        format_shortest(f, num, sizeof num);
         mft_set_error(err, MFT_ERR_MODEL, "", 0,
-                      "FITTYP = %g%s is not supported: expected 61 (MF 6.1), 62 (MF 6.2), or "
+                      "FITTYP = %s%s is not supported: expected 61 (MF 6.1), 62 (MF 6.2), or "
                       "6/21 (MF 5.2)",
-                      f, why);
+                      num, why);
         return MFT_ERR_MODEL;
     }
     for (int i = 0; i < MFT_PARAM_COUNT; ++i) {

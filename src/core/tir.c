@@ -31,8 +31,12 @@
  * judged after the whole file is read, once FITTYP (which may come anywhere) gives the model:
  * MFT_ERR_VALUE when the model uses the key, otherwise a warning and the key keeps MFeval's
  * default (HoosierR20.tir has `MASS = kg` in [INERTIA]; no model reads MASS). A non-zero number
- * that underflows to zero (1e-999) is taken as 0, as the reader always did (the vehicle reader
- * refuses it).
+ * that underflows to zero (1e-999, or a tiny value converted to SI) is such a bad number too,
+ * as in the vehicle reader: 0 is not what the file says.
+ *
+ * A table key in a known section other than its own (FITTYP in [DIMENSION]) is used, with a
+ * warning naming the section it belongs in: keys are found in any section, but a misplaced one
+ * is usually a mistake in the file. Keys before the first section header are taken silently.
  */
 #include <errno.h>
 #include <math.h>
@@ -116,7 +120,17 @@ static int is_known_section(span name)
 /* ---- the key mapping ------------------------------------------------------------------------- */
 
 /* Why a number was refused. */
-enum bad_kind { BAD_NONE, BAD_EMPTY, BAD_TEXT, BAD_NOT_NUMBER, BAD_LONG, BAD_RANGE, BAD_CONVERTED };
+enum bad_kind {
+    BAD_NONE,
+    BAD_EMPTY,
+    BAD_TEXT,
+    BAD_NOT_NUMBER,
+    BAD_LONG,
+    BAD_RANGE,
+    BAD_CONVERTED,
+    BAD_UNDERFLOW,          /* a non-zero literal that is 0 as a double (1e-999) */
+    BAD_CONVERTED_UNDERFLOW /* non-zero, 0 once converted to SI */
+};
 
 typedef struct tir_parser {
     const char *name;
@@ -228,8 +242,9 @@ static mft_status set_number(tir_parser *ps, int id, span value, int quoted)
     if (quoted) {
         bad = BAD_TEXT;
     } else {
-        /* The number as written first (its own range), then converted. An underflow to zero is
-         * accepted as 0 (what this reader has always done). */
+        /* The number as written first (its own range), then converted. A non-zero number that
+         * underflows to zero (1e-999) is refused like one that overflows: 0 is not what the file
+         * says (FNOMIN = 1e-999 would divide every load term by 0). */
         double raw = 0;
         switch (mft_propfile_number(value, 0, &raw)) {
         case MFT_NUMBER_EMPTY:
@@ -244,16 +259,22 @@ static mft_status set_number(tir_parser *ps, int id, span value, int quoted)
         case MFT_NUMBER_OVERFLOW:
             bad = BAD_RANGE;
             break;
-        case MFT_NUMBER_OK:
         case MFT_NUMBER_UNDERFLOW:
-        default:
-            if (mft_units_convert(&f, value, &v) == MFT_NUMBER_OVERFLOW)
+            bad = BAD_UNDERFLOW;
+            break;
+        case MFT_NUMBER_OK:
+        default: {
+            const mft_number_status cs = mft_units_convert(&f, value, &v);
+            if (cs == MFT_NUMBER_OVERFLOW)
                 bad = BAD_CONVERTED;
+            else if (cs == MFT_NUMBER_UNDERFLOW)
+                bad = BAD_CONVERTED_UNDERFLOW;
             else if (has_unit && !ps->first_dim_line) {
                 ps->first_dim_line = ps->line;
                 ps->first_dim_id = id;
             }
             break;
+        }
         }
     }
     double *field = mft_param_ptr(ps->p, id);
@@ -286,6 +307,17 @@ static mft_status on_section(tir_parser *ps, span name)
     return MFT_OK;
 }
 
+/* Warns about a table key found in a known section other than its own (keys in an unknown
+ * section were already warned about with the section; keys before the first section header,
+ * as in hand-written snippets, are taken without a word). */
+static void note_section(tir_parser *ps, const char *key, const char *own)
+{
+    if (ps->section.n != 0 && ps->section_known && !ps->section_table &&
+        !mft_span_ieq(ps->section, own))
+        warnf(ps, ps->line, "%s in [%.*s]: used, but it belongs in [%s]", key,
+              quote_len(ps->section), ps->section.s, own);
+}
+
 static mft_status on_assignment(tir_parser *ps, span key, span value, int quoted)
 {
     char kbuf[TIR_KEY_MAX];
@@ -304,10 +336,13 @@ static mft_status on_assignment(tir_parser *ps, span key, span value, int quoted
         return MFT_OK;
     }
     int id = key_fits ? mft_param_find(kbuf) : -1;
-    if (id >= 0)
+    if (id >= 0) {
+        note_section(ps, kbuf, mft_param_info_get(id)->section);
         return set_number(ps, id, value, quoted);
+    }
     int sid = key_fits ? mft_param_str_find(kbuf) : -1;
     if (sid >= 0) {
+        note_section(ps, kbuf, mft_param_str_info_get(sid)->section);
         note_duplicate(ps, &ps->seen_str[sid], mft_param_str_info_get(sid)->name);
         store_text(ps, mft_param_str_ptr(ps->p, sid), mft_param_str_info_get(sid)->name, value);
         ps->p->given_str[sid] = 1;
@@ -370,6 +405,16 @@ static void bad_message(const tir_parser *ps, int id, char *out, size_t size)
         break;
     case BAD_CONVERTED:
         snprintf(out, size, "%s = %.*s%s is out of the range of a double once converted to %s",
+                 kname, quote_len(v), v.s, quote_more(v), mft_param_info_get(id)->unit);
+        break;
+    case BAD_UNDERFLOW:
+        snprintf(out, size, "%s = %.*s%s is not 0 but too small for a double (it would be 0)",
+                 kname, quote_len(v), v.s, quote_more(v));
+        break;
+    case BAD_CONVERTED_UNDERFLOW:
+        snprintf(out, size,
+                 "%s = %.*s%s is too small for a double once converted to %s (it "
+                 "would be 0)",
                  kname, quote_len(v), v.s, quote_more(v), mft_param_info_get(id)->unit);
         break;
     case BAD_NOT_NUMBER:

@@ -22,6 +22,9 @@
 #define RL62_STEP_TOL 1e-14
 #define RL62_MAX_ITER 100
 #define RL62_NEWTON_ITER 8
+/* Points of the last-resort scan of 0 < Rl < R_omega (scan_bracket): a step of R_omega / 512
+ * (under 1 mm) is far narrower than the load's maximum over the deflection. */
+#define RL62_SCAN_POINTS 512
 /* MF 6.2: smallest deflection the stiffness law is evaluated at (m): the camber term can make
  * the total deflection vanish at light load; pow(rho/R0, Q_FCY2) needs it positive. */
 #define RHO62_MIN 1e-12
@@ -209,6 +212,32 @@ static double fz62(const vz_ctx *z, const mf_vertical_point *v, double Rl, doubl
     return Fz;
 }
 
+/* MF 6.2: the first Rl from R_omega down (on RL62_SCAN_POINTS even steps over 0 < Rl < R_omega)
+ * where the load reaches Fz, with the step above it: a bracket [lo, hi] for the solve. For the
+ * walk of deflection_62 when it steps over the load's maximum: in the no-limit modes, far
+ * beyond FZMAX with a large Fy, the force correction (Q_FCY' (Fy - Sfyg) / Fz0)^2 grows with
+ * the deflection (Q_FCY2) until Fz(Rl) rises to a peak and falls again, and MFeval's secant
+ * finds the root below that peak. 0 when no Rl gives the load (then the caller flags it). */
+static int scan_bracket(const vz_ctx *z, const mf_vertical_point *v, double Fz, double Romega,
+                        double *lo, double *f_lo, double *hi, double *f_hi)
+{
+    double rho_z, x_prev = Romega, f_prev = fz62(z, v, Romega, &rho_z, NULL) - Fz;
+    for (int k = 1; k < RL62_SCAN_POINTS; ++k) {
+        const double x = Romega * (1 - (double)k / RL62_SCAN_POINTS);
+        const double f = fz62(z, v, x, &rho_z, NULL) - Fz;
+        if (f >= 0) {
+            *lo = x;
+            *f_lo = f;
+            *hi = x_prev;
+            *f_hi = f_prev;
+            return 1;
+        }
+        x_prev = x;
+        f_prev = f;
+    }
+    return 0;
+}
+
 /* MF 6.2: solve fz62(Rl) = Fz for Rl below R_omega, where Fz falls as Rl grows. A bracket
  * Newton's method from the MF 6.1 deflection converges in 2-4 steps where Fz falls with Rl; if
  * it leaves that branch, a bracket [lo, hi] is found and regula falsi with the Illinois
@@ -245,7 +274,7 @@ static void deflection_62(const vz_ctx *z, const mf_vertical_point *v, double *r
     }
     double hi = Romega, lo, f_hi = fz62(z, v, hi, &rho_z, NULL) - Fz, f_lo;
     x = hi;
-    int ok = 1;
+    int ok = 1, scanned = 1;
     if (f_hi >= 0) {
         x = hi; /* no deflection smaller than the camber's own */
     } else {
@@ -261,7 +290,9 @@ static void deflection_62(const vz_ctx *z, const mf_vertical_point *v, double *r
             step *= 2;
             f_lo = fz62(z, v, lo, &rho_z, NULL) - Fz;
         }
-        if (!(f_lo >= 0)) {
+        if (!(f_lo >= 0)) /* stepped over the load's maximum (or met a NaN) */
+            scanned = scan_bracket(z, v, Fz, Romega, &lo, &f_lo, &hi, &f_hi);
+        if (!(f_lo >= 0) || !scanned) {
             ok = 0;
         } else {
             int side = 0;

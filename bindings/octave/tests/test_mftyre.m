@@ -164,7 +164,15 @@ for i = 1:size(m, 1)
   delete(in_csv);
   delete(out_csv);
   got = mftyre.mfeval(fullfile(src, 'tyres', tir), inp, mode);
-  ok(isequal(size(got), size(c_out)) && isequal(got, c_out), '%s: differs from mft-eval', name);
+  % the batch path may be the lane-parallel evaluator (docs/simd.md): within 1e-12 of the
+  % scalar mft_eval that mft-eval calls per row (bit for bit with MFT_SIMD=scalar)
+  % iKya (column 29) is a central difference of Fy over 2e-6 rad: it magnifies the 1e-14 of
+  % Fy by Fy / (Kya h) ~ 1e3, so 1e-9 there
+  rel = 1e-12 * ones(1, size(c_out, 2));
+  rel(29) = 1e-9;
+  same = isequal(size(got), size(c_out)) && ...
+         all(all(abs(got - c_out) <= rel .* (abs(c_out) + max(abs(c_out), [], 1))));
+  ok(same, '%s: differs from mft-eval', name);
   compared = compared + size(got, 1);
 end
 printf('bit-for-bit with mft-eval: %d rows compared\n', compared);
