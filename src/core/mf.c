@@ -531,123 +531,149 @@ static double lateral_force_only(const mft_params *p, const mft_input *in, mft_m
     return lateral_force(&c, &f, &Gyk, &SVyk);
 }
 
-static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *o)
+/* The pure-slip aligning-moment quantities (calculateMz0) that the combined moment needs. */
+typedef struct mf_mz0 {
+    double Fz;             /* load of the moments (FZMIN below it when limits apply) */
+    double Kya_prime;      /* (4.E39) */
+    double alphar, alphat; /* (4.E37), (4.E34) */
+    double Dt, Bt, Ct, Et; /* trail factors (A60), (A58), (4.E41), (4.E44) */
+    double Dr, Br;         /* residual moment factors (4.E47), (4.E45) */
+    double Cr_arg;         /* turn slip: Cr = zeta7 = (2/pi) acos(Cr_arg) */
+    int Cr_is_one;         /* no turn-slip spin moment: Cr = 1 */
+} mf_mz0;
+
+/* Turn slip (sect. 4.3.3 of the book, MFeval's calculateMz0): the spin moment's share of the
+ * residual moment, zeta0 = 0 and zeta8 = 1 + Drp, and the argument of Cr = zeta7. */
+static void spin_moment(mf_point *c, const mf_fy0 *f, double Gyk, mf_mz0 *m, double *zeta0,
+                        double *zeta8)
 {
-    mf_point pt, *c = &pt;
-    double Re, Romega;
-    prepare_point(p, in, mode, c, &Re, &Romega);
+    const mft_params *p = c->p;
+    const double R0 = p->UNLOADED_RADIUS, Fz = m->Fz, dfz = c->dfz, gamma = c->gamma;
+    *zeta0 = 0;
+    double Mzp_inf =
+        p->QCRP1 * fabs(f->muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
+    if (Mzp_inf < 0)
+        Mzp_inf = 1e-6;                                   /* MFeval: must stay > 0 */
+    const double CDrp = p->QDRP1;                         /* (4.96) */
+    const double DDrp = Mzp_inf / sin(0.5 * M_PI * CDrp); /* (4.94) */
+    const double Kzgr0 = Fz * R0 *
+                         (p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma))) *
+                         p->LKZC;                                  /* (4.99) as MFeval has it */
+    const double BDrp = Kzgr0 / (CDrp * DDrp * (1 - c->epsilong)); /* equation manual */
+    const double Drp = DDrp == 0 ? 0 : DDrp * sin(CDrp * fm_atan(BDrp * R0 * c->phit));
+    const double Mzp90 =
+        Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
+    double x = Mzp90 / fabs(Drp);
+    if (Drp == 0 || !isfinite(x)) {
+        /* MFeval: 0/0 or x/0 -> NaN. At phit = 0 take the limit phit -> 0 of the ratio
+         * (both vanish linearly in phit): Mz is continuous in phit, an exact value, not a
+         * substitute. Without load or friction there is no spin moment (Mzp_inf = 0: the
+         * ratio's limit is 0). Only where Kzgr0 itself is 0 at this point (its load and
+         * camber terms cancel) is there no limit: the saturated argument 1 (Cr = 0) is a
+         * substitute and flagged. */
+        const double lim = Mzp_inf * (2 / M_PI) * p->QCRP2 * Gyk * (1 - c->epsilong) / fabs(Kzgr0);
+        if (Mzp_inf == 0) {
+            x = 0;
+        } else if (Kzgr0 != 0 && isfinite(lim)) {
+            x = lim;
+        } else {
+            x = 1;
+            c->flags |= MFT_LIM_NONFINITE;
+        }
+    }
+    m->Cr_arg = x;
+    m->Cr_is_one = 0;
+    *zeta8 = 1 + Drp;
+}
+
+/* Pure-slip aligning moment parameters (calculateMz0). */
+static void aligning_moment_pure(mf_point *c, const mf_fy0 *f, double Gyk, mf_mz0 *m)
+{
+    const mft_params *p = c->p;
     const double R0 = p->UNLOADED_RADIUS;
-
-    double mux, Kxk;
-    const double Fx0 = fx0(c, &mux, &Kxk);
-    /* Fx and Fy under combined slip (4.E50), (4.E58) */
-    const double Fx = gxa(c) * Fx0;
-    mf_fy0 f;
-    double Gyk, SVyk;
-    const double Fy = lateral_force(c, &f, &Gyk, &SVyk);
-    const double zeta2 = c->turn_slip ? f.zeta2 : 1;
-
-    /* Aligning moment, pure-slip parameters (calculateMz0). MFeval uses FZMIN as the load
-     * below it when limits apply (but 0 at zero load). */
+    const double zeta2 = c->turn_slip ? f->zeta2 : 1;
+    /* MFeval uses FZMIN as the load below it when limits apply (but 0 at zero load). */
     const double Fz = c->limits ? (c->Fz <= 0 ? 0 : c->Fz_low) : c->Fz;
+    m->Fz = Fz;
     const double dfz = c->dfz, gamma = c->gamma, gs = c->gamma_star, as = c->alpha_star;
     const double SHt = mf_SHt(p, dfz, gs);                                       /* (4.E35) */
-    const double Kya_prime = f.Kya + MF_EPSILON * mf_sign_p(f.Kya);              /* (4.E39) */
-    const double SHf = f.SHy + f.SVy / Kya_prime;                                /* (4.E38) */
-    const double alphar = as + SHf;                                              /* (4.E37) */
-    const double alphat = as + SHt;                                              /* (4.E34) */
+    m->Kya_prime = f->Kya + MF_EPSILON * mf_sign_p(f->Kya);                      /* (4.E39) */
+    const double SHf = f->SHy + f->SVy / m->Kya_prime;                           /* (4.E38) */
+    m->alphar = as + SHf;                                                        /* (4.E37) */
+    m->alphat = as + SHt;                                                        /* (4.E34) */
     const double zeta5 = c->turn_slip ? mf_cos_atan(p->QDTP1 * R0 * c->phi) : 1; /* (4.91) */
     /* (A60) instead of (4.E43): gamma, not |gamma*|, on QDZ3 (matches TNO); zeta5 added */
-    const double Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
-                      (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) *
-                      p->LTR * zeta5;
+    m->Dt = (p->QDZ1 + p->QDZ2 * dfz) * (1 - p->PPZ1 * c->dpi) *
+            (1 + p->QDZ3 * gamma + p->QDZ4 * gamma * gamma) * Fz * (R0 / c->Fz0_prime) * p->LTR *
+            zeta5;
     /* (A58) instead of (4.E40), which needs a QBZ6 no file has */
-    const double Bt = mf_Bt(p, dfz, gamma, c->LMUY_star);
-    const double Ct = p->QCZ1;                       /* (4.E41) */
-    double Et = mf_Et(p, dfz, gs, Bt * Ct * alphat); /* (4.E44) */
-    if (c->limits && Et > 1) {
-        Et = 1;
+    m->Bt = mf_Bt(p, dfz, gamma, c->LMUY_star);
+    m->Ct = p->QCZ1;                                      /* (4.E41) */
+    m->Et = mf_Et(p, dfz, gs, m->Bt * m->Ct * m->alphat); /* (4.E44) */
+    if (c->limits && m->Et > 1) {
+        m->Et = 1;
         c->flags |= MFT_LIM_COEFF;
     }
-    double zeta0 = 1, zeta6 = 1, zeta8 = 1, Cr_arg = 1; /* Cr = zeta7 = (2/pi) acos(Cr_arg) */
-    int Cr_is_one = 1;
+    double zeta0 = 1, zeta6 = 1, zeta8 = 1;
+    m->Cr_arg = 1;
+    m->Cr_is_one = 1;
     if (c->turn_slip)
         zeta6 = mf_cos_atan(p->QBRP1 * R0 * c->phi); /* (4.102) */
-    if (c->turn_slip && c->ts_spin) {
-        zeta0 = 0;
-        double Mzp_inf =
-            p->QCRP1 * fabs(f.muy) * R0 * Fz * sqrt(Fz / c->Fz0_prime) * p->LMP; /* (4.95) */
-        if (Mzp_inf < 0)
-            Mzp_inf = 1e-6;                                   /* MFeval: must stay > 0 */
-        const double CDrp = p->QDRP1;                         /* (4.96) */
-        const double DDrp = Mzp_inf / sin(0.5 * M_PI * CDrp); /* (4.94) */
-        const double Kzgr0 = Fz * R0 *
-                             (p->QDZ8 * p->QDZ9 * dfz + (p->QDZ10 + p->QDZ11 * dfz * fabs(gamma))) *
-                             p->LKZC;                                  /* (4.99) as MFeval has it */
-        const double BDrp = Kzgr0 / (CDrp * DDrp * (1 - c->epsilong)); /* equation manual */
-        const double Drp = DDrp == 0 ? 0 : DDrp * sin(CDrp * fm_atan(BDrp * R0 * c->phit));
-        const double Mzp90 =
-            Mzp_inf * (2 / M_PI) * fm_atan(p->QCRP2 * R0 * fabs(c->phit)) * Gyk; /* (4.103) */
-        double x = Mzp90 / fabs(Drp);
-        if (Drp == 0 || !isfinite(x)) {
-            /* MFeval: 0/0 or x/0 -> NaN. At phit = 0 take the limit phit -> 0 of the ratio
-             * (both vanish linearly in phit): Mz is continuous in phit, an exact value, not a
-             * substitute. Without load or friction there is no spin moment (Mzp_inf = 0: the
-             * ratio's limit is 0). Only where Kzgr0 itself is 0 at this point (its load and
-             * camber terms cancel) is there no limit: the saturated argument 1 (Cr = 0) is a
-             * substitute and flagged. */
-            const double lim =
-                Mzp_inf * (2 / M_PI) * p->QCRP2 * Gyk * (1 - c->epsilong) / fabs(Kzgr0);
-            if (Mzp_inf == 0) {
-                x = 0;
-            } else if (Kzgr0 != 0 && isfinite(lim)) {
-                x = lim;
-            } else {
-                x = 1;
-                c->flags |= MFT_LIM_NONFINITE;
-            }
-        }
-        Cr_arg = x;
-        Cr_is_one = 0;
-        zeta8 = 1 + Drp;
-    }
+    if (c->turn_slip && c->ts_spin)
+        spin_moment(c, f, Gyk, m, &zeta0, &zeta8);
     const double sVx = mf_sign_m(c->Vcx);
-    const double Dr = Fz * R0 *
-                          ((p->QDZ6 + p->QDZ7 * dfz) * p->LRES * zeta2 +
-                           ((p->QDZ8 + p->QDZ9 * dfz) * (1 + p->PPZ2 * c->dpi) +
-                            (p->QDZ10 + p->QDZ11 * dfz) * fabs(gs)) *
-                               gs * p->LKZC * zeta0) *
-                          c->LMUY_star * sVx * cos(as) +
-                      zeta8 - 1; /* (4.E47) */
-    const double Br =
-        (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f.By * f.Cy) * zeta6; /* (4.E45) */
+    m->Dr = Fz * R0 *
+                ((p->QDZ6 + p->QDZ7 * dfz) * p->LRES * zeta2 +
+                 ((p->QDZ8 + p->QDZ9 * dfz) * (1 + p->PPZ2 * c->dpi) +
+                  (p->QDZ10 + p->QDZ11 * dfz) * fabs(gs)) *
+                     gs * p->LKZC * zeta0) *
+                c->LMUY_star * sVx * cos(as) +
+            zeta8 - 1;                                                            /* (4.E47) */
+    m->Br = (p->QBZ9 * p->LKY / c->LMUY_star + p->QBZ10 * f->By * f->Cy) * zeta6; /* (4.E45) */
+}
 
-    /* Combined-slip aligning moment (calculateMz) with (A54)-(A56) for (4.E76)-(4.E78). */
-    const double kr = (Kxk / Kya_prime) * (Kxk / Kya_prime) * c->kappa * c->kappa;
-    const double alphar_eq = fm_atan(sqrt(mf_sq(tan(alphar)) + kr)) * mf_sign_m(alphar); /* (A54) */
-    const double alphat_eq = fm_atan(sqrt(mf_sq(tan(alphat)) + kr)) * mf_sign_m(alphat); /* (A55) */
+/* Combined-slip aligning moment (calculateMz) with (A54)-(A56) for (4.E76)-(4.E78): Mz, and
+ * the pneumatic trail t and residual moment Mzr it is made of. */
+static double aligning_moment(mf_point *c, const mf_fy0 *f, const mf_mz0 *m, double Kxk, double Fx,
+                              double Fy, double Gyk, double SVyk, double *t_out, double *Mzr_out)
+{
+    const mft_params *p = c->p;
+    const double R0 = p->UNLOADED_RADIUS, dfz = c->dfz, gamma = c->gamma;
+    const double kr = (Kxk / m->Kya_prime) * (Kxk / m->Kya_prime) * c->kappa * c->kappa;
+    const double alphar_eq =
+        fm_atan(sqrt(mf_sq(tan(m->alphar)) + kr)) * mf_sign_m(m->alphar); /* (A54) */
+    const double alphat_eq =
+        fm_atan(sqrt(mf_sq(tan(m->alphat)) + kr)) * mf_sign_m(m->alphat); /* (A55) */
     const double s = R0 *
                      (p->SSZ1 + p->SSZ2 * (Fy / p->FNOMIN) + (p->SSZ3 + p->SSZ4 * dfz) * gamma) *
                      p->LS; /* (A56) */
-    double Mzr = Dr * (Cr_is_one ? mf_cos_atan(Br * alphar_eq)
-                                 : cos_cr(Cr_arg, fm_atan(Br * alphar_eq))); /* (4.E75) */
+    double Mzr =
+        m->Dr * (m->Cr_is_one ? mf_cos_atan(m->Br * alphar_eq)
+                              : cos_cr(m->Cr_arg, fm_atan(m->Br * alphar_eq))); /* (4.E75) */
     /* Fy at gamma = 0 (but turn slip kept) weighted by Gyk at the actual camber (MFeval) */
-    mf_fy0 f0 = f;
+    mf_fy0 f0 = *f;
     if (c->gamma_star != 0)
-        fy0(c, 0, &f0, &f);
-    const double Fy_prime = Gyk * f0.Fy0;                                       /* (4.E74) */
-    double t = Dt * cos(Ct * mf_atan(Bt * alphat_eq, Et)) * c->cos_alpha_prime; /* (4.E73) */
+        fy0(c, 0, &f0, f);
+    const double Fy_prime = Gyk * f0.Fy0; /* (4.E74) */
+    double t =
+        m->Dt * cos(m->Ct * mf_atan(m->Bt * alphat_eq, m->Et)) * c->cos_alpha_prime; /* (4.E73) */
     t = t * p->LFZO; /* MFeval: TNO scales the trail by LFZO */
     if (c->low_speed) {
         t *= c->reduction_smooth;
         Mzr *= c->reduction_smooth;
     }
-    double Mz;
+    *t_out = t;
+    *Mzr_out = Mzr;
     if (c->mf52)
-        Mz = -t * (Fy - SVyk) + Mzr + s * Fx; /* MF 5.2 equation manual */
-    else
-        Mz = -t * Fy_prime + Mzr + s * Fx; /* (4.E71), (4.E72) */
+        return -t * (Fy - SVyk) + Mzr + s * Fx; /* MF 5.2 equation manual */
+    return -t * Fy_prime + Mzr + s * Fx;        /* (4.E71), (4.E72) */
+}
 
+/* The outputs in MFeval's order, with the vertical quantities, patch and relaxation. */
+static void outputs(mf_point *c, const mf_fy0 *f, double Fx, double Fy, double Mz, double t,
+                    double Mzr, double mux, double Kxk, double Re, double Romega, mft_output *o)
+{
+    const mft_params *p = c->p;
     o->Fx = Fx;
     o->Fy = Fy;
     o->Fz = c->uFz;
@@ -670,18 +696,37 @@ static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mf
     o->b2 = 2 * b;
     o->t = t;
     o->mux = mux;
-    o->muy = f.muy;
-    if (c->limits && f.muy < 0) {
-        o->muy = fabs(f.muy);
+    o->muy = f->muy;
+    if (c->limits && f->muy < 0) {
+        o->muy = fabs(f->muy);
         c->flags |= MFT_LIM_MUY_NEG;
     }
     o->omega = c->omega;
     o->Mzr = Mzr;
-    o->Kya = f.Kya;
+    o->Kya = f->Kya;
     o->Kxk = Kxk;
     o->iKya = 0;
-    relaxation(c, Kxk, f.Kya, o);
+    relaxation(c, Kxk, f->Kya, o);
     o->limits = c->flags;
+}
+
+/* One point: inputs, forces (pure and combined slip), aligning moment, outputs. */
+static void evaluate(const mft_params *p, const mft_input *in, mft_mode mode, mft_output *o)
+{
+    mf_point pt, *c = &pt;
+    double Re, Romega;
+    prepare_point(p, in, mode, c, &Re, &Romega);
+    double mux, Kxk;
+    const double Fx0 = fx0(c, &mux, &Kxk);
+    const double Fx = gxa(c) * Fx0; /* (4.E50) */
+    mf_fy0 f;
+    double Gyk, SVyk;
+    const double Fy = lateral_force(c, &f, &Gyk, &SVyk); /* (4.E58) */
+    mf_mz0 m;
+    aligning_moment_pure(c, &f, Gyk, &m);
+    double t, Mzr;
+    const double Mz = aligning_moment(c, &f, &m, Kxk, Fx, Fy, Gyk, SVyk, &t, &Mzr);
+    outputs(c, &f, Fx, Fy, Mz, t, Mzr, mux, Kxk, Re, Romega, o);
 }
 
 /* Replaces what is not finite by 0 and says so: MFeval returns NaN/Inf for some degenerate
