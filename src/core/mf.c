@@ -72,101 +72,74 @@ typedef struct mf_fy0 {
 
 /* --- input processing (MFeval parseInputs) ---------------------------------------------- */
 
-static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mode, mf_point *c)
+/* MFeval's limit checks and low-speed model (parseInputs, use modes 1xx): turn slip scaled by
+ * cos(alpha), the low-speed reductions below VXLOW, saturation of alpha, gamma, Fz, P and kappa
+ * to the file's ranges (with FZMIN for the moments), each flagged. *tan_input = tan of the
+ * input slip angle (reused when alpha is not changed). */
+static void limit_inputs(const mft_params *p, mf_point *c, double *tan_input)
 {
-    memset(c, 0, sizeof *c);
-    c->p = p;
-    c->limits = mode.limits;
-    c->alpha_star_mode = mode.alpha_star;
-    c->turn_slip = mode.turn_slip;
-    c->mf52 = p->model == MFT_MODEL_MF52;
-
-    double Fz = in->Fz < 0 ? 0 : in->Fz;
-    double kappa = in->kappa, alpha = in->alpha, gamma = in->gamma, phit = in->phit;
-    const double Vcx = in->Vx;
-    c->uFz = Fz;
-    c->ukappa = kappa;
-    c->kappa_low = kappa;
-    c->ualpha = alpha;
-    c->ugamma = gamma;
-    c->Vcx = Vcx;
-    double P = in->P != 0 ? in->P : p->INFLPRES; /* P = 0 means "not given" (MFeval) */
-    double Fz_low = Fz;
-    const double alpha_in = alpha;
-    int have_tan_input = 0; /* tan(alpha_in) computed by the limit checks */
-    double tan_input = 0;
-    c->reduction_smooth = 1;
-
-    if (mode.limits) {
-        const double VXLOW = p->VXLOW;
-        phit = phit * cos(alpha); /* MFeval: empirically matches TNO */
-        c->low_speed = fabs(Vcx) <= VXLOW;
-        if (c->low_speed) {
-            c->reduction_smooth = mf_low_speed_smooth(Vcx, VXLOW);
-            double reduction_linear = fabs(Vcx / VXLOW);
-            c->kappa_low = kappa * reduction_linear;
-            phit = phit * reduction_linear;
-            kappa = kappa * reduction_linear;
-            c->flags |= MFT_LIM_LOW_SPEED;
-        }
-        tan_input = tan(alpha);
-        have_tan_input = 1;
-        double Vsy = tan_input * Vcx;
-        if (Vcx < 0)
-            phit = -phit;
-        double speed_sum = fabs(Vcx) + fabs(Vsy);
-        if (speed_sum < VXLOW)
-            alpha = alpha * (speed_sum / VXLOW);
-        if (alpha < p->ALPMIN || alpha > p->ALPMAX) {
-            alpha = alpha < p->ALPMIN ? p->ALPMIN : p->ALPMAX;
-            c->flags |= MFT_LIM_ALPHA;
-        }
-        if (gamma < p->CAMMIN || gamma > p->CAMMAX) {
-            gamma = gamma < p->CAMMIN ? p->CAMMIN : p->CAMMAX;
-            c->flags |= MFT_LIM_GAMMA;
-        }
-        if (Fz > p->FZMAX) {
-            Fz = p->FZMAX;
-            c->flags |= MFT_LIM_FZ_HIGH;
-        }
-        Fz_low = Fz;
-        if (Fz < p->FZMIN) {
-            Fz_low = p->FZMIN;
-            c->flags |= MFT_LIM_FZ_LOW;
-        }
-        if (P < p->PRESMIN || P > p->PRESMAX) {
-            P = P < p->PRESMIN ? p->PRESMIN : p->PRESMAX;
-            c->flags |= MFT_LIM_P;
-        }
-        if (kappa < p->KPUMIN || kappa > p->KPUMAX) {
-            kappa = kappa < p->KPUMIN ? p->KPUMIN : p->KPUMAX;
-            c->flags |= MFT_LIM_KAPPA;
-        }
+    const double VXLOW = p->VXLOW, Vcx = c->Vcx;
+    c->phit = c->phit * cos(c->alpha); /* MFeval: empirically matches TNO */
+    c->low_speed = fabs(Vcx) <= VXLOW;
+    if (c->low_speed) {
+        c->reduction_smooth = mf_low_speed_smooth(Vcx, VXLOW);
+        double reduction_linear = fabs(Vcx / VXLOW);
+        c->kappa_low = c->kappa * reduction_linear;
+        c->phit = c->phit * reduction_linear;
+        c->kappa = c->kappa * reduction_linear;
+        c->flags |= MFT_LIM_LOW_SPEED;
     }
-    if (Vcx == 0)
-        c->ualpha = 0; /* MFeval: reported slip angle at standstill */
+    *tan_input = tan(c->alpha);
+    double Vsy = *tan_input * Vcx;
+    if (Vcx < 0)
+        c->phit = -c->phit;
+    double speed_sum = fabs(Vcx) + fabs(Vsy);
+    if (speed_sum < VXLOW)
+        c->alpha = c->alpha * (speed_sum / VXLOW);
+    if (c->alpha < p->ALPMIN || c->alpha > p->ALPMAX) {
+        c->alpha = c->alpha < p->ALPMIN ? p->ALPMIN : p->ALPMAX;
+        c->flags |= MFT_LIM_ALPHA;
+    }
+    if (c->gamma < p->CAMMIN || c->gamma > p->CAMMAX) {
+        c->gamma = c->gamma < p->CAMMIN ? p->CAMMIN : p->CAMMAX;
+        c->flags |= MFT_LIM_GAMMA;
+    }
+    if (c->Fz > p->FZMAX) {
+        c->Fz = p->FZMAX;
+        c->flags |= MFT_LIM_FZ_HIGH;
+    }
+    c->Fz_low = c->Fz;
+    if (c->Fz < p->FZMIN) {
+        c->Fz_low = p->FZMIN;
+        c->flags |= MFT_LIM_FZ_LOW;
+    }
+    if (c->P < p->PRESMIN || c->P > p->PRESMAX) {
+        c->P = c->P < p->PRESMIN ? p->PRESMIN : p->PRESMAX;
+        c->flags |= MFT_LIM_P;
+    }
+    if (c->kappa < p->KPUMIN || c->kappa > p->KPUMAX) {
+        c->kappa = c->kappa < p->KPUMIN ? p->KPUMIN : p->KPUMAX;
+        c->flags |= MFT_LIM_KAPPA;
+    }
+}
 
-    c->Fz = Fz;
-    c->Fz_low = Fz_low;
-    c->kappa = kappa;
-    c->alpha = alpha;
-    c->gamma = gamma;
-    c->phit = phit;
-    c->P = P;
-
-    /* calculateBasic */
-    c->Fz0_prime = p->LFZO * p->FNOMIN;          /* (4.E1) */
-    c->dfz = (Fz - c->Fz0_prime) / c->Fz0_prime; /* (4.E2a) */
-    c->dpi = (P - p->NOMPRES) / p->NOMPRES;      /* (4.E2b) */
-    c->tan_alpha = have_tan_input && alpha == alpha_in ? tan_input : tan(alpha);
+/* MFeval's calculateBasic: nominal load and increments, alpha* and gamma*, slip and contact
+ * speeds, the friction scalings. tan_alpha: tan(c->alpha), when already known. */
+static void basic_quantities(const mft_params *p, mft_mode mode, mf_point *c, double tan_alpha)
+{
+    const double Vcx = c->Vcx;
+    c->Fz0_prime = p->LFZO * p->FNOMIN;             /* (4.E1) */
+    c->dfz = (c->Fz - c->Fz0_prime) / c->Fz0_prime; /* (4.E2a) */
+    c->dpi = (c->P - p->NOMPRES) / p->NOMPRES;      /* (4.E2b) */
+    c->tan_alpha = tan_alpha;
     if (mode.alpha_star) {
         c->alpha_star = c->tan_alpha * mf_sign_m(Vcx); /* (4.E3) */
-        c->gamma_star = sin(gamma);                    /* (4.E4) */
+        c->gamma_star = sin(c->gamma);                 /* (4.E4) */
     } else {
-        c->alpha_star = alpha;
-        c->gamma_star = gamma;
+        c->alpha_star = c->alpha;
+        c->gamma_star = c->gamma;
     }
-    const double Vsx = -kappa * fabs(Vcx);                   /* (4.E5) */
+    const double Vsx = -c->kappa * fabs(Vcx);                /* (4.E5) */
     const double Vsy = c->tan_alpha * fabs(Vcx);             /* (2.12), ISO sign */
     const double Vs = sqrt(Vsx * Vsx + Vsy * Vsy);           /* (3.39) */
     const double Vc = sqrt(Vcx * Vcx + Vsy * Vsy);           /* Vcy = Vsy (p. 67) */
@@ -177,6 +150,44 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     c->LMUY_star = p->LMUY / (1 + LMUV * Vs / p->LONGVL);
     c->LMUX_prime = AMU * c->LMUX_star / (1 + (AMU - 1) * c->LMUX_star); /* (4.E8) */
     c->LMUY_prime = AMU * c->LMUY_star / (1 + (AMU - 1) * c->LMUY_star);
+}
+
+/* MFeval's parseInputs and calculateBasic: the operating point as the equations see it. */
+static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mode, mf_point *c)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->limits = mode.limits;
+    c->alpha_star_mode = mode.alpha_star;
+    c->turn_slip = mode.turn_slip;
+    c->mf52 = p->model == MFT_MODEL_MF52;
+    const double Fz = in->Fz < 0 ? 0 : in->Fz;
+    c->uFz = Fz;
+    c->ukappa = in->kappa;
+    c->kappa_low = in->kappa;
+    c->ualpha = in->alpha;
+    c->ugamma = in->gamma;
+    c->Vcx = in->Vx;
+    c->reduction_smooth = 1;
+    /* the values the equations use: the inputs, limited below in the 1xx modes */
+    c->Fz = Fz;
+    c->Fz_low = Fz;
+    c->kappa = in->kappa;
+    c->alpha = in->alpha;
+    c->gamma = in->gamma;
+    c->phit = in->phit;
+    c->P = in->P != 0 ? in->P : p->INFLPRES; /* P = 0 means "not given" (MFeval) */
+    double tan_alpha;
+    if (mode.limits) {
+        double tan_input;
+        limit_inputs(p, c, &tan_input);
+        tan_alpha = c->alpha == in->alpha ? tan_input : tan(c->alpha);
+    } else {
+        tan_alpha = tan(c->alpha);
+    }
+    if (c->Vcx == 0)
+        c->ualpha = 0; /* MFeval: reported slip angle at standstill */
+    basic_quantities(p, mode, c, tan_alpha);
 }
 
 /* Which turn-slip groups have data. A file fitted without turn-slip measurements leaves their
