@@ -263,6 +263,32 @@ static double fx0(mf_point *c, double *mux_out, double *Kxk_out)
  * given gamma* (MFeval evaluates it again at gamma = 0 for the aligning moment). `same`, when
  * not NULL, is an evaluation at the same point and another gamma*: what does not depend on
  * gamma* is taken from it (the same numbers, fewer calls). */
+/* Turn slip: the lateral shift SHyp of the pure lateral force (4.80)-(4.89). */
+static double turn_slip_shift(mf_point *c, double Kyg0, double zeta3)
+{
+    const mft_params *p = c->p;
+    const double Fz = c->Fz, dfz = c->dfz, dpi = c->dpi, Fz0_prime = c->Fz0_prime;
+    const double R0 = p->UNLOADED_RADIUS;
+    /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
+    const double Kya0 = p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
+                        sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) *
+                        zeta3 * p->LKY;
+    const double Kyao_prime = Kya0 + MF_EPSILON * mf_sign_p(Kya0);
+    const double CHyp = p->PHYP1;                                        /* (4.85) */
+    const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * mf_sign_m(c->Vcx); /* (4.86) */
+    double EHyp = p->PHYP4;                                              /* (4.87) */
+    if (c->limits && EHyp > 1) {
+        EHyp = 1;
+        c->flags |= MFT_LIM_COEFF;
+    }
+    const double KyRp0 = Kyg0 / (1 - c->epsilong);          /* (4.89) */
+    const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime); /* (4.88) */
+    /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
+    if (DHyp == 0)
+        return 0;
+    return DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) * mf_sign_m(c->Vcx); /* (4.80) */
+}
+
 static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
 {
     const mft_params *p = c->p;
@@ -306,25 +332,7 @@ static void fy0(mf_point *c, double gamma_star, mf_fy0 *r, const mf_fy0 *same)
     if (shift && same) {
         SHyp = same->SHyp;
     } else if (shift) {
-        /* Kya at zero camber (MFeval, after IPG): BCD of Fy at gamma = 0 */
-        const double Kya0 =
-            p->PKY1 * Fz0_prime * (1 + p->PPY1 * dpi) *
-            sin(p->PKY4 * fm_atan((Fz / Fz0_prime) / (p->PKY2 * (1 + p->PPY2 * dpi)))) * zeta3 *
-            p->LKY;
-        const double Kyao_prime = Kya0 + MF_EPSILON * mf_sign_p(Kya0);
-        const double CHyp = p->PHYP1;                                        /* (4.85) */
-        const double DHyp = (p->PHYP2 + p->PHYP3 * dfz) * mf_sign_m(c->Vcx); /* (4.86) */
-        double EHyp = p->PHYP4;                                              /* (4.87) */
-        if (c->limits && EHyp > 1) {
-            EHyp = 1;
-            c->flags |= MFT_LIM_COEFF;
-        }
-        const double KyRp0 = Kyg0 / (1 - c->epsilong);          /* (4.89) */
-        const double BHyp = KyRp0 / (CHyp * DHyp * Kyao_prime); /* (4.88) */
-        /* at Vx = 0, DHyp = 0: no shift (MFeval: 0 * Inf = NaN) */
-        if (DHyp != 0)
-            SHyp = DHyp * sin(CHyp * mf_atan(BHyp * R0 * c->phi, EHyp)) *
-                   mf_sign_m(c->Vcx); /* (4.80) */
+        SHyp = turn_slip_shift(c, Kyg0, zeta3);
     }
     if (shift) {
         const double Kya_prime = Kya + MF_EPSILON * mf_sign_p(Kya); /* (4.E39) */
