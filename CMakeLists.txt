@@ -113,6 +113,16 @@ if(MFT_WITH_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
   if(MFT_SIMD_LIBS)
     target_link_libraries(mftyre PRIVATE ${MFT_SIMD_LIBS})
     set(MFT_PC_LIBM "${MFT_PC_LIBM} -lsleef")
+    # Other targets built from MFT_CORE_SOURCES (the bindings' mftyre_shared, made further
+    # down) need SLEEF too: linked at the end of this directory, when they exist.
+    function(mft_simd_link_core_copies)
+      if(TARGET mftyre_shared)
+        target_link_libraries(mftyre_shared PRIVATE ${MFT_SIMD_LIBS})
+      endif()
+    endfunction()
+    if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.19)
+      cmake_language(DEFER CALL mft_simd_link_core_copies)
+    endif()
   endif()
 endif()
 # ---- end simd
@@ -135,7 +145,7 @@ if(MFT_WITH_ODE AND MFT_ODE_SOURCES)
   target_include_directories(mftyre_ode PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${PROJECT_SOURCE_DIR}/src/ode ${PROJECT_SOURCE_DIR}/src/core)
+    PRIVATE ${PROJECT_SOURCE_DIR}/src/ode ${PROJECT_SOURCE_DIR}/src/core ${PROJECT_SOURCE_DIR}/src/common)
   target_compile_definitions(mftyre_ode PRIVATE MFT_BUILDING)
   target_link_libraries(mftyre_ode PUBLIC mftyre PkgConfig::ODE PRIVATE $<BUILD_INTERFACE:mft_warnings>)
   set_target_properties(mftyre_ode PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -153,7 +163,8 @@ if(MFT_HAVE_ODE AND MFT_VEHICLE_SOURCES)
   target_include_directories(mftyre_vehicle PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle ${PROJECT_SOURCE_DIR}/src/core)
+    PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle ${PROJECT_SOURCE_DIR}/src/core
+            ${PROJECT_SOURCE_DIR}/src/common)
   target_compile_definitions(mftyre_vehicle PRIVATE MFT_BUILDING)
   target_link_libraries(mftyre_vehicle PUBLIC mftyre_ode PRIVATE $<BUILD_INTERFACE:mft_warnings>)
   set_target_properties(mftyre_vehicle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

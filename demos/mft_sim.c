@@ -52,6 +52,18 @@ double sim_wall(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+int sim_is_help(const char *a)
+{
+    return strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0;
+}
+
+int sim_has_value(const char *cmd, const char *a, const char *v)
+{
+    if (!v)
+        fprintf(stderr, "mft-sim: %s: %s: missing value\n", cmd, a);
+    return v != NULL;
+}
+
 int sim_copy(char *dst, size_t size, const char *src)
 {
     size_t n = strlen(src);
@@ -849,6 +861,39 @@ static void json_status(mft_json *w, int code, const char *message)
     json_str(w, "message", message);
 }
 
+/* Opens DIR/metrics.json and writes its head: the status, then the manoeuvre block up to its
+ * open "parameters" object (the caller writes the parameters and closes both). NULL when the
+ * file cannot be made. */
+static FILE *metrics_json_open(const sim_config *c, mft_json *w, int code, const char *message,
+                               const char *name, const char *doc)
+{
+    FILE *f = open_out(c->out, "metrics.json");
+    if (!f)
+        return NULL;
+    mft_json_init(w, f, JSON_INDENT);
+    json_open(w, NULL, '{');
+    json_status(w, code, message);
+    json_open(w, "manoeuvre", '{');
+    json_str(w, "name", name);
+    json_str(w, "doc", doc);
+    json_open(w, "parameters", '{');
+    return f;
+}
+
+/* The tail of metrics.json: the configuration and the tables, then the document and the file
+ * closed. 1 on a write error. */
+static int metrics_json_close(mft_json *w, FILE *f, const sim_config *c, const sim_setup_data *s,
+                              const sim_output *o, int with_trajectory)
+{
+    json_config(w, c, s);
+    json_tables(w, o, with_trajectory);
+    json_close(w, '}');
+    int bad = mft_json_finish(w, NULL) != MFT_OK;
+    if (fclose(f) != 0)
+        bad = 1;
+    return bad;
+}
+
 static int write_metrics_csv(const char *dir, int n, const char *const *names,
                              const char *const *units, const double *values)
 {
@@ -922,17 +967,11 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
     }
     int io_bad = close_outputs(&o);
 
-    FILE *f = open_out(c->out, "metrics.json");
+    mft_json w;
+    FILE *f = metrics_json_open(c, &w, code, message, mft_manoeuvre_name(s->man.kind),
+                                mft_manoeuvre_doc(s->man.kind));
     if (!f)
         return SIM_EXIT_FAIL;
-    mft_json w;
-    mft_json_init(&w, f, JSON_INDENT);
-    json_open(&w, NULL, '{');
-    json_status(&w, code, message);
-    json_open(&w, "manoeuvre", '{');
-    json_str(&w, "name", mft_manoeuvre_name(s->man.kind));
-    json_str(&w, "doc", mft_manoeuvre_doc(s->man.kind));
-    json_open(&w, "parameters", '{');
     int np = mft_manoeuvre_param_count(s->man.kind);
     for (int i = 0; i < np && i < s->man.n_param; ++i) {
         const mft_man_item_info *pi = mft_manoeuvre_param_info(s->man.kind, i);
@@ -958,13 +997,7 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
     json_int(&w, "samples", o.samples);
     json_bool(&w, "aborted", res.aborted);
     json_close(&w, '}');
-    json_config(&w, c, s);
-    json_tables(&w, &o, !c->no_trajectory);
-    json_close(&w, '}');
-    if (mft_json_finish(&w, NULL) != MFT_OK)
-        io_bad = 1;
-    if (fclose(f) != 0)
-        io_bad = 1;
+    io_bad |= metrics_json_close(&w, f, c, s, &o, !c->no_trajectory);
     io_bad |= write_metrics_csv(c->out, nm, mnames, munits, res.metric);
 
     const char *traj_cols[MFT_SAMPLE_COLUMNS];
@@ -987,26 +1020,28 @@ static int run_manoeuvre(const sim_config *c, sim_setup_data *s)
 
 static const char *const corner_suffix[MFT_CORNERS] = {"fl", "fr", "rl", "rr"};
 
-#define STEADY_POINT_COLS(X)                                                                       \
-    X(R, "m", "path radius of the mass centre")                                                    \
-    X(V, "m/s", "speed of the mass centre")                                                        \
-    X(ay, "m/s2", "lateral acceleration V^2/R (signed with the turn)")                             \
-    X(yaw_rate, "rad/s", "yaw rate V/R (signed)")                                                  \
-    X(steer, "rad", "steering-wheel angle")                                                        \
-    X(delta_mean, "rad", "mean front road-wheel angle")                                            \
-    X(beta, "rad", "body sideslip at the mass centre")                                             \
-    X(roll, "rad", "body roll angle")                                                              \
-    X(drive_torque, "N.m", "total drive torque at the wheels")
-#define STEADY_WHEEL_COLS(X)                                                                       \
-    X(delta, "rad", "road-wheel steer angle")                                                      \
-    X(Fz, "N", "vertical load")                                                                    \
-    X(kappa, "-", "longitudinal slip")                                                             \
-    X(alpha, "rad", "slip angle")                                                                  \
-    X(gamma, "rad", "inclination angle")                                                           \
-    X(Fx, "N", "longitudinal force (ISO-W)")                                                       \
-    X(Fy, "N", "lateral force (ISO-W)")                                                            \
-    X(Mz, "N.m", "aligning moment")                                                                \
-    X(omega, "rad/s", "spin speed")
+/* The columns of the steady table: POINT rows are one column each, WHEEL rows one per corner
+ * (name_fl ... name_rr). One list, expanded once for each kind of row. */
+#define STEADY_COLS(POINT, WHEEL)                                                                  \
+    POINT(R, "m", "path radius of the mass centre")                                                \
+    POINT(V, "m/s", "speed of the mass centre")                                                    \
+    POINT(ay, "m/s2", "lateral acceleration V^2/R (signed with the turn)")                         \
+    POINT(yaw_rate, "rad/s", "yaw rate V/R (signed)")                                              \
+    POINT(steer, "rad", "steering-wheel angle")                                                    \
+    POINT(delta_mean, "rad", "mean front road-wheel angle")                                        \
+    POINT(beta, "rad", "body sideslip at the mass centre")                                         \
+    POINT(roll, "rad", "body roll angle")                                                          \
+    POINT(drive_torque, "N.m", "total drive torque at the wheels")                                 \
+    WHEEL(delta, "rad", "road-wheel steer angle")                                                  \
+    WHEEL(Fz, "N", "vertical load")                                                                \
+    WHEEL(kappa, "-", "longitudinal slip")                                                         \
+    WHEEL(alpha, "rad", "slip angle")                                                              \
+    WHEEL(gamma, "rad", "inclination angle")                                                       \
+    WHEEL(Fx, "N", "longitudinal force (ISO-W)")                                                   \
+    WHEEL(Fy, "N", "lateral force (ISO-W)")                                                        \
+    WHEEL(Mz, "N.m", "aligning moment")                                                            \
+    WHEEL(omega, "rad/s", "spin speed")
+#define STEADY_SKIP_(f, unit, doc)
 
 static int steady_write_table(sim_output *o, const mft_steady_point *pts, int n)
 {
@@ -1018,13 +1053,13 @@ static int steady_write_table(sim_output *o, const mft_steady_point *pts, int n)
         const mft_steady_point *p = n ? &pts[i] : &none;
         int k = 0;
 #define SIM_PT_(f, unit, doc) np[k] = #f, up[k] = unit, v[k++] = p->f;
-        STEADY_POINT_COLS(SIM_PT_)
+        STEADY_COLS(SIM_PT_, STEADY_SKIP_)
 #undef SIM_PT_
         for (int c = 0; c < MFT_CORNERS; ++c) {
 #define SIM_WH_(f, unit, doc)                                                                      \
     snprintf(names[k], SIM_NAME_MAX, "%s_%s", #f, corner_suffix[c]);                               \
     np[k] = names[k], up[k] = unit, v[k++] = p->wheel[c].f;
-            STEADY_WHEEL_COLS(SIM_WH_)
+            STEADY_COLS(STEADY_SKIP_, SIM_WH_)
 #undef SIM_WH_
         }
         np[k] = "iterations", up[k] = "-", v[k++] = p->iterations;
@@ -1119,17 +1154,11 @@ static int run_steady(const sim_config *c, sim_setup_data *s)
         }
     }
 
-    FILE *f = open_out(c->out, "metrics.json");
+    mft_json w;
+    FILE *f = metrics_json_open(c, &w, code == SIM_EXIT_NOSTEADY ? SIM_EXIT_FAIL : code, message,
+                                "steady", "quasi-static steady-state cornering solver on a circle");
     if (!f)
         return SIM_EXIT_FAIL;
-    mft_json w;
-    mft_json_init(&w, f, JSON_INDENT);
-    json_open(&w, NULL, '{');
-    json_status(&w, code == SIM_EXIT_NOSTEADY ? SIM_EXIT_FAIL : code, message);
-    json_open(&w, "manoeuvre", '{');
-    json_str(&w, "name", "steady");
-    json_str(&w, "doc", "quasi-static steady-state cornering solver on a circle");
-    json_open(&w, "parameters", '{');
     json_quantity(&w, "radius", c->radius, "m", "path radius of the mass centre");
     if (isfinite(c->speed))
         json_quantity(&w, "speed", c->speed, "m/s", "speed of the mass centre");
@@ -1142,13 +1171,7 @@ static int run_steady(const sim_config *c, sim_setup_data *s)
     for (int i = 0; i < M_COUNT; ++i)
         json_quantity(&w, mname[i], mv[i], munit[i], mdoc[i]);
     json_close(&w, '}');
-    json_config(&w, c, s);
-    json_tables(&w, &o, 0);
-    json_close(&w, '}');
-    if (mft_json_finish(&w, NULL) != MFT_OK)
-        io_bad = 1;
-    if (fclose(f) != 0)
-        io_bad = 1;
+    io_bad |= metrics_json_close(&w, f, c, s, &o, 0);
     io_bad |= write_metrics_csv(c->out, M_COUNT, mname, munit, mv);
     sim_plots(c->out, c, NULL, o.tables, o.n_tables, NULL, 0);
     if (!c->quiet)
@@ -1168,7 +1191,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return SIM_EXIT_USAGE;
     }
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+    if (sim_is_help(argv[1])) {
         help();
         return SIM_EXIT_OK;
     }

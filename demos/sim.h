@@ -81,6 +81,31 @@ int sim_collect_main(int argc, char **argv);
 /// truncated); on Linux the child is killed when its parent dies. The child's pid, or -1.
 pid_t sim_spawn(const char *self, char *const *argv, const char *log_path);
 
+/// 1 when the argument asks for help (--help or -h).
+int sim_is_help(const char *a);
+/// 1 when option a of subcommand cmd has its value v (not NULL); else 0, after
+/// "mft-sim: cmd: a: missing value" on stderr.
+int sim_has_value(const char *cmd, const char *a, const char *v);
+
+/// Most children a pool runs at a time (--jobs of compare and sweep).
+#define SIM_JOBS_MAX 1024
+/// The children of compare and sweep (sim_spawn), at most `jobs` at a time, each with the
+/// caller's tag (its case or row). Plain data: zero it with sim_pool_init.
+typedef struct sim_pool {
+    int jobs, running;
+    pid_t pid[SIM_JOBS_MAX]; /* 0: a free slot */
+    long tag[SIM_JOBS_MAX];
+} sim_pool;
+/// An empty pool of jobs slots (1..SIM_JOBS_MAX).
+void sim_pool_init(sim_pool *p, int jobs);
+/// Starts one child into a free slot (running < jobs) with tag: 0, or -1 when fork failed.
+int sim_pool_start(sim_pool *p, const char *self, char *const *argv, const char *log_path,
+                   long tag);
+/// Waits for one of the pool's children and frees its slot: its tag, *status its wait status;
+/// -1 when a signal interrupted the wait (the caller looks at its flags and waits again), -2
+/// when there is no child left to wait for.
+long sim_pool_wait(sim_pool *p, int *status);
+
 /// This program's path (/proc/self/exe, else argv0) into buf.
 void sim_self_exe(char *buf, size_t size, const char *argv0);
 

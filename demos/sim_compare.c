@@ -34,7 +34,6 @@ typedef struct cmp_case {
     int n_arg;
     char dir[SIM_PATH_MAX];
     int exit_code;
-    pid_t pid;
     /* metrics read back from run-N/metrics.csv, in the order of the union list */
     char value[MAX_METRICS][32];
     int has[MAX_METRICS];
@@ -94,10 +93,8 @@ static int parse(cmp_state *s, int argc, char **argv)
         const char *a = argv[i];
         int is_flag = strcmp(a, flags[0]) == 0 || strcmp(a, flags[1]) == 0;
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!is_flag && !v) {
-            fprintf(stderr, "mft-sim: compare: %s: missing value\n", a);
+        if (!is_flag && !sim_has_value("compare", a, v))
             return SIM_EXIT_USAGE;
-        }
         if (strcmp(a, "--jobs") == 0) {
             char *end;
             long j = strtol(v, &end, 10);
@@ -223,6 +220,44 @@ pid_t sim_spawn(const char *self, char *const *argv, const char *log_path)
     execv(self, argv);
     fprintf(stderr, "mft-sim: cannot run %s: %s\n", self, strerror(errno));
     _exit(SIM_EXIT_FAIL);
+}
+
+void sim_pool_init(sim_pool *p, int jobs)
+{
+    memset(p, 0, sizeof *p);
+    p->jobs = jobs < 1 ? 1 : jobs > SIM_JOBS_MAX ? SIM_JOBS_MAX : jobs;
+}
+
+int sim_pool_start(sim_pool *p, const char *self, char *const *argv, const char *log_path, long tag)
+{
+    int k = 0;
+    while (k < p->jobs && p->pid[k])
+        ++k;
+    if (k == p->jobs)
+        return -1;
+    pid_t pid = sim_spawn(self, argv, log_path);
+    if (pid < 0)
+        return -1;
+    p->pid[k] = pid;
+    p->tag[k] = tag;
+    p->running++;
+    return 0;
+}
+
+long sim_pool_wait(sim_pool *p, int *status)
+{
+    for (;;) {
+        pid_t pid = wait(status);
+        if (pid < 0)
+            return errno == EINTR ? -1 : -2;
+        for (int k = 0; k < p->jobs; ++k)
+            if (p->pid[k] == pid) {
+                p->pid[k] = 0;
+                p->running--;
+                return p->tag[k];
+            }
+        /* not one of ours: wait on */
+    }
 }
 
 void sim_self_exe(char *buf, size_t size, const char *argv0)
@@ -534,42 +569,36 @@ int sim_compare_main(int argc, char **argv)
     if (sim_mkdir_p(s.out) != 0)
         return SIM_EXIT_FAIL;
     double t0 = sim_wall();
-    int next = 0, running = 0, worst = 0;
-    while (next < s.n_cases || running > 0) {
-        while (next < s.n_cases && running < s.jobs) {
-            cmp_case *c = &s.cases[next++];
+    int next = 0, worst = 0;
+    static sim_pool pool;
+    sim_pool_init(&pool, s.jobs);
+    while (next < s.n_cases || pool.running > 0) {
+        while (next < s.n_cases && pool.running < pool.jobs) {
+            int i = next++;
+            cmp_case *c = &s.cases[i];
             if (sim_mkdir_p(c->dir) != 0)
                 return SIM_EXIT_FAIL;
             char *av[MAX_ARGS * 2 + 8], log_path[SIM_PATH_MAX + 16];
             child_argv(&s, c, self, av);
             snprintf(log_path, sizeof log_path, "%s/log.txt", c->dir);
-            c->pid = sim_spawn(self, av, log_path);
-            if (c->pid < 0) {
+            if (sim_pool_start(&pool, self, av, log_path, i) != 0) {
                 fprintf(stderr, "mft-sim: compare: fork: %s\n", strerror(errno));
                 c->exit_code = SIM_EXIT_FAIL;
-                continue;
             }
-            running++;
         }
         int status;
-        pid_t pid = wait(&status);
-        if (pid < 0) {
-            if (errno == EINTR)
-                continue;
+        long i = sim_pool_wait(&pool, &status);
+        if (i == -1)
+            continue;
+        if (i < 0)
             break;
-        }
-        for (int i = 0; i < s.n_cases; ++i) {
-            cmp_case *c = &s.cases[i];
-            if (c->pid != pid)
-                continue;
-            running--;
-            c->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : SIM_EXIT_FAIL;
-            if (!s.quiet || c->exit_code)
-                fprintf(stderr, "mft-sim: compare: run-%d (%s): %s after %.1f s%s%s%s\n", i + 1,
-                        c->label, sim_status_word(c->exit_code), sim_wall() - t0,
-                        c->exit_code ? " (see " : "", c->exit_code ? c->dir : "",
-                        c->exit_code ? "/log.txt)" : "");
-        }
+        cmp_case *c = &s.cases[i];
+        c->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : SIM_EXIT_FAIL;
+        if (!s.quiet || c->exit_code)
+            fprintf(stderr, "mft-sim: compare: run-%ld (%s): %s after %.1f s%s%s%s\n", i + 1,
+                    c->label, sim_status_word(c->exit_code), sim_wall() - t0,
+                    c->exit_code ? " (see " : "", c->exit_code ? c->dir : "",
+                    c->exit_code ? "/log.txt)" : "");
     }
     for (int i = 0; i < s.n_cases; ++i) {
         read_metrics(&s, &s.cases[i]);

@@ -103,6 +103,21 @@ static void steady_panel(FILE *g, const sim_table *t, const char *file, const ch
     fputc('\n', g);
 }
 
+/* One panel of trajectory.csv: column y against column x, with a thick line, when the run has
+ * y. deg: y is an angle in rad drawn in deg. */
+static void traj_panel(FILE *g, const char *const *tc, int ntc, const char *x, const char *y,
+                       int deg, const char *ylabel, const char *title)
+{
+    if (!has(tc, ntc, y))
+        return;
+    fprintf(g, "set ylabel \"%s\"\nplot \"trajectory.csv\" using \"%s\":", ylabel, x);
+    if (deg)
+        fprintf(g, "(column(\"%s\")*deg)", y);
+    else
+        fprintf(g, "\"%s\"", y);
+    fprintf(g, " with lines lw 2 title \"%s\"\n", title);
+}
+
 int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
               const sim_table *tables, int n_tables, const char *const *tc, int ntc)
 {
@@ -183,18 +198,9 @@ int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
         fputs("\nset output \"step_response.png\"\nset multiplot layout 2,2 title \"step-steer: "
               "responses over time (ISO 7401)\"\nset xlabel \"t (s)\"\n",
               g);
-        if (has(tc, ntc, "steer"))
-            fputs("set ylabel \"steering-wheel angle (deg)\"\nplot \"trajectory.csv\" using "
-                  "\"t\":(column(\"steer\")*deg) with lines lw 2 title \"steer\"\n",
-                  g);
-        if (has(tc, ntc, "yaw_rate"))
-            fputs("set ylabel \"yaw rate (deg/s)\"\nplot \"trajectory.csv\" using "
-                  "\"t\":(column(\"yaw_rate\")*deg) with lines lw 2 title \"yaw rate\"\n",
-                  g);
-        if (has(tc, ntc, "ay"))
-            fputs("set ylabel \"ay (m/s2)\"\nplot \"trajectory.csv\" using \"t\":\"ay\" with "
-                  "lines lw 2 title \"lateral acceleration\"\n",
-                  g);
+        traj_panel(g, tc, ntc, "t", "steer", 1, "steering-wheel angle (deg)", "steer");
+        traj_panel(g, tc, ntc, "t", "yaw_rate", 1, "yaw rate (deg/s)", "yaw rate");
+        traj_panel(g, tc, ntc, "t", "ay", 0, "ay (m/s2)", "lateral acceleration");
         if (has(tc, ntc, "vx") && has(tc, ntc, "vy") && has(tc, ntc, "roll"))
             fputs("set ylabel \"angle (deg)\"\nplot \"trajectory.csv\" using "
                   "\"t\":(atan2(column(\"vy\"),column(\"vx\"))*deg) with lines lw 2 title "
@@ -217,14 +223,8 @@ int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
         fputs("\nset output \"lane_change.png\"\nset multiplot layout 2,1 title \"lane-change: "
               "over distance (ISO 3888)\"\nset xlabel \"x (m)\"\n",
               g);
-        if (has(tc, ntc, "ay"))
-            fputs("set ylabel \"ay (m/s2)\"\nplot \"trajectory.csv\" using \"x\":\"ay\" with "
-                  "lines lw 2 title \"lateral acceleration\"\n",
-                  g);
-        if (has(tc, ntc, "steer"))
-            fputs("set ylabel \"steering-wheel angle (deg)\"\nplot \"trajectory.csv\" using "
-                  "\"x\":(column(\"steer\")*deg) with lines lw 2 title \"steer\"\n",
-                  g);
+        traj_panel(g, tc, ntc, "x", "ay", 0, "ay (m/s2)", "lateral acceleration");
+        traj_panel(g, tc, ntc, "x", "steer", 1, "steering-wheel angle (deg)", "steer");
         fputs("unset multiplot\n", g);
     }
     if (traj && (kind == MFT_MAN_BRAKING || kind == MFT_MAN_ACCELERATION) && has(tc, ntc, "vx") &&
@@ -237,9 +237,7 @@ int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
               "\"t\":(sqrt(column(\"vx\")**2+column(\"vy\")**2)) with lines lw 2 title "
               "\"speed\"\n",
               g);
-        fputs("set ylabel \"distance (m)\"\nplot \"trajectory.csv\" using \"t\":\"x\" with lines "
-              "lw 2 title \"x\"\n",
-              g);
+        traj_panel(g, tc, ntc, "t", "x", 0, "distance (m)", "x");
         fputs("unset multiplot\n", g);
     }
     int bad = ferror(g) | fclose(g);

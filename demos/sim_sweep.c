@@ -35,7 +35,7 @@
 #define RUN_ARG_BYTES (1 << 16) /* text of one run's arguments */
 #define ERROR_TAIL 600          /* bytes of a failed run's log kept in run.json */
 #define PROGRESS_EVERY 1.0      /* s of wall time between progress lines */
-#define MAX_JOBS 1024
+#define MAX_JOBS SIM_JOBS_MAX
 #define COLLECT_MAX_METRICS 96
 #define COLLECT_PLOT_METRICS 4 /* metrics drawn against each swept key by default */
 #define COLLECT_MAX_CURVES 12  /* curves overlaid by default (more are unreadable) */
@@ -595,15 +595,13 @@ int sim_plan_main(int argc, char **argv)
     int rc = 0;
     for (int i = 2; i < argc && rc == 0; ++i) {
         const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+        if (sim_is_help(a)) {
             plan_usage(stdout);
             return SIM_EXIT_OK;
         }
         if (strcmp(a, "--out") == 0) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "mft-sim: plan: --out: missing value\n");
+            if (!sim_has_value("plan", a, i + 1 < argc ? argv[i + 1] : NULL))
                 return SIM_EXIT_USAGE;
-            }
             out = argv[++i];
             continue;
         }
@@ -853,6 +851,17 @@ static void sweep_usage(FILE *f)
           f);
 }
 
+/* One more finished run (done now or found done) of exit code `code`. */
+static void count_result(sweep_state *s, int code)
+{
+    if (code == SIM_EXIT_OK)
+        s->ok++;
+    else
+        s->failed++;
+    if (code > s->worst)
+        s->worst = code;
+}
+
 int sim_sweep_main(int argc, char **argv)
 {
     static sweep_state s;
@@ -862,7 +871,7 @@ int sim_sweep_main(int argc, char **argv)
     const char *plan_path = NULL;
     for (int i = 2; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+        if (sim_is_help(a)) {
             sweep_usage(stdout);
             return SIM_EXIT_OK;
         } else if (strcmp(a, "--retry-failed") == 0) {
@@ -875,10 +884,8 @@ int sim_sweep_main(int argc, char **argv)
             s.quiet = 1;
         } else if (strcmp(a, "--out") == 0 || strcmp(a, "--jobs") == 0 ||
                    strcmp(a, "--shard") == 0) {
-            if (!v) {
-                fprintf(stderr, "mft-sim: sweep: %s: missing value\n", a);
+            if (!sim_has_value("sweep", a, v))
                 return SIM_EXIT_USAGE;
-            }
             ++i;
             char *end;
             if (a[2] == 'o') {
@@ -971,12 +978,7 @@ int sim_sweep_main(int argc, char **argv)
         if (read_run_json(dir, have, &code) == 0 && strcmp(have, hash) == 0 &&
             !(s.retry_failed && code != SIM_EXIT_OK)) {
             s.skipped++;
-            if (code == SIM_EXIT_OK)
-                s.ok++;
-            else
-                s.failed++;
-            if (code > s.worst)
-                s.worst = code;
+            count_result(&s, code);
         } else {
             todo[s.todo++] = r;
         }
@@ -990,9 +992,8 @@ int sim_sweep_main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
 
-    static pid_t pid_of[MAX_JOBS];
-    static long row_of[MAX_JOBS];
-    int running = 0;
+    static sim_pool pool;
+    sim_pool_init(&pool, s.jobs);
     long next = 0;
     s.t0 = s.last_progress = sim_wall();
     if (!s.quiet)
@@ -1000,8 +1001,8 @@ int sim_sweep_main(int argc, char **argv)
                 "mft-sim sweep: %s: %ld rows, shard %d/%d: %ld runs, %ld to do, %d at a time\n",
                 p.path, p.nrows, s.shard, s.shards, s.total, s.todo, s.jobs);
     int io_bad = 0;
-    while ((next < s.todo || running > 0) && !stop_signal) {
-        while (next < s.todo && running < s.jobs && !stop_signal) {
+    while ((next < s.todo || pool.running > 0) && !stop_signal) {
+        while (next < s.todo && pool.running < pool.jobs && !stop_signal) {
             long r = todo[next++];
             row_args(&p, r, self, s.out, &s.o, &a);
             char log_path[SIM_PATH_MAX + 16];
@@ -1013,62 +1014,40 @@ int sim_sweep_main(int argc, char **argv)
              * that this run may not write (a trajectory of a run with --trajectory). */
             clear_dir(a.dir);
             snprintf(log_path, sizeof log_path, "%s/log.txt", a.dir);
-            pid_t pid = sim_spawn(self, a.argv, log_path);
-            if (pid < 0) {
+            if (sim_pool_start(&pool, self, a.argv, log_path, r) != 0) {
                 fprintf(stderr, "mft-sim: sweep: fork: %s\n", strerror(errno));
                 io_bad = 1;
-                continue;
             }
-            int k = 0;
-            while (pid_of[k])
-                ++k;
-            pid_of[k] = pid;
-            row_of[k] = r;
-            running++;
         }
         int status;
-        pid_t pid = wait(&status);
-        if (pid < 0) {
-            if (errno == EINTR)
-                continue;
+        long r = sim_pool_wait(&pool, &status);
+        if (r == -1)
+            continue;
+        if (r < 0)
             break;
-        }
-        for (int k = 0; k < s.jobs; ++k) {
-            if (pid_of[k] != pid)
-                continue;
-            pid_of[k] = 0;
-            running--;
-            long r = row_of[k];
-            int code = WIFEXITED(status)     ? WEXITSTATUS(status)
-                       : WIFSIGNALED(status) ? EXIT_SIGNAL_BASE + WTERMSIG(status)
-                                             : SIM_EXIT_FAIL;
-            if (WIFSIGNALED(status) && stop_signal)
-                break; /* stopped with us: not a result, the run is redone on restart */
-            row_args(&p, r, self, s.out, &s.o, &a);
-            if (write_run_json(&p, r, &a, code) != 0)
-                io_bad = 1;
-            s.done_now++;
-            if (code == SIM_EXIT_OK)
-                s.ok++;
-            else
-                s.failed++;
-            if (code > s.worst)
-                s.worst = code;
-            if (code != SIM_EXIT_OK && !s.quiet)
-                fprintf(stderr,
-                        "mft-sim sweep: " RUN_DIR_FMT " (%s:%ld): %s (exit %d; %s/log.txt)\n", r,
-                        p.path, p.line[r], sim_status_word(code), code, a.dir);
-            progress(&s, running, 0);
-        }
+        int code = WIFEXITED(status)     ? WEXITSTATUS(status)
+                   : WIFSIGNALED(status) ? EXIT_SIGNAL_BASE + WTERMSIG(status)
+                                         : SIM_EXIT_FAIL;
+        if (WIFSIGNALED(status) && stop_signal)
+            break; /* stopped with us: not a result, the run is redone on restart */
+        row_args(&p, r, self, s.out, &s.o, &a);
+        if (write_run_json(&p, r, &a, code) != 0)
+            io_bad = 1;
+        s.done_now++;
+        count_result(&s, code);
+        if (code != SIM_EXIT_OK && !s.quiet)
+            fprintf(stderr, "mft-sim sweep: " RUN_DIR_FMT " (%s:%ld): %s (exit %d; %s/log.txt)\n",
+                    r, p.path, p.line[r], sim_status_word(code), code, a.dir);
+        progress(&s, pool.running, 0);
     }
     if (stop_signal) {
         /* Stopped (Ctrl-C, scancel, the end of a Slurm time limit): the running runs are
          * ended and left without run.json, so the next sweep redoes them. */
-        for (int k = 0; k < s.jobs; ++k)
-            if (pid_of[k] > 0)
-                kill(pid_of[k], SIGTERM);
-        while (running > 0 && wait(NULL) > 0)
-            running--;
+        for (int k = 0; k < pool.jobs; ++k)
+            if (pool.pid[k] > 0)
+                kill(pool.pid[k], SIGTERM);
+        while (pool.running > 0 && wait(NULL) > 0)
+            pool.running--;
         fprintf(stderr,
                 "mft-sim sweep: stopped by signal %d: %ld of %ld runs done; the same "
                 "command resumes\n",
@@ -1398,7 +1377,7 @@ int sim_collect_main(int argc, char **argv)
     c.max_curves = COLLECT_MAX_CURVES;
     for (int i = 2; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+        if (sim_is_help(a)) {
             collect_usage(stdout);
             return SIM_EXIT_OK;
         } else if (strcmp(a, "--no-plots") == 0) {
@@ -1406,10 +1385,8 @@ int sim_collect_main(int argc, char **argv)
         } else if (strcmp(a, "--quiet") == 0) {
             c.quiet = 1;
         } else if (strcmp(a, "--metric") == 0 || strcmp(a, "--max-curves") == 0) {
-            if (!v) {
-                fprintf(stderr, "mft-sim: collect: %s: missing value\n", a);
+            if (!sim_has_value("collect", a, v))
                 return SIM_EXIT_USAGE;
-            }
             ++i;
             if (a[2] == 'm' && a[3] == 'e') {
                 if (c.n_want < COLLECT_MAX_METRICS)

@@ -20,8 +20,9 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
-#define GRAVITY 9.81
+#define GRAVITY FIXTURE_RIG_GRAVITY
 
 /* The brief's cart: a 1500 kg box, four wheels with the tyre file's mass and inertia. */
 #define CART_MASS 1500.0
@@ -135,15 +136,8 @@ static int cart_make(cart *ct, double brake, int hold)
         dJointSetHingeParam(j, dParamFMax, brake);
         dJointSetFeedback(j, &ct->fb[i]);
         ct->hinge[i] = j;
-        mft_ode_wheel_def def = mft_ode_wheel_def_default();
-        def.body = b;
-        def.params = &tyre;
-        def.ground_space = ct->space;
-        def.side = side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT;
-        mft_error err;
-        memset(&err, 0, sizeof err);
-        ct->w[i] = mft_ode_wheel_create(&def, &err);
-        CHECK_MSG(ct->w[i] != NULL, "create: %s", err.message);
+        ct->w[i] = fixture_wheel(b, &tyre, ct->space, side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT,
+                                 MFT_DYN_LINEAR);
         if (!ct->w[i])
             return 0;
         if (hold)
@@ -154,10 +148,7 @@ static int cart_make(cart *ct, double brake, int hold)
 
 static void cart_free(cart *ct)
 {
-    for (int i = 0; i < 4; ++i)
-        mft_ode_wheel_destroy(ct->w[i]);
-    dSpaceDestroy(ct->space);
-    dWorldDestroy(ct->world);
+    fixture_world_free(ct->w, 4, ct->space, ct->world);
 }
 
 static void cart_brake(cart *ct, double brake, int hold)
@@ -189,7 +180,7 @@ static double cart_pos(const cart *ct)
 {
     const dReal *p = dBodyGetPosition(ct->chassis);
     double q[3] = {p[0], p[1], p[2]};
-    return dot(q, ct->down);
+    return dot3(q, ct->down);
 }
 
 static double cart_speed(const cart *ct)
@@ -275,7 +266,7 @@ static double cart_vel(const cart *ct)
 {
     const dReal *v = dBodyGetLinearVel(ct->chassis);
     double q[3] = {v[0], v[1], v[2]};
-    return dot(q, ct->down);
+    return dot3(q, ct->down);
 }
 
 /* From rest with the brakes released, the rear wheels drive the cart uphill for DRIVE_TIME;
@@ -447,13 +438,8 @@ static void test_brake_at_demand(void)
 int main(int argc, char **argv)
 {
     CHECK_ARGS(argc, argv);
-    char path[512];
-    mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/PacejkaBook_Defaults.tir", MFT_SOURCE_DIR);
-    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
-        CHECK_MSG(0, "load %s: %s", path, err.message);
+    if (!fixture_load_tyre(FIXTURE_TYRE_BOOK, &tyre))
         return check_report("test_ode_brake");
-    }
     dInitODE2(0);
     RUN(test_park);
     RUN(test_park_unheld);

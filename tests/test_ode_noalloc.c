@@ -9,6 +9,7 @@
 #include "check.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
+#include "fixtures.h"
 
 static int flat_ground(void *user, double x, double y, double *z, double normal[3],
                        double *mu_scale)
@@ -28,18 +29,14 @@ int main(void)
     dInitODE2(0);
     mft_params tyre;
     mft_error err;
-    char path[512];
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
-    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
-        CHECK_MSG(0, "cannot load %s", path);
+    if (!fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre))
         return check_report("test_ode_noalloc");
-    }
     long steps = 0;
     for (int ground = 0; ground < 2; ++ground) {
         for (int dyn = MFT_DYN_STEADY; dyn <= MFT_DYN_NONLINEAR; ++dyn) {
             dWorldID world = dWorldCreate();
             dSpaceID space = dSimpleSpaceCreate(0);
-            dWorldSetGravity(world, 0, 0, -9.81);
+            dWorldSetGravity(world, 0, 0, -FIXTURE_RIG_GRAVITY);
             dCreatePlane(space, 0, 0, 1, 0);
             dBodyID body = dBodyCreate(world);
             dMass m;
@@ -48,16 +45,11 @@ int main(void)
             dBodySetPosition(body, 0, 0, 0.30);
             dBodySetLinearVel(body, 15, 0, 0);
             dBodySetAngularVel(body, 0, 15 / 0.3 * 1.02, 0);
-            mft_ode_wheel_def def = mft_ode_wheel_def_default();
-            def.body = body;
-            def.params = &tyre;
-            def.dynamics = (mft_dynamics)dyn;
+            mft_ode_wheel_def def =
+                fixture_wheel_def(body, &tyre, ground ? 0 : space, (mft_dynamics)dyn);
             if (ground)
                 def.ground_fn = flat_ground;
-            else
-                def.ground_space = space;
-            mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
-            CHECK_MSG(w != NULL, "create: %s", err.message);
+            mft_ode_wheel *w = fixture_wheel_create(&def);
             if (!w)
                 continue;
             alloc_count = 0;

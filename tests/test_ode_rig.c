@@ -18,6 +18,7 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -38,7 +39,7 @@
 #define RIG_DT 1e-3
 #define RIG_STEPS 800
 #define RIG_AVG_STEPS 200
-#define GRAVITY 9.81
+#define GRAVITY FIXTURE_RIG_GRAVITY
 #define HUB_MASS 1.0
 #define MOTOR_FMAX 1e5 /* N.m: the hinge motor imposes the spin speed */
 
@@ -96,16 +97,16 @@ static void run_rig(const rig_case *rc, rig_result *res)
     const double t[3] = {1.0, 0.0, 0.0}; /* travel direction, in the road plane */
     /* Wheel heading: the travel direction turned by -alpha about n (ISO: tan(alpha) = Vy/Vx). */
     double nt[3];
-    cross(n, t, nt);
+    cross3(n, t, nt);
     double ex[3], ey[3];
     for (int k = 0; k < 3; ++k)
         ex[k] = cos(rc->alpha) * t[k] - sin(rc->alpha) * nt[k];
-    cross(n, ex, ey);
+    cross3(n, ex, ey);
     double s[3]; /* spin axis: ey tilted toward n by the camber */
     for (int k = 0; k < 3; ++k)
         s[k] = cos(rc->gamma) * ey[k] + sin(rc->gamma) * n[k];
     const double Fz = rc->load + (mass + HUB_MASS) * GRAVITY * n[2];
-    const double Vx = rc->V * dot(t, ex);
+    const double Vx = rc->V * dot3(t, ex);
     /* Spin speed giving the slip ratio: kappa = (omega Re - Vx)/Vx, Re(Fz, omega). */
     double omega = Vx / (0.97 * tyre.UNLOADED_RADIUS), Re = 0.0, Romega = 0.0;
     for (int i = 0; i < 20; ++i) {
@@ -137,9 +138,9 @@ static void run_rig(const rig_case *rc, rig_result *res)
     dMassSetParameters(&m, mass, 0, 0, 0, tyre.IXX, tyre.IYY, tyre.IXX, 0, 0, 0);
     dBodySetMass(wheel, &m);
     double bz[3];
-    cross(ex, s, bz);
+    cross3(ex, s, bz);
     double bx[3];
-    cross(s, bz, bx);
+    cross3(s, bz, bx);
     set_rotation(wheel, bx, s, bz);
     dBodySetPosition(wheel, c[0], c[1], c[2]);
     dBodySetLinearVel(wheel, rc->V * t[0], rc->V * t[1], rc->V * t[2]);
@@ -157,16 +158,11 @@ static void run_rig(const rig_case *rc, rig_result *res)
     dJointFeedback fb;
     dJointSetFeedback(hinge, &fb);
 
-    mft_ode_wheel_def def = mft_ode_wheel_def_default();
-    def.body = wheel;
-    def.params = &tyre;
-    def.ground_space = space;
+    mft_ode_wheel_def def = fixture_wheel_def(wheel, &tyre, space, rc->dynamics);
     def.side = rc->side;
-    def.dynamics = rc->dynamics;
     def.implicit = !rc->explicit_coupling;
     mft_error err;
-    mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
-    CHECK_MSG(w != NULL, "create: %s", err.message);
+    mft_ode_wheel *w = fixture_wheel_create(&def);
     if (!w)
         return;
     res->finite = 1;
@@ -198,23 +194,23 @@ static void run_rig(const rig_case *rc, rig_result *res)
         const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
         double cc[3] = {st->centre[0], st->centre[1], st->centre[2]};
         double d[3];
-        double sn = dot(n, s);
+        double sn = dot3(n, s);
         for (int k = 0; k < 3; ++k)
             d[k] = -(n[k] - sn * s[k]);
-        unit(d);
-        double h = dot(cc, n); /* plane through the origin */
-        double dist = h / -dot(d, n);
+        unit3(d);
+        double h = dot3(cc, n); /* plane through the origin */
+        double dist = h / -dot3(d, n);
         double r[3] = {dist * d[0], dist * d[1], dist * d[2]};
         double rxF[3];
-        cross(r, F, rxF);
+        cross3(r, F, rxF);
         double Mp[3] = {Mc[0] - rxF[0], Mc[1] - rxF[1], Mc[2] - rxF[2]};
         double exw[3];
-        cross(s, n, exw);
-        unit(exw);
+        cross3(s, n, exw);
+        unit3(exw);
         double eyw[3];
-        cross(n, exw, eyw);
-        double meas[6] = {dot(F, exw),  dot(F, eyw),  dot(F, n),
-                          dot(Mp, exw), dot(Mp, eyw), dot(Mp, n)};
+        cross3(n, exw, eyw);
+        double meas[6] = {dot3(F, exw),  dot3(F, eyw),  dot3(F, n),
+                          dot3(Mp, exw), dot3(Mp, eyw), dot3(Mp, n)};
         double rep[6] = {st->out.Fx, st->out.Fy, st->out.Fz, st->out.Mx, st->out.My, st->out.Mz};
         for (int k = 0; k < 6; ++k) {
             acc[k] += meas[k] / RIG_AVG_STEPS;
@@ -232,7 +228,7 @@ static void run_rig(const rig_case *rc, rig_result *res)
     double v_end[3];
     for (int k = 0; k < 3; ++k)
         v_end[k] = rc->V * (cos(rc->alpha_step) * t[k] + sin(rc->alpha_step) * nt[k]);
-    const double Vx_end = dot(v_end, ex), Vy_end = dot(v_end, ey);
+    const double Vx_end = dot3(v_end, ex), Vy_end = dot3(v_end, ey);
     const double alpha_end = atan(Vy_end / fabs(Vx_end));
     const double kappa_end = rc->alpha_step != 0.0 ? (omega * Re - Vx_end) / Vx_end : kappa;
     mft_input in = {Fz, kappa_end, alpha_end, rc->gamma, 0.0, Vx_end, 0.0, omega};
@@ -396,18 +392,6 @@ static void test_mirror(void)
            100 * worst);
 }
 
-static int load(const char *name, mft_params *p)
-{
-    char path[512];
-    mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
-    if (mft_tir_load(path, NULL, p, &err) != MFT_OK) {
-        CHECK_MSG(0, "load %s: %s", path, err.message);
-        return 0;
-    }
-    return 1;
-}
-
 /* MF 5.2 and MF 6.2 tyres on the same rig (MF 6.2: the vertical model with camber). */
 static void test_other_models(void)
 {
@@ -415,7 +399,7 @@ static void test_other_models(void)
     const char *names[] = {"MF 5.2 combined sweep", "MF 6.2 combined sweep"};
     mft_params keep = tyre;
     for (int f = 0; f < 2; ++f) {
-        if (!load(files[f], &tyre))
+        if (!fixture_load_tyre(files[f], &tyre))
             continue;
         rig_case c[8];
         int n = 0;
@@ -482,7 +466,7 @@ static void test_relaxation(void)
 
 int main(void)
 {
-    if (!load("MagicFormula61_Paramerters.tir", &tyre))
+    if (!fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre))
         return check_report("test_ode_rig");
     dInitODE2(0);
     CHECK(dCheckConfiguration("ODE_double_precision"));

@@ -21,12 +21,13 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 #define DEG (M_PI / 180.0)
-#define GRAVITY 9.81
+#define GRAVITY FIXTURE_RIG_GRAVITY
 
 /* Geometry of one update is closed-form: only rounding separates the wheel and the test. */
 #define GEOM_TOL 1e-9
@@ -69,9 +70,9 @@ static dBodyID make_wheel(dWorldID world, const double c[3], const double ex[3],
     dMassSetParameters(&m, wheel_mass(), 0, 0, 0, tyre.IXX, tyre.IYY, tyre.IXX, 0, 0, 0);
     dBodySetMass(b, &m);
     double bz[3], bx[3];
-    cross(ex, s, bz);
-    unit(bz);
-    cross(s, bz, bx);
+    cross3(ex, s, bz);
+    unit3(bz);
+    cross3(s, bz, bx);
     dMatrix3 R = {bx[0], s[0], bz[0], 0, bx[1], s[1], bz[1], 0, bx[2], s[2], bz[2], 0};
     dBodySetRotation(b, R);
     dBodySetPosition(b, c[0], c[1], c[2]);
@@ -81,19 +82,11 @@ static dBodyID make_wheel(dWorldID world, const double c[3], const double ex[3],
 static mft_ode_wheel *make_tyre(dBodyID body, dSpaceID space, dGeomID geom, mft_ground_fn fn,
                                 void *user, mft_dynamics dyn)
 {
-    mft_ode_wheel_def def = mft_ode_wheel_def_default();
-    def.body = body;
-    def.params = &tyre;
-    def.ground_space = space;
+    mft_ode_wheel_def def = fixture_wheel_def(body, &tyre, space, dyn);
     def.ground_geom = geom;
     def.ground_fn = fn;
     def.ground_user = user;
-    def.dynamics = dyn;
-    mft_error err;
-    memset(&err, 0, sizeof err);
-    mft_ode_wheel *w = mft_ode_wheel_create(&def, &err);
-    CHECK_MSG(w != NULL, "create: %s", err.message);
-    return w;
+    return fixture_wheel_create(&def);
 }
 
 /* Deflection at which the vertical model carries Fz (bisection). */
@@ -121,7 +114,7 @@ static void test_kinematics(void)
         dCreatePlane(space, 0, 0, 1, 0);
         const double n[3] = {0, 0, 1}, psi = 20 * DEG, gamma = 3 * DEG;
         double ex[3] = {cos(psi), sin(psi), 0}, ey[3];
-        cross(n, ex, ey);
+        cross3(n, ex, ey);
         double s[3];
         for (int k = 0; k < 3; ++k)
             s[k] = cos(gamma) * ey[k] + sin(gamma) * n[k];
@@ -133,11 +126,7 @@ static void test_kinematics(void)
         dBodySetLinearVel(b, v[0], v[1], v[2]);
         dBodySetAngularVel(b, spin * s[0] + yaw * n[0], spin * s[1] + yaw * n[1],
                            spin * s[2] + yaw * n[2]);
-        mft_ode_wheel_def def = mft_ode_wheel_def_default();
-        def.body = b;
-        def.params = &tyre;
-        def.ground_space = space;
-        def.dynamics = MFT_DYN_STEADY;
+        mft_ode_wheel_def def = fixture_wheel_def(b, &tyre, space, MFT_DYN_STEADY);
         /* Expected spin and plane rotation: with a carrier turning at the yaw rate they are
          * exactly spin and yaw; without, the wheel's rotation splits along and across s. */
         double omega, w_plane[3];
@@ -150,7 +139,7 @@ static void test_kinematics(void)
         } else {
             double wb[3] = {spin * s[0] + yaw * n[0], spin * s[1] + yaw * n[1],
                             spin * s[2] + yaw * n[2]};
-            omega = dot(wb, s);
+            omega = dot3(wb, s);
             for (int k = 0; k < 3; ++k)
                 w_plane[k] = wb[k] - omega * s[k];
         }
@@ -164,10 +153,10 @@ static void test_kinematics(void)
         CHECK(st->in_contact);
         /* Contact: from the centre down the wheel plane to the road. */
         double d[3];
-        double sn = dot(s, n);
+        double sn = dot3(s, n);
         for (int k = 0; k < 3; ++k)
             d[k] = -(n[k] - sn * s[k]);
-        unit(d);
+        unit3(d);
         double Rl = h / cos(gamma);
         double C[3] = {c[0] + Rl * d[0], c[1] + Rl * d[1], c[2] + Rl * d[2]};
         for (int k = 0; k < 3; ++k) {
@@ -180,19 +169,19 @@ static void test_kinematics(void)
         CHECK_NEAR(st->Rl, Rl, GEOM_TOL, 0);
         /* Contact-centre velocity: centre velocity plus the rotation of the wheel plane. */
         double r[3] = {C[0] - c[0], C[1] - c[1], C[2] - c[2]}, wr[3];
-        cross(w_plane, r, wr);
+        cross3(w_plane, r, wr);
         double vC[3] = {v[0] + wr[0], v[1] + wr[1], v[2] + wr[2]};
-        double Vx = dot(vC, ex), Vy = dot(vC, ey);
+        double Vx = dot3(vC, ex), Vy = dot3(vC, ey);
         CHECK_NEAR(st->Vx, Vx, GEOM_TOL, 0);
         CHECK_NEAR(st->Vsy, Vy, GEOM_TOL, 0);
         CHECK_NEAR(st->omega, omega, GEOM_TOL, 0);
-        CHECK_NEAR(st->psidot, dot(w_plane, n), GEOM_TOL, 0);
+        CHECK_NEAR(st->psidot, dot3(w_plane, n), GEOM_TOL, 0);
         if (with_carrier)
             CHECK_NEAR(st->psidot, yaw, GEOM_TOL, 0);
         double Romega;
         mft_effective_radius(&tyre, 0, omega, 0, &Romega, NULL);
         double Fz =
-            mft_vertical_force(&tyre, Romega - Rl, -dot(vC, n), omega, gamma, 0, 0, 0, NULL);
+            mft_vertical_force(&tyre, Romega - Rl, -dot3(vC, n), omega, gamma, 0, 0, 0, NULL);
         double Re;
         mft_effective_radius(&tyre, Fz, omega, 0, NULL, &Re);
         CHECK_NEAR(st->out.Fz, Fz, 1e-6, 0);
@@ -217,7 +206,7 @@ static void test_kinematics(void)
             Mp[k] = o.Mx * ex[k] + o.My * ey[k] + o.Mz * n[k];
         }
         double rF[3];
-        cross(r, F, rF);
+        cross3(r, F, rF);
         for (int k = 0; k < 3; ++k) {
             CHECK_NEAR(f[k], F[k], 1e-6, 1e-12);
             CHECK_NEAR(t[k], Mp[k] + rF[k], 1e-6, 1e-12);
@@ -787,14 +776,8 @@ static int cart_make(cart *ct, double theta, int locked, mft_dynamics dyn)
             dJointSetHingeAnchor(ct->joint[i], c[0], c[1], c[2]);
             dJointSetHingeAxis(ct->joint[i], 0, 1, 0);
         }
-        mft_ode_wheel_def def = mft_ode_wheel_def_default();
-        def.body = ct->wheel[i];
-        def.params = &tyre;
-        def.ground_space = ct->space;
-        def.dynamics = dyn;
-        def.side = side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT;
-        ct->w[i] = mft_ode_wheel_create(&def, NULL);
-        CHECK(ct->w[i] != NULL);
+        ct->w[i] = fixture_wheel(ct->wheel[i], &tyre, ct->space,
+                                 side > 0 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT, dyn);
         if (!ct->w[i])
             return 0;
     }
@@ -803,10 +786,7 @@ static int cart_make(cart *ct, double theta, int locked, mft_dynamics dyn)
 
 static void cart_free(cart *ct)
 {
-    for (int i = 0; i < 4; ++i)
-        mft_ode_wheel_destroy(ct->w[i]);
-    dSpaceDestroy(ct->space);
-    dWorldDestroy(ct->world);
+    fixture_world_free(ct->w, 4, ct->space, ct->world);
 }
 
 static int cart_step(cart *ct, double dt)
@@ -847,7 +827,7 @@ static void test_slope_standstill(double dt)
     }
     p = dBodyGetPosition(ct.chassis);
     double dp[3] = {p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]};
-    double drift = dot(dp, down);
+    double drift = dot3(dp, down);
     double lateral = fabs(dp[1]);
     double Fx = 0.0;
     for (int i = 0; i < 4; ++i)
@@ -1006,13 +986,36 @@ static void test_drive_brake(double dt)
 
 /* ---- bad input ------------------------------------------------------------------------------- */
 
+/* The misuse tests' scene: a world without gravity, a space with the plane z = 0 and one wheel
+ * body centred at FLAT_CENTRE, heading x, spin axis y. */
+static const double FLAT_CENTRE[3] = {0, 0, 0.36};
+typedef struct flat_scene {
+    dWorldID world;
+    dSpaceID space;
+    dBodyID body;
+} flat_scene;
+
+static flat_scene flat_scene_make(void)
+{
+    static const double ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
+    flat_scene f;
+    f.world = dWorldCreate();
+    f.space = dSimpleSpaceCreate(0);
+    dCreatePlane(f.space, 0, 0, 1, 0);
+    f.body = make_wheel(f.world, FLAT_CENTRE, ex, s);
+    return f;
+}
+
+static void flat_scene_free(flat_scene *f)
+{
+    dSpaceDestroy(f->space);
+    dWorldDestroy(f->world);
+}
+
 static void test_bad_input(void)
 {
-    dWorldID world = dWorldCreate();
-    dSpaceID space = dSimpleSpaceCreate(0);
-    dCreatePlane(space, 0, 0, 1, 0);
-    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
-    dBodyID b = make_wheel(world, c, ex, s);
+    flat_scene sc = flat_scene_make();
+    dBodyID b = sc.body;
     mft_error err;
     mft_ode_wheel_def def = mft_ode_wheel_def_default();
     memset(&err, 0, sizeof err);
@@ -1023,7 +1026,7 @@ static void test_bad_input(void)
     def.params = &tyre;
     CHECK(mft_ode_wheel_create(&def, &err) == NULL); /* no ground */
     CHECK_STR_CONTAINS(err.message, "ground");
-    def.ground_space = space;
+    def.ground_space = sc.space;
     def.axis[0] = def.axis[1] = def.axis[2] = 0.0;
     CHECK(mft_ode_wheel_create(&def, &err) == NULL);
     CHECK_STR_CONTAINS(err.message, "axis");
@@ -1034,7 +1037,7 @@ static void test_bad_input(void)
         memset(&raw, 0, sizeof raw);
         raw.body = b;
         raw.params = &tyre;
-        raw.ground_space = space;
+        raw.ground_space = sc.space;
         raw.axis[1] = 1.0;
         CHECK(mft_ode_wheel_create(&raw, &err) == NULL);
         CHECK_STR_CONTAINS(err.message, "mft_ode_wheel_def_default");
@@ -1064,23 +1067,16 @@ static void test_bad_input(void)
         mft_ode_wheel_destroy(w);
     }
     mft_ode_wheel_destroy(NULL);
-    dSpaceDestroy(space);
-    dWorldDestroy(world);
+    flat_scene_free(&sc);
 }
 
 /* ---- misuse: setters, failed updates, steps too large, a centre inside the ground ----------- */
 
 static void test_setters(void)
 {
-    dWorldID world = dWorldCreate();
-    dSpaceID space = dSimpleSpaceCreate(0);
-    dCreatePlane(space, 0, 0, 1, 0);
-    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
-    dBodyID b = make_wheel(world, c, ex, s);
-    mft_ode_wheel_def def = mft_ode_wheel_def_default();
-    def.body = b;
-    def.params = &tyre;
-    def.ground_space = space;
+    flat_scene sc = flat_scene_make();
+    dBodyID b = sc.body;
+    mft_ode_wheel_def def = fixture_wheel_def(b, &tyre, sc.space, MFT_DYN_LINEAR);
     mft_error err;
     memset(&err, 0, sizeof err);
     def.dynamics = (mft_dynamics)42;
@@ -1114,21 +1110,17 @@ static void test_setters(void)
     CHECK_INT(mft_ode_wheel_set_pressure(NULL, 0.0), MFT_ERR_ARGUMENT);
     CHECK_INT(mft_ode_wheel_set_spin_hold(NULL, 0.0), MFT_ERR_ARGUMENT);
     CHECK_INT(mft_ode_wheel_update(NULL, 1e-3, &err), MFT_ERR_ARGUMENT);
-    dSpaceDestroy(space);
-    dWorldDestroy(world);
+    flat_scene_free(&sc);
 }
 
 /* A failed update (dt < 0, NaN, too large) leaves nothing for mft_ode_wheel_apply: before, it
  * re-applied the previous step's wrench. */
 static void test_failed_update_applies_nothing(void)
 {
-    dWorldID world = dWorldCreate();
-    dSpaceID space = dSimpleSpaceCreate(0);
-    dCreatePlane(space, 0, 0, 1, 0);
-    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
-    dBodyID b = make_wheel(world, c, ex, s);
+    flat_scene sc = flat_scene_make();
+    dBodyID b = sc.body;
     dBodySetLinearVel(b, 5.0, 0.2, 0.0);
-    mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_LINEAR);
+    mft_ode_wheel *w = make_tyre(b, sc.space, NULL, NULL, NULL, MFT_DYN_LINEAR);
     const double bad_dt[3] = {-1e-3, NAN, 1.0};
     for (int i = 0; w && i < 3; ++i) {
         mft_error err;
@@ -1147,8 +1139,7 @@ static void test_failed_update_applies_nothing(void)
         CHECK(st->force[2] == 0.0 && st->torque_centre[1] == 0.0);
     }
     mft_ode_wheel_destroy(w);
-    dSpaceDestroy(space);
-    dWorldDestroy(world);
+    flat_scene_free(&sc);
 }
 
 /* Semi-implicit Euler (ODE's: velocity, then position) of a mass m on the MF vertical model,
@@ -1190,12 +1181,9 @@ static void test_dt_limit(void)
            m, k, zeta, dt_max * 1e3, below, above);
     CHECK(below < 1e-6);
     CHECK(above > 1e-3);
-    dWorldID world = dWorldCreate();
-    dSpaceID space = dSimpleSpaceCreate(0);
-    dCreatePlane(space, 0, 0, 1, 0);
-    double c[3] = {0, 0, 0.36}, ex[3] = {1, 0, 0}, s[3] = {0, 1, 0};
-    dBodyID b = make_wheel(world, c, ex, s);
-    mft_ode_wheel *w = make_tyre(b, space, NULL, NULL, NULL, MFT_DYN_LINEAR);
+    flat_scene sc = flat_scene_make();
+    dBodyID b = sc.body;
+    mft_ode_wheel *w = make_tyre(b, sc.space, NULL, NULL, NULL, MFT_DYN_LINEAR);
     if (w) {
         mft_error err;
         memset(&err, 0, sizeof err);
@@ -1207,21 +1195,20 @@ static void test_dt_limit(void)
         CHECK_STR_CONTAINS(err.message, "limit");
         printf("  1 s refused: %s\n", err.message);
         /* On an axle of 30 kg (an upright) the mass that rides on the tyre is 40 kg. */
-        dBodyID up = dBodyCreate(world);
+        dBodyID up = dBodyCreate(sc.world);
         dMass um;
         dMassSetBoxTotal(&um, 30.0, 0.2, 0.2, 0.2);
         dBodySetMass(up, &um);
-        dBodySetPosition(up, c[0], c[1], c[2]);
-        dJointID j = dJointCreateHinge(world, 0);
+        dBodySetPosition(up, FLAT_CENTRE[0], FLAT_CENTRE[1], FLAT_CENTRE[2]);
+        dJointID j = dJointCreateHinge(sc.world, 0);
         dJointAttach(j, b, up);
-        dJointSetHingeAnchor(j, c[0], c[1], c[2]);
+        dJointSetHingeAnchor(j, FLAT_CENTRE[0], FLAT_CENTRE[1], FLAT_CENTRE[2]);
         dJointSetHingeAxis(j, 0, 1, 0);
         CHECK_INT(mft_ode_wheel_update(w, 1e-2, &err), MFT_OK);
         CHECK_INT(mft_ode_wheel_update(w, 1.0, &err), MFT_ERR_ARGUMENT);
         mft_ode_wheel_destroy(w);
     }
-    dSpaceDestroy(space);
-    dWorldDestroy(world);
+    flat_scene_free(&sc);
 }
 
 static int flat_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
@@ -1299,13 +1286,8 @@ static void test_inside_ground(void)
 
 int main(void)
 {
-    char path[512];
-    mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
-    if (mft_tir_load(path, NULL, &tyre, &err) != MFT_OK) {
-        CHECK_MSG(0, "load %s: %s", path, err.message);
+    if (!fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre))
         return check_report("test_ode_wheel");
-    }
     dInitODE2(0);
     CHECK(dCheckConfiguration("ODE_double_precision"));
     test_kinematics();

@@ -128,12 +128,7 @@ static mft_path_follower bike_follower(void)
 static void circle_at(int turn)
 {
     const double R = 40, V = 20;
-    mft_path path = {0};
-    path.is_circle = 1;
-    path.radius = R;
-    path.turn = turn;
-    path.cx = 0;
-    path.cy = turn * R;
+    mft_path path = {.is_circle = 1, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
     /* Start 1 m outside the circle, heading along its tangent, steering straight. */
     bike b = {0, -turn * 1.0, 0, 0, 0};
     mft_path_follower pf = bike_follower();

@@ -79,6 +79,20 @@ static char *read_text(const char *path)
 /* ---- the demo vehicles ------------------------------------------------------------------------
  */
 
+/* Sprung plus the four unsprung masses, kg. */
+static double total_mass(const mft_vehicle_params *vp)
+{
+    return vp->SPRUNG_MASS + 2 * vp->UNSPRUNG_MASS_F + 2 * vp->UNSPRUNG_MASS_R;
+}
+
+/* The vehicle's two tyre files, loaded; a failed check with file:line: message if not. */
+static void load_tyres(const mft_vehicle_params *vp, mft_params tyres[2])
+{
+    mft_error err;
+    mft_status st = mft_vehicle_load_tyres(vp, NULL, tyres, &err);
+    CHECK_MSG(st == MFT_OK, "%s:%d: %s", err.file, err.line, err.message);
+}
+
 static void passenger_is_the_defaults(void)
 {
     mft_vehicle_params vp, def;
@@ -103,12 +117,10 @@ static void passenger_is_the_defaults(void)
     CHECK(strcmp(vp.LENGTH, def.LENGTH) == 0);
     CHECK(strcmp(vp.dir, MFT_SOURCE_DIR "/demos/vehicles") == 0);
     /* The brief's car: ~1500 kg, 2.7 m wheelbase. */
-    double mass = vp.SPRUNG_MASS + 2 * vp.UNSPRUNG_MASS_F + 2 * vp.UNSPRUNG_MASS_R;
-    CHECK(mass > 1400 && mass < 1600);
+    CHECK(total_mass(&vp) > 1400 && total_mass(&vp) < 1600);
 
     mft_params tyres[2];
-    st = mft_vehicle_load_tyres(&vp, NULL, tyres, &err);
-    CHECK_MSG(st == MFT_OK, "%s:%d: %s", err.file, err.line, err.message);
+    load_tyres(&vp, tyres);
     CHECK(tyres[0].FNOMIN == 4000 && tyres[1].FNOMIN == 4000);
     CHECK(tyres[0].UNLOADED_RADIUS == 0.3135);
 }
@@ -146,12 +158,10 @@ static void fsae_in_mm_and_deg(void)
     CHECK_NEAR(vp.ARB_F, 100000e-3 / (pi / 180), 0, DEG_REL_TOL);     /* N.mm/deg -> N.m/rad */
     CHECK(vp.DRIVE_SPLIT_F == 0);
     CHECK(strcmp(vp.LENGTH, "mm") == 0); /* what the file was in */
-    double mass = vp.SPRUNG_MASS + 2 * vp.UNSPRUNG_MASS_F + 2 * vp.UNSPRUNG_MASS_R;
-    CHECK(mass > 280 && mass < 320);
+    CHECK(total_mass(&vp) > 280 && total_mass(&vp) < 320);
 
     mft_params tyres[2];
-    st = mft_vehicle_load_tyres(&vp, NULL, tyres, &err);
-    CHECK_MSG(st == MFT_OK, "%s:%d: %s", err.file, err.line, err.message);
+    load_tyres(&vp, tyres);
     CHECK(tyres[0].FNOMIN == 1000 && tyres[1].UNLOADED_RADIUS == 0.26);
 }
 
@@ -318,47 +328,66 @@ static void expect_error(const char *text, mft_status code, int line, const char
     CHECK(vp.WHEELBASE == def.WHEELBASE && vp.CG_TO_FRONT == def.CG_TO_FRONT);
 }
 
+/* One malformed file: its text, the status and line of the error, and two parts of the message
+ * (NULL: not checked). */
+typedef struct error_case {
+    const char *text;
+    mft_status code;
+    int line;
+    const char *n1, *n2;
+} error_case;
+
+static void expect_errors(const error_case *c, size_t n)
+{
+    for (size_t i = 0; i < n; ++i)
+        expect_error(c[i].text, c[i].code, c[i].line, c[i].n1, c[i].n2);
+}
+
 static void errors_keys_and_sections(void)
 {
-    expect_error("[VEHICLE]\nWHEELBASE = 2.7\nWHEELBASSE = 2.7\n", MFT_ERR_SYNTAX, 3,
-                 "unknown key WHEELBASSE", "[VEHICLE]");
-    expect_error("$ c\nSPRUNG_MAS = 1\n", MFT_ERR_SYNTAX, 2, "unknown key SPRUNG_MAS", NULL);
-    expect_error("[VEHICLE]\n\n[CHASSIS]\nWHEELBASE = 2.7\n", MFT_ERR_SYNTAX, 3,
-                 "unknown section [CHASSIS]", "[SUSPENSION]");
-    expect_error("[VEHICLE]\nWHEELBASE = 2.7\n$\nWHEELBASE = 2.6\n", MFT_ERR_VALUE, 4,
-                 "WHEELBASE given twice (lines 2 and 4)", NULL);
-    expect_error("[TYRES]\nTYRE_F = 'a.tir'\ntyre_f = 'b.tir'\n", MFT_ERR_VALUE, 3,
-                 "TYRE_F given twice", NULL);
-    expect_error("[UNITS]\nLENGTH = 'mm'\nLENGTH = 'mm'\n", MFT_ERR_VALUE, 3, "LENGTH given twice",
-                 NULL);
-    expect_error("[VEHICLE]\nLENGTH = 'mm'\n", MFT_ERR_SYNTAX, 2, "LENGTH", "[UNITS]");
-    expect_error("[SUSPENSION]\n{travel force}\n", MFT_ERR_SYNTAX, 2, "no tables", NULL);
-    expect_error("[SUSPENSION]\n1 2 3\n", MFT_ERR_SYNTAX, 2, "no tables", NULL);
-    expect_error("[VEHICLE]\nWHEELBASE 2.7\n", MFT_ERR_SYNTAX, 2, "WHEELBASE 2.7", NULL);
-    expect_error("[MDI_HEADER]\nFILE_TYPE = 'tir'\n", MFT_ERR_VALUE, 2, "FILE_TYPE", "tir");
-    expect_error("[UNITS]\nLENGTH = 'furlong'\n", MFT_ERR_UNIT, 2, "furlong", "LENGTH");
-    expect_error("[VEHICLE]\nWHEELBASE = 2.7\n[UNITS]\nLENGTH = 'mm'\n", MFT_ERR_UNIT, 4, "LENGTH",
-                 "WHEELBASE at line 2");
+    static const error_case cases[] = {
+        {"[VEHICLE]\nWHEELBASE = 2.7\nWHEELBASSE = 2.7\n", MFT_ERR_SYNTAX, 3,
+         "unknown key WHEELBASSE", "[VEHICLE]"},
+        {"$ c\nSPRUNG_MAS = 1\n", MFT_ERR_SYNTAX, 2, "unknown key SPRUNG_MAS", NULL},
+        {"[VEHICLE]\n\n[CHASSIS]\nWHEELBASE = 2.7\n", MFT_ERR_SYNTAX, 3,
+         "unknown section [CHASSIS]", "[SUSPENSION]"},
+        {"[VEHICLE]\nWHEELBASE = 2.7\n$\nWHEELBASE = 2.6\n", MFT_ERR_VALUE, 4,
+         "WHEELBASE given twice (lines 2 and 4)", NULL},
+        {"[TYRES]\nTYRE_F = 'a.tir'\ntyre_f = 'b.tir'\n", MFT_ERR_VALUE, 3, "TYRE_F given twice",
+         NULL},
+        {"[UNITS]\nLENGTH = 'mm'\nLENGTH = 'mm'\n", MFT_ERR_VALUE, 3, "LENGTH given twice", NULL},
+        {"[VEHICLE]\nLENGTH = 'mm'\n", MFT_ERR_SYNTAX, 2, "LENGTH", "[UNITS]"},
+        {"[SUSPENSION]\n{travel force}\n", MFT_ERR_SYNTAX, 2, "no tables", NULL},
+        {"[SUSPENSION]\n1 2 3\n", MFT_ERR_SYNTAX, 2, "no tables", NULL},
+        {"[VEHICLE]\nWHEELBASE 2.7\n", MFT_ERR_SYNTAX, 2, "WHEELBASE 2.7", NULL},
+        {"[MDI_HEADER]\nFILE_TYPE = 'tir'\n", MFT_ERR_VALUE, 2, "FILE_TYPE", "tir"},
+        {"[UNITS]\nLENGTH = 'furlong'\n", MFT_ERR_UNIT, 2, "furlong", "LENGTH"},
+        {"[VEHICLE]\nWHEELBASE = 2.7\n[UNITS]\nLENGTH = 'mm'\n", MFT_ERR_UNIT, 4, "LENGTH",
+         "WHEELBASE at line 2"},
+    };
+    expect_errors(cases, sizeof cases / sizeof cases[0]);
 }
 
 static void errors_values(void)
 {
-    expect_error("[VEHICLE]\nWHEELBASE = 25\n", MFT_ERR_VALUE, 2, "WHEELBASE = 25 is out of",
-                 "[0.5, 20] m");
-    /* As written, and in SI when the file's unit differs. */
-    expect_error("[UNITS]\nLENGTH = 'mm'\n[VEHICLE]\nWHEELBASE = 25000\n", MFT_ERR_VALUE, 4,
-                 "WHEELBASE = 25000 (25 m)", "[0.5, 20] m");
-    expect_error("[STEERING]\nSTEERING_RATIO = 0.5\n", MFT_ERR_VALUE, 2, "STEERING_RATIO = 0.5",
-                 "[1, 100]");
-    expect_error("[VEHICLE]\nCG_HEIGHT = 0.5.5\n", MFT_ERR_VALUE, 2, "CG_HEIGHT = 0.5.5",
-                 "not a number");
-    expect_error("[VEHICLE]\nCG_HEIGHT = 'abc'\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "text");
-    expect_error("[VEHICLE]\nCG_HEIGHT =\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "no value");
-    expect_error("[VEHICLE]\nCG_HEIGHT = nan\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "not a number");
-    expect_error("[SUSPENSION]\nTOE_F = 1e-999\n", MFT_ERR_VALUE, 2, "TOE_F = 1e-999",
-                 "underflows to zero");
-    expect_error("[SUSPENSION]\n\nTOE_F = -1e999\n", MFT_ERR_VALUE, 3, "TOE_F = -1e999",
-                 "range of a double");
+    static const error_case cases[] = {
+        {"[VEHICLE]\nWHEELBASE = 25\n", MFT_ERR_VALUE, 2, "WHEELBASE = 25 is out of",
+         "[0.5, 20] m"},
+        /* As written, and in SI when the file's unit differs. */
+        {"[UNITS]\nLENGTH = 'mm'\n[VEHICLE]\nWHEELBASE = 25000\n", MFT_ERR_VALUE, 4,
+         "WHEELBASE = 25000 (25 m)", "[0.5, 20] m"},
+        {"[STEERING]\nSTEERING_RATIO = 0.5\n", MFT_ERR_VALUE, 2, "STEERING_RATIO = 0.5",
+         "[1, 100]"},
+        {"[VEHICLE]\nCG_HEIGHT = 0.5.5\n", MFT_ERR_VALUE, 2, "CG_HEIGHT = 0.5.5", "not a number"},
+        {"[VEHICLE]\nCG_HEIGHT = 'abc'\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "text"},
+        {"[VEHICLE]\nCG_HEIGHT =\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "no value"},
+        {"[VEHICLE]\nCG_HEIGHT = nan\n", MFT_ERR_VALUE, 2, "CG_HEIGHT", "not a number"},
+        {"[SUSPENSION]\nTOE_F = 1e-999\n", MFT_ERR_VALUE, 2, "TOE_F = 1e-999",
+         "underflows to zero"},
+        {"[SUSPENSION]\n\nTOE_F = -1e999\n", MFT_ERR_VALUE, 3, "TOE_F = -1e999",
+         "range of a double"},
+    };
+    expect_errors(cases, sizeof cases / sizeof cases[0]);
     /* 0 written as 0e-999 is zero, not an underflow. */
     mft_vehicle_params vp;
     mft_error err;
@@ -368,25 +397,26 @@ static void errors_values(void)
 
 static void errors_relations(void)
 {
-    /* At the later of the keys involved. */
-    expect_error("[VEHICLE]\nCG_TO_FRONT = 2.8\nNAME = 'x'\nWHEELBASE = 2.7\n", MFT_ERR_VALUE, 4,
-                 "CG_TO_FRONT = 2.8 m", "WHEELBASE = 2.7 m");
-    expect_error("[VEHICLE]\nWHEELBASE = 2.7\nCG_TO_FRONT = 2.8\n", MFT_ERR_VALUE, 3, "CG_TO_FRONT",
-                 "WHEELBASE");
-    /* Only one of them in the file: its line. */
-    expect_error("[VEHICLE]\n\nWHEELBASE = 1.0\n", MFT_ERR_VALUE, 3, "CG_TO_FRONT = 1.1 m",
-                 "WHEELBASE = 1 m");
-    expect_error("[WHEELS]\nWHEEL_MASS_F = 45\n", MFT_ERR_VALUE, 2, "WHEEL_MASS_F",
-                 "UNSPRUNG_MASS_F");
-    expect_error("[WHEELS]\nUNSPRUNG_MASS_R = 18\n", MFT_ERR_VALUE, 2, "WHEEL_MASS_R",
-                 "UNSPRUNG_MASS_R");
-    expect_error("[VEHICLE]\nTRACK_R = 1.9\nWIDTH = 1.85\n", MFT_ERR_VALUE, 3, "WIDTH = 1.85 m",
-                 "TRACK_R = 1.9 m");
-    expect_error("[SUSPENSION]\nTRAVEL_BUMP_R = 0.015\n", MFT_ERR_VALUE, 2, "BUMPSTOP_LENGTH",
-                 "TRAVEL_BUMP_R");
-    expect_error("[VEHICLE]\nSPRUNG_IZZ = 2600\n", MFT_ERR_VALUE, 2, "SPRUNG_IZZ",
-                 "SPRUNG_IXX + SPRUNG_IYY");
-    expect_error("[TYRES]\nTYRE_R = ''\n", MFT_ERR_VALUE, 2, "TYRE_R", "empty");
+    static const error_case cases[] = {
+        /* At the later of the keys involved. */
+        {"[VEHICLE]\nCG_TO_FRONT = 2.8\nNAME = 'x'\nWHEELBASE = 2.7\n", MFT_ERR_VALUE, 4,
+         "CG_TO_FRONT = 2.8 m", "WHEELBASE = 2.7 m"},
+        {"[VEHICLE]\nWHEELBASE = 2.7\nCG_TO_FRONT = 2.8\n", MFT_ERR_VALUE, 3, "CG_TO_FRONT",
+         "WHEELBASE"},
+        /* Only one of them in the file: its line. */
+        {"[VEHICLE]\n\nWHEELBASE = 1.0\n", MFT_ERR_VALUE, 3, "CG_TO_FRONT = 1.1 m",
+         "WHEELBASE = 1 m"},
+        {"[WHEELS]\nWHEEL_MASS_F = 45\n", MFT_ERR_VALUE, 2, "WHEEL_MASS_F", "UNSPRUNG_MASS_F"},
+        {"[WHEELS]\nUNSPRUNG_MASS_R = 18\n", MFT_ERR_VALUE, 2, "WHEEL_MASS_R", "UNSPRUNG_MASS_R"},
+        {"[VEHICLE]\nTRACK_R = 1.9\nWIDTH = 1.85\n", MFT_ERR_VALUE, 3, "WIDTH = 1.85 m",
+         "TRACK_R = 1.9 m"},
+        {"[SUSPENSION]\nTRAVEL_BUMP_R = 0.015\n", MFT_ERR_VALUE, 2, "BUMPSTOP_LENGTH",
+         "TRAVEL_BUMP_R"},
+        {"[VEHICLE]\nSPRUNG_IZZ = 2600\n", MFT_ERR_VALUE, 2, "SPRUNG_IZZ",
+         "SPRUNG_IXX + SPRUNG_IYY"},
+        {"[TYRES]\nTYRE_R = ''\n", MFT_ERR_VALUE, 2, "TYRE_R", "empty"},
+    };
+    expect_errors(cases, sizeof cases / sizeof cases[0]);
 }
 
 static void wrong_section_warns(void)

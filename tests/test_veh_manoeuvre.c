@@ -11,6 +11,8 @@
 
 #include "check.h"
 #include "mftyre/manoeuvre.h"
+#include "mftyre/vehicle.h"
+#include "fixtures.h"
 
 #define PI_ 3.14159265358979323846
 #define DEG (PI_ / 180)
@@ -80,15 +82,27 @@ static double metric(const mft_manoeuvre *m, const mft_manoeuvre_result *r, cons
     return NAN;
 }
 
-static mft_manoeuvre man(const char *kind)
-{
-    return mft_manoeuvre_default((mft_manoeuvre_kind)mft_manoeuvre_find(kind));
-}
-
 static void set(mft_manoeuvre *m, const char *name, double v)
 {
     mft_error err;
     CHECK_MSG(mft_manoeuvre_set(m, name, v, &err) == MFT_OK, "%s", err.message);
+}
+
+/* The manoeuvre kind with its defaults, then the parameters of `params` set in order
+ * ("name=value name=value ...", "" for none); a list that does not parse fails the test. */
+static mft_manoeuvre man(const char *kind, const char *params)
+{
+    mft_manoeuvre m = mft_manoeuvre_default((mft_manoeuvre_kind)mft_manoeuvre_find(kind));
+    char name[64];
+    double v;
+    int used = 0;
+    const char *p = params;
+    while (sscanf(p, " %63[^= ]=%lf%n", name, &v, &used) == 2) {
+        set(&m, name, v);
+        p += used;
+    }
+    CHECK_MSG(p[strspn(p, " ")] == '\0', "%s: bad parameter list at \"%s\"", kind, p);
+    return m;
 }
 
 /* Runs m with turn, collecting table `table`; returns the status. */
@@ -152,7 +166,7 @@ static void table_and_parameters(void)
     }
     CHECK_INT(mft_manoeuvre_find("SKIDPAD"), MFT_MAN_SKIDPAD);
     CHECK_INT(mft_manoeuvre_find("no-such"), -1);
-    mft_manoeuvre m = man("skidpad");
+    mft_manoeuvre m = man("skidpad", "");
     CHECK_INT(mft_manoeuvre_set(&m, "Radius", 9.125, &err), MFT_OK);
     CHECK(m.param[0] == 9.125);
     CHECK_INT(mft_manoeuvre_set(&m, "radiu", 9, &err), MFT_ERR_ARGUMENT);
@@ -193,12 +207,7 @@ static void table_and_parameters(void)
 
 static void skidpad_vs_steady(int turn, collect *c, mft_manoeuvre_result *r)
 {
-    mft_manoeuvre m = man("skidpad");
-    set(&m, "ay_start", 1);
-    set(&m, "ay_step", 1);
-    set(&m, "ramp_time", 1.5);
-    set(&m, "settle_time", 2);
-    set(&m, "window", 1);
+    mft_manoeuvre m = man("skidpad", "ay_start=1 ay_step=1 ramp_time=1.5 settle_time=2 window=1");
     if (run(&m, turn, "steady", c, r) != MFT_OK)
         return;
     double R = m.param[0];
@@ -263,7 +272,7 @@ static void skidpad_left_right(void)
         CHECK_NEAR(right.rows[i][col(&right, "V")], left.rows[i][col(&left, "V")], 0,
                    MIRROR_REL_TOL);
     }
-    mft_manoeuvre m = man("skidpad");
+    mft_manoeuvre m = man("skidpad", "");
     CHECK_NEAR(metric(&m, &rr, "understeer_gradient"), metric(&m, &rl, "understeer_gradient"), 0,
                MIRROR_REL_TOL);
 }
@@ -278,15 +287,8 @@ static void skidpad_left_right(void)
  * transfer) is not in a linear model at one speed; here it is below 1 %. */
 static mft_manoeuvre skidpad_linear_range(void)
 {
-    mft_manoeuvre m = man("skidpad");
-    set(&m, "radius", 500);
-    set(&m, "ay_start", 0.1);
-    set(&m, "ay_step", 0.1);
-    set(&m, "ay_max", 0.6);
-    set(&m, "ay_linear", 0.6);
-    set(&m, "settle_time", 2);
-    set(&m, "window", 1.5);
-    return m;
+    return man("skidpad", "radius=500 ay_start=0.1 ay_step=0.1 ay_max=0.6 ay_linear=0.6 "
+                          "settle_time=2 window=1.5");
 }
 
 static void skidpad_understeer_500m(void)
@@ -320,18 +322,10 @@ static void skidpad_understeer_500m_plain_bicycle(void)
 {
     const mft_vehicle_params full = vehicle;
     const mft_params full_tyres[2] = {tyres[0], tyres[1]};
-    vehicle.CDA = vehicle.CLA_F = vehicle.CLA_R = 0;
-    vehicle.TOE_F = vehicle.TOE_R = vehicle.CAMBER_F = vehicle.CAMBER_R = 0;
-    for (int a = 0; a < 2; ++a) {
-        /* rolling resistance, and the camber terms of Fy and Mz: the wheels stay parallel to
-         * the body, so roll changes camber, which the plain bicycle model does not know (the
-         * full linear model of the static analysis does: the case above) */
-        mft_params *p = &tyres[a];
-        p->QSY1 = p->QSY2 = p->QSY3 = p->QSY4 = 0;
-        p->PKY6 = p->PKY7 = p->PVY3 = p->PVY4 = p->PHY3 = 0;
-        p->QDZ3 = p->QDZ4 = p->QDZ8 = p->QDZ9 = p->QDZ10 = p->QDZ11 = 0;
-        p->QBZ4 = p->QBZ5 = p->QHZ3 = p->QHZ4 = 0;
-    }
+    /* and no downforce; the camber terms are what the full linear model of the static
+     * analysis knows (the case above) */
+    fixture_plain_bicycle(&vehicle, tyres);
+    vehicle.CLA_F = vehicle.CLA_R = 0;
     mft_vehicle_static plain;
     mft_error err;
     CHECK(mft_vehicle_static_compute(&vehicle, tyres, &plain, &err) == MFT_OK);
@@ -365,11 +359,9 @@ static void skidpad_understeer_500m_plain_bicycle(void)
 
 static void step_steer(void)
 {
-    mft_manoeuvre m = man("step-steer");
+    mft_manoeuvre m = man("step-steer", "t_before=1 t_after=3");
     static collect c;
     mft_manoeuvre_result r;
-    set(&m, "t_before", 1);
-    set(&m, "t_after", 3);
     if (run(&m, 1, "none", &c, &r) != MFT_OK)
         return;
     double gr = metric(&m, &r, "yaw_rate_gain"), qgr = metric(&m, &r, "qs_yaw_rate_gain");
@@ -413,20 +405,18 @@ static void step_steer(void)
 
 static void sine_dwell(void)
 {
-    mft_manoeuvre m = man("sine-dwell");
+    /* 2 A and 5 A: a linear and a severe run */
+    mft_manoeuvre m = man("sine-dwell", "runs_max=2 amp_start=2 amp_step=3");
     static collect c;
     mft_manoeuvre_result r;
-    set(&m, "runs_max", 2);
-    set(&m, "amp_start", 2);
-    set(&m, "amp_step", 3); /* 2 A and 5 A: a linear and a severe run */
     if (run(&m, 1, "runs", &c, &r) != MFT_OK)
         return;
-    const double V = m.param[0], ay_A = 0.3 * 9.80665;
+    const double V = m.param[0], ay_A = 0.3 * FIXTURE_GRAVITY;
     mft_steady_point p;
     CHECK(mft_steady_solve(&vehicle, tyres, V * V / ay_A, V, 1, NULL, &p, NULL) == MFT_OK);
     double A = metric(&m, &r, "A");
     /* The same at a tenth of the steer rate, one direction, one small run. */
-    mft_manoeuvre slow = man("sine-dwell");
+    mft_manoeuvre slow = man("sine-dwell", "");
     mft_manoeuvre_result rs;
     static collect cs;
     set(&slow, "sis_rate", 0.1 * m.param[1]);
@@ -471,14 +461,11 @@ static void sine_dwell(void)
 
 static void lane_change(void)
 {
-    mft_manoeuvre m = man("lane-change");
+    /* 60 km/h: a speed the pure-pursuit driver takes through ISO 3888-1 cleanly. */
+    mft_manoeuvre m =
+        man("lane-change", "speed=16.6666666666666667 preview_time=0.7 run_in=30 run_out=20");
     static collect c;
     mft_manoeuvre_result r, rr;
-    /* 60 km/h: a speed the pure-pursuit driver takes through ISO 3888-1 cleanly. */
-    set(&m, "speed", 16.6666666666666667);
-    set(&m, "preview_time", 0.7);
-    set(&m, "run_in", 30);
-    set(&m, "run_out", 20);
     if (run(&m, 1, "cones", &c, &r) != MFT_OK)
         return;
     printf("    ISO 3888-1 at 60 km/h: %g of %g cones hit, ay peak %.2f m/s2, steer peak %.3f rad, "
@@ -539,7 +526,7 @@ static double locked_mu(double V)
 
 static void braking(void)
 {
-    mft_manoeuvre m = man("braking");
+    mft_manoeuvre m = man("braking", "");
     static collect c, c2;
     mft_manoeuvre_result r, r2;
     if (run(&m, 1, "none", &c, &r) != MFT_OK)
@@ -576,7 +563,7 @@ static void braking(void)
  * the vehicle's kinetic energy, nothing into drag, wheel spin or the wheels' rotation). */
 static void acceleration(void)
 {
-    mft_manoeuvre m = man("acceleration");
+    mft_manoeuvre m = man("acceleration", "");
     static collect c;
     mft_manoeuvre_result r;
     if (run(&m, 1, "none", &c, &r) != MFT_OK)
@@ -603,7 +590,7 @@ static void acceleration(void)
 static void blow_up(void)
 {
     mft_vehicle_params stiff = vehicle;
-    mft_manoeuvre m = man("braking");
+    mft_manoeuvre m = man("braking", "");
     mft_sim_setup s = mft_sim_setup_default();
     mft_manoeuvre_result r;
     mft_error err;
@@ -631,13 +618,11 @@ static void blow_up(void)
 int main(int argc, char **argv)
 {
     CHECK_ARGS(argc, argv);
-    const char *veh = MFT_SOURCE_DIR "/demos/vehicles/passenger.veh";
     mft_error err;
-    if (mft_vehicle_load(veh, NULL, &vehicle, &err) != MFT_OK ||
-        mft_vehicle_load_tyres(&vehicle, NULL, tyres, &err) != MFT_OK ||
-        mft_vehicle_static_compute(&vehicle, tyres, &st, &err) != MFT_OK) {
-        char buf[600];
-        fprintf(stderr, "%s\n", mft_error_format(&err, buf, sizeof buf));
+    if (!fixture_load_vehicle(FIXTURE_VEHICLE_PASSENGER, &vehicle, tyres))
+        return check_report("test_veh_manoeuvre");
+    if (mft_vehicle_static_compute(&vehicle, tyres, &st, &err) != MFT_OK) {
+        fprintf(stderr, "mft_vehicle_static_compute: %s\n", err.message);
         return 1;
     }
     gravity = (st.fz_fl + st.fz_fr + st.fz_rl + st.fz_rr) / st.mass;

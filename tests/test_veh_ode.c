@@ -13,6 +13,7 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
 #include "mftyre/vehicle.h"
+#include "fixtures.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -66,8 +67,12 @@ typedef struct sim {
     mft_vehicle *v;
 } sim;
 
+/* The vehicle at speed on the plane z = 0; gravity NULL: g0 straight down. */
 static int sim_open(sim *s, double speed, const double gravity[3], mft_error *err)
 {
+    const double down[3] = {0, 0, -g0};
+    if (!gravity)
+        gravity = down;
     s->world = dWorldCreate();
     dWorldSetGravity(s->world, gravity[0], gravity[1], gravity[2]);
     s->plane = dCreatePlane(0, 0, 0, 1, 0);
@@ -108,10 +113,9 @@ static int run(sim *s, const mft_vehicle_controls *c, double dt, double t_end, m
 
 static void test_static(void)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
-    CHECK(sim_open(&s, 0.0, g, &err));
+    CHECK(sim_open(&s, 0.0, NULL, &err));
     mft_vehicle_controls c = {0};
     CHECK(run(&s, &c, 1e-3, 2.0, &err));
     const mft_vehicle_state *st = mft_vehicle_get_state(s.v);
@@ -138,11 +142,10 @@ static double gamma_static(int c)
 
 static void test_coast(void)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
     const double V0 = 30.0, t0 = 0.5, t1 = 1.0;
-    CHECK(sim_open(&s, V0, g, &err));
+    CHECK(sim_open(&s, V0, NULL, &err));
     mft_vehicle_controls c = {0};
     CHECK(run(&s, &c, 1e-3, t0, &err));
     double v0 = mft_vehicle_get_state(s.v)->vx;
@@ -174,11 +177,10 @@ static void test_coast(void)
 
 static void test_kinematic(void)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
     const double V = 2.5, delta = 0.05, dt = 1e-3;
-    CHECK(sim_open(&s, V, g, &err));
+    CHECK(sim_open(&s, V, NULL, &err));
     mft_vehicle_controls c = {0};
     c.steer = delta * vp.STEERING_RATIO;
     double r_sum = 0.0, v_sum = 0.0;
@@ -220,9 +222,8 @@ static void test_steady(int turn)
         CHECK_MSG(0, "mft_steady_solve: %s", err.message);
         return;
     }
-    double g[3] = {0, 0, -g0};
     sim s;
-    CHECK(sim_open(&s, V, g, &err));
+    CHECK(sim_open(&s, V, NULL, &err));
     mft_vehicle_controls c = {0};
     c.steer = sp.steer;
     double sum[4] = {0}, n = 0;
@@ -289,11 +290,10 @@ static void test_park(double dt, int use_brake)
 
 static void test_accel_brake(void)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
     const double dt = 1e-3;
-    CHECK(sim_open(&s, 0.0, g, &err));
+    CHECK(sim_open(&s, 0.0, NULL, &err));
     mft_vehicle_controls c = {0};
     c.throttle = 1.0;
     double t_10 = -1.0, t_stop = -1.0;
@@ -337,10 +337,9 @@ static void test_accel_brake(void)
 /* 10 s at 20 m/s with a 0.5 Hz steering sine: the yaw-rate amplitude over the last 4 s. */
 static double run_sine(double dt, int *ok)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
-    *ok = sim_open(&s, 20.0, g, &err);
+    *ok = sim_open(&s, 20.0, NULL, &err);
     if (!*ok)
         return 0.0;
     mft_vehicle_controls c = {0};
@@ -366,10 +365,9 @@ static double run_sine(double dt, int *ok)
  * full throttle with a steering sine: stable, and the speed stays at the power balance. */
 static double test_top_speed(double dt)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
-    CHECK(sim_open(&s, 60.0, g, &err));
+    CHECK(sim_open(&s, 60.0, NULL, &err));
     mft_vehicle_controls c = {0};
     c.throttle = 1.0;
     double roll_max = 0.0, yaw_amp = 0.0;
@@ -412,10 +410,9 @@ static void test_dt(void)
     for (int i = 1; i < 4; ++i)
         CHECK_NEAR(amp[i], amp[0], 0.0, DT_YAW_AMPLITUDE_REL_TOL);
     /* Outside the range: refused. */
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
-    CHECK(sim_open(&s, 0.0, g, &err));
+    CHECK(sim_open(&s, 0.0, NULL, &err));
     memset(&err, 0, sizeof err);
     CHECK(mft_vehicle_step(s.v, 0.02, &err) == MFT_ERR_ARGUMENT);
     CHECK_STR_CONTAINS(err.message, "dt = 0.02");
@@ -530,10 +527,9 @@ static double now(void)
 
 static void test_timing(void)
 {
-    double g[3] = {0, 0, -g0};
     sim s;
     mft_error err;
-    CHECK(sim_open(&s, 20.0, g, &err));
+    CHECK(sim_open(&s, 20.0, NULL, &err));
     mft_vehicle_controls c = {0};
     c.steer = 1.0;
     c.throttle = 0.1;
@@ -563,11 +559,8 @@ int main(int argc, char **argv)
     verbose = argc > 1 && strcmp(argv[1], "-v") == 0;
     dInitODE2(0);
     mft_error err;
-    if (mft_tir_load(MFT_SOURCE_DIR "/tyres/PacejkaBook_Defaults.tir", NULL, &tyre, &err) !=
-        MFT_OK) {
-        fprintf(stderr, "%s\n", err.message);
-        return 1;
-    }
+    if (!fixture_load_tyre(FIXTURE_TYRE_BOOK, &tyre))
+        return check_report("test_veh_ode");
     mft_vehicle_params_default(&vp);
     mft_params tyres[2] = {tyre, tyre};
     if (mft_vehicle_static_compute(&vp, tyres, &st0, &err) != MFT_OK) {

@@ -19,6 +19,7 @@
 #include "check.h"
 #include "mftyre/manoeuvre.h"
 #include "mftyre/vehicle.h"
+#include "fixtures.h"
 
 #if defined(MFT_SIM_EXE) && defined(MFT_SIM_TMP)
 
@@ -100,6 +101,14 @@ static int run_env(const char *env, const char *args)
 static int run(const char *args)
 {
     return run_env("", args);
+}
+
+/* run(args) that must exit 0: 1; else a failed check with the command, exit code and stderr, 0. */
+static int run_ok(const char *args)
+{
+    int rc = run(args);
+    CHECK_MSG(rc == EXIT_OK, "mft-sim %s: exit %d: %s", args, rc, result.err);
+    return rc == EXIT_OK;
 }
 
 static void out_dir(char *buf, size_t size, const char *name)
@@ -341,9 +350,7 @@ static void test_manoeuvres(void)
         char dir[1024], args[4096];
         out_dir(dir, sizeof dir, name);
         snprintf(args, sizeof args, "%s %s %s --out \"%s\"", name, FAST, short_params[k], dir);
-        int rc = run(args);
-        CHECK_MSG(rc == EXIT_OK, "%s: exit %d: %s", name, rc, result.err);
-        if (rc != EXIT_OK)
+        if (!run_ok(args))
             continue;
         check_trajectory(dir, name);
         check_metrics_json(dir, k, name);
@@ -512,9 +519,7 @@ static void test_steady(void)
     snprintf(args, sizeof args,
              "steady --quiet --radius %g --ay-step %g --ay-linear %g --vehicle \"%s\" --out \"%s\"",
              STEADY_R, STEADY_STEP, STEADY_LINEAR, VEHICLE, dir);
-    int rc = run(args);
-    CHECK_MSG(rc == EXIT_OK, "steady: exit %d: %s", rc, result.err);
-    if (rc != EXIT_OK)
+    if (!run_ok(args))
         return;
     check_metrics_json(dir, -1, "steady");
     static mft_vehicle_params vp;
@@ -551,7 +556,8 @@ static void test_steady(void)
         s = s ? s + 1 : NULL;
     }
     double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-    double want = slope * 9.80665 * 180.0 / 3.14159265358979323846; /* rad/(m/s2) -> deg/g */
+    double want =
+        slope * FIXTURE_GRAVITY * 180.0 / 3.14159265358979323846; /* rad/(m/s2) -> deg/g */
     snprintf(path, sizeof path, "%s/metrics.csv", dir);
     slurp(path, text, sizeof text);
     const char *u = strstr(text, "\nundersteer_gradient,");
@@ -584,8 +590,7 @@ static void test_compare(void)
              "compare skidpad %s %s --jobs 2 --tyre \"%s\" --tyre \"%s\" "
              "--out \"%s\"",
              FAST, short_params[MFT_MAN_SKIDPAD], TYRE_A, TYRE_B, dir);
-    int rc = run(args);
-    CHECK_MSG(rc == EXIT_OK, "compare: exit %d: %s", rc, result.err);
+    run_ok(args);
     char path[2048], header[8192];
     snprintf(path, sizeof path, "%s/compare.csv", dir);
     slurp(path, text, sizeof text);
@@ -642,9 +647,7 @@ static void test_same_as_library(void)
              "step-steer --quiet --no-plots --vehicle \"%s\" --set SUSPENSION.ARB_F=%g --dt %g "
              "--turn right %s --out \"%s\"",
              VEHICLE, SAME_ARB, SAME_DT, short_params[MFT_MAN_STEP_STEER], dir);
-    int rc = run(args);
-    CHECK_MSG(rc == EXIT_OK, "step-steer: exit %d: %s", rc, result.err);
-    if (rc != EXIT_OK)
+    if (!run_ok(args))
         return;
     static mft_vehicle_params vp;
     mft_params tyres[2];
@@ -734,107 +737,9 @@ int main(void)
 }
 
 #else
-/* What mft-sim writes is what the library gives for the same configuration: the test runs the
- * same step steer in-process (vehicle file + --set, dt, turn, parameters) and compares the
- * trajectory byte for byte and every metric bit for bit (%.17g). */
-typedef struct capture {
-    FILE *f;
-    long n;
-} capture;
-static void capture_sample(void *user, const mft_vehicle_state *st)
-{
-    capture *c = user;
-    mft_sample s;
-    mft_sample_from_state(st, &s);
-    mft_sample_write_row(c->f, &s, 0, NULL);
-    c->n++;
-}
-#define SAME_DT 0.005
-#define SAME_ARB 12345.0
-static void test_same_as_library(void)
-{
-    char dir[1024], args[4096];
-    out_dir(dir, sizeof dir, "same");
-    snprintf(args, sizeof args,
-             "step-steer --quiet --no-plots --vehicle \"%s\" --set SUSPENSION.ARB_F=%g --dt %g "
-             "--turn right %s --out \"%s\"",
-             VEHICLE, SAME_ARB, SAME_DT, short_params[MFT_MAN_STEP_STEER], dir);
-    int rc = run(args);
-    CHECK_MSG(rc == EXIT_OK, "step-steer: exit %d: %s", rc, result.err);
-    if (rc != EXIT_OK)
-        return;
-    static mft_vehicle_params vp;
-    mft_params tyres[2];
-    char assign[64];
-    snprintf(assign, sizeof assign, "SUSPENSION.ARB_F=%g", SAME_ARB);
-    CHECK(mft_vehicle_load(VEHICLE, NULL, &vp, NULL) == MFT_OK);
-    CHECK(mft_vehicle_set(&vp, assign, NULL) == MFT_OK);
-    CHECK(mft_vehicle_load_tyres(&vp, NULL, tyres, NULL) == MFT_OK);
-    mft_manoeuvre m = mft_manoeuvre_default(MFT_MAN_STEP_STEER);
-    CHECK(mft_manoeuvre_set(&m, "t_before", 0.5, NULL) == MFT_OK);
-    CHECK(mft_manoeuvre_set(&m, "t_after", 1.5, NULL) == MFT_OK);
-    CHECK(mft_manoeuvre_set(&m, "window", 0.5, NULL) == MFT_OK);
-    capture cap = {tmpfile(), 0};
-    CHECK(cap.f != NULL);
-    if (!cap.f)
-        return;
-    mft_sample_write_header(cap.f, NULL);
-    mft_sim_setup setup = mft_sim_setup_default();
-    setup.vehicle = &vp;
-    setup.tyre[0] = &tyres[0];
-    setup.tyre[1] = &tyres[1];
-    setup.dt = SAME_DT;
-    setup.turn = -1;
-    setup.on_sample = capture_sample;
-    setup.user = &cap;
-    mft_manoeuvre_result res;
-    CHECK(mft_manoeuvre_run(&m, &setup, &res, NULL) == MFT_OK);
-    rewind(cap.f);
-    size_t n = fread(text2, 1, sizeof text2 - 1, cap.f);
-    text2[n] = '\0';
-    fclose(cap.f);
-    char path[2048];
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-    size_t nf = slurp(path, text, sizeof text);
-    CHECK_MSG(n > 0 && nf == n && memcmp(text, text2, n) == 0,
-              "trajectory.csv (%zu bytes) differs from the library's run (%zu bytes, %ld samples)",
-              nf, n, cap.n);
-    snprintf(path, sizeof path, "%s/metrics.csv", dir);
-    slurp(path, text, sizeof text);
-    for (int i = 0; i < res.n_metric; ++i) {
-        char line[256], num[64];
-        mft_format_number(num, sizeof num, res.metric[i], 17);
-        snprintf(line, sizeof line, "\n%s,%s,", mft_manoeuvre_metric_info(m.kind, i)->name, num);
-        CHECK_MSG(strstr(text, line) != NULL, "metrics.csv lacks \"%s\"", line + 1);
-    }
-    snprintf(path, sizeof path, "%s/metrics.json", dir);
-    slurp(path, text, sizeof text);
-    /* The vehicle block: every field of the library's static analysis of the same set-up,
-     * exactly (the JSON writer's numbers read back to the same double). */
-    mft_vehicle_static st;
-    CHECK(mft_vehicle_static_compute(&vp, tyres, &st, NULL) == MFT_OK);
-    const char *block = strstr(text, "\"vehicle\": {");
-    CHECK(block != NULL);
-#define STATIC_VALUE_(field, json, unit, doc)                                                      \
-    if (block) {                                                                                   \
-        const char *kp = strstr(block, "\"" json "\": {");                                         \
-        const char *vp_ = kp ? strstr(kp, "\"value\": ") : NULL;                                   \
-        double got = vp_ ? (strncmp(vp_ + 9, "null", 4) == 0 ? NAN : strtod(vp_ + 9, NULL)) : -1;  \
-        CHECK_MSG(got == st.field || (isnan(got) && isnan(st.field)),                              \
-                  "vehicle.%s: metrics.json %.17g, library %.17g", json, got, st.field);           \
-    }
-    MFT_VEHICLE_STATIC_LIST(STATIC_VALUE_)
-#undef STATIC_VALUE_
-    char want[128];
-    snprintf(want, sizeof want, "\"value\": %g,", SAME_ARB);
-    const char *k = strstr(text, "\"ARB_F\": {");
-    const char *v = k ? strstr(k, want) : NULL;
-    CHECK_MSG(v && v - k < 40, "metrics.json does not give ARB_F = %g", SAME_ARB);
-}
-
 int main(void)
 {
     printf("mft-sim not built: nothing to test\n");
-    return 0;
+    return check_report("test_veh_sim_cli");
 }
 #endif

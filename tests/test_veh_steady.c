@@ -9,6 +9,8 @@
 #include "check.h"
 #include "mftyre/transient.h"
 #include "mftyre/vehicle.h"
+#include "fixtures.h"
+#include "vec3.h"
 
 static int verbose;
 
@@ -34,58 +36,70 @@ static int verbose;
 /* Static-load inversions: Newton on rho to 1e-13 Fz. */
 #define TOL_STATIC 1e-9
 
-static const double GRAV = 9.80665;
+static const double GRAV = FIXTURE_GRAVITY;
 static const double DEG = 57.29577951308232; /* degrees per radian */
 
+/* The same tyre front and rear. */
 static void load_tyre(const char *name, mft_params tyres[2])
 {
-    char path[512];
-    mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
-    mft_status st = mft_tir_load(path, NULL, &tyres[0], &err);
-    CHECK_MSG(st == MFT_OK, "%s: %s", path, err.message);
+    fixture_load_tyre(name, &tyres[0]);
     tyres[1] = tyres[0];
 }
 
 /* An FSAE car on FSAE_Defaults.tir: 240 kg with driver, stiff, with downforce, RWD. */
 static void fsae_params(mft_vehicle_params *vp)
 {
-    mft_vehicle_params_default(vp);
-    vp->SPRUNG_MASS = 240.0;
-    vp->SPRUNG_IXX = 40.0;
-    vp->SPRUNG_IYY = 100.0;
-    vp->SPRUNG_IZZ = 110.0;
-    vp->CG_HEIGHT = 0.30;
-    vp->WHEELBASE = 1.55;
-    vp->CG_TO_FRONT = 0.82;
-    vp->TRACK_F = 1.22;
-    vp->TRACK_R = 1.18;
-    vp->WIDTH = 1.40;
-    vp->UNSPRUNG_MASS_F = vp->UNSPRUNG_MASS_R = 12.0;
-    vp->WHEEL_MASS_F = vp->WHEEL_MASS_R = 7.0;
-    vp->WHEEL_INERTIA_F = vp->WHEEL_INERTIA_R = 0.25;
-    vp->SPRING_F = 35000.0;
-    vp->SPRING_R = 40000.0;
-    vp->ARB_F = 8000.0;
-    vp->ARB_R = 5000.0;
-    vp->TRAVEL_BUMP_F = vp->TRAVEL_BUMP_R = 0.03;
-    vp->TRAVEL_REBOUND_F = vp->TRAVEL_REBOUND_R = 0.03;
-    vp->BUMPSTOP_LENGTH = 0.008;
-    vp->ROLL_CENTRE_HEIGHT_F = 0.03;
-    vp->ROLL_CENTRE_HEIGHT_R = 0.05;
-    vp->CAMBER_F = -0.02;
-    vp->CAMBER_R = -0.015;
-    vp->TOE_F = 0.0;
-    vp->TOE_R = 0.001;
-    vp->STEERING_RATIO = 5.0;
-    vp->STEER_LOCK = 0.45;
-    vp->DRIVE_SPLIT_F = 0.0;
-    vp->DRIVE_TORQUE_MAX = 1200.0;
-    vp->DRIVE_POWER_MAX = 60000.0;
-    vp->CDA = 1.2;
-    vp->CLA_F = 1.5;
-    vp->CLA_R = 2.0;
-    vp->DRAG_HEIGHT = 0.35;
+    /* In SI units (no [UNITS]); every other key keeps its default. */
+    static const char text[] = "[VEHICLE]\n"
+                               "SPRUNG_MASS = 240.0\n"
+                               "SPRUNG_IXX = 40.0\n"
+                               "SPRUNG_IYY = 100.0\n"
+                               "SPRUNG_IZZ = 110.0\n"
+                               "CG_HEIGHT = 0.30\n"
+                               "WHEELBASE = 1.55\n"
+                               "CG_TO_FRONT = 0.82\n"
+                               "TRACK_F = 1.22\n"
+                               "TRACK_R = 1.18\n"
+                               "WIDTH = 1.40\n"
+                               "[WHEELS]\n"
+                               "UNSPRUNG_MASS_F = 12.0\n"
+                               "UNSPRUNG_MASS_R = 12.0\n"
+                               "WHEEL_MASS_F = 7.0\n"
+                               "WHEEL_MASS_R = 7.0\n"
+                               "WHEEL_INERTIA_F = 0.25\n"
+                               "WHEEL_INERTIA_R = 0.25\n"
+                               "[SUSPENSION]\n"
+                               "SPRING_F = 35000.0\n"
+                               "SPRING_R = 40000.0\n"
+                               "ARB_F = 8000.0\n"
+                               "ARB_R = 5000.0\n"
+                               "TRAVEL_BUMP_F = 0.03\n"
+                               "TRAVEL_BUMP_R = 0.03\n"
+                               "TRAVEL_REBOUND_F = 0.03\n"
+                               "TRAVEL_REBOUND_R = 0.03\n"
+                               "BUMPSTOP_LENGTH = 0.008\n"
+                               "ROLL_CENTRE_HEIGHT_F = 0.03\n"
+                               "ROLL_CENTRE_HEIGHT_R = 0.05\n"
+                               "CAMBER_F = -0.02\n"
+                               "CAMBER_R = -0.015\n"
+                               "TOE_F = 0.0\n"
+                               "TOE_R = 0.001\n"
+                               "[STEERING]\n"
+                               "STEERING_RATIO = 5.0\n"
+                               "STEER_LOCK = 0.45\n"
+                               "[DRIVELINE]\n"
+                               "DRIVE_SPLIT_F = 0.0\n"
+                               "DRIVE_TORQUE_MAX = 1200.0\n"
+                               "DRIVE_POWER_MAX = 60000.0\n"
+                               "[AERO]\n"
+                               "CDA = 1.2\n"
+                               "CLA_F = 1.5\n"
+                               "CLA_R = 2.0\n"
+                               "DRAG_HEIGHT = 0.35\n";
+    mft_error err;
+    mft_status st =
+        mft_vehicle_parse(text, sizeof text - 1, "fsae (test_veh_steady)", NULL, vp, &err);
+    CHECK_MSG(st == MFT_OK, "%s:%d: %s", err.file, err.line, err.message);
 }
 
 /* Understeer gradient d(delta_mean)/d(ay) and roll gradient on radius R from two small ay. */
@@ -187,17 +201,8 @@ static void test_linear(const mft_vehicle_params *vp0, const mft_params ty0[2])
     /* (1) Bicycle-clean car: no drag, no toe or static camber, a tyre without rolling
      * resistance or camber terms: the plain bicycle models must hold. */
     mft_vehicle_params vp = *vp0;
-    vp.CDA = 0.0;
-    vp.TOE_F = vp.TOE_R = 0.0;
-    vp.CAMBER_F = vp.CAMBER_R = 0.0;
     mft_params ty[2] = {ty0[0], ty0[1]};
-    for (int j = 0; j < 2; ++j) {
-        mft_params *p = &ty[j];
-        p->QSY1 = p->QSY2 = p->QSY3 = p->QSY4 = 0.0;
-        p->PKY6 = p->PKY7 = p->PVY3 = p->PVY4 = p->PHY3 = 0.0;
-        p->QDZ3 = p->QDZ4 = p->QDZ8 = p->QDZ9 = p->QDZ10 = p->QDZ11 = 0.0;
-        p->QBZ4 = p->QBZ5 = p->QHZ3 = p->QHZ4 = 0.0;
-    }
+    fixture_plain_bicycle(&vp, ty);
     mft_vehicle_static st;
     CHECK(mft_vehicle_static_compute(&vp, ty, &st, NULL) == MFT_OK);
     double K0, K1, roll, dfz;
@@ -302,13 +307,6 @@ static void test_mirror(const mft_vehicle_params *vp, const mft_params ty[2])
 }
 
 /* ---- balances recomputed from the outputs ------------------------------------------------- */
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], double R, double ay,
                          int turn, const char *name)
 {
@@ -330,7 +328,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
         double mu = MFT_CORNER_AXLE(c) ? vp->UNSPRUNG_MASS_R : vp->UNSPRUNG_MASS_F;
         const double *P = p.wheel[c].centre;
         double f[3] = {mu * r2 * (P[0] - C[0]), mu * r2 * (P[1] - C[1]), 0.0}, mo[3];
-        cross(P, f, mo);
+        cross3(P, f, mo);
         for (int k = 0; k < 3; ++k) {
             S[k] -= mu * P[k] / vp->SPRUNG_MASS;
             F[k] += f[k];
@@ -340,7 +338,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
     {
         double ms = vp->SPRUNG_MASS, f[3] = {ms * r2 * (S[0] - C[0]), ms * r2 * (S[1] - C[1]), 0.0},
                mo[3];
-        cross(S, f, mo);
+        cross3(S, f, mo);
         for (int k = 0; k < 3; ++k) {
             F[k] += f[k];
             M[k] += mo[k];
@@ -361,7 +359,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
     for (int c = 0; c < MFT_CORNERS; ++c) {
         const mft_steady_wheel *w = &p.wheel[c];
         double mom[3];
-        cross(w->pos, w->force, mom);
+        cross3(w->pos, w->force, mom);
         for (int k = 0; k < 3; ++k) {
             F[k] += w->force[k];
             M[k] += mom[k] + w->moment[k];
@@ -383,7 +381,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
     double vA[3] = {V * cos(p.beta) - r * S[1], V * sin(p.beta) + r * S[0], 0.0};
     double vn = hypot(vA[0], vA[1]);
     double Fd[3] = {-p.drag * vA[0] / vn, -p.drag * vA[1] / vn, 0.0}, mom[3];
-    cross(rA, Fd, mom);
+    cross3(rA, Fd, mom);
     for (int k = 0; k < 3; ++k) {
         F[k] += Fd[k];
         M[k] += mom[k];
@@ -396,7 +394,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
         double rp[3] = {Pp[0] - p.cg[0], Pp[1] - p.cg[1], Pp[2] - p.cg[2]};
         double Fl[3] = {-p.downforce[j] * ez_body[0], -p.downforce[j] * ez_body[1],
                         -p.downforce[j] * ez_body[2]};
-        cross(rp, Fl, mom);
+        cross3(rp, Fl, mom);
         for (int k = 0; k < 3; ++k) {
             F[k] += Fl[k];
             M[k] += mom[k];
@@ -589,8 +587,8 @@ int main(int argc, char **argv)
     mft_vehicle_params_default(&car);
     fsae_params(&fsae);
     mft_params tcar[2], tfsae[2];
-    load_tyre("PacejkaBook_Defaults.tir", tcar);
-    load_tyre("FSAE_Defaults.tir", tfsae);
+    load_tyre(FIXTURE_TYRE_BOOK, tcar);
+    load_tyre(FIXTURE_TYRE_FSAE, tfsae);
 
     test_static(&car, tcar, "passenger");
     test_static(&fsae, tfsae, "FSAE");

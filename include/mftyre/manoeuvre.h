@@ -101,6 +101,7 @@ typedef struct mft_manoeuvre_result {
 /// Brackets the run with dInitODE2(0) / dCloseODE() (ODE counts them, so a caller's own
 /// initialisation stays); runs in parallel belong in processes, or in threads of a program that
 /// initialised ODE for them itself. The callbacks are called from inside the run.
+/// err may be NULL.
 MFT_API mft_status mft_manoeuvre_run(const mft_manoeuvre *m, const mft_sim_setup *setup,
                                      mft_manoeuvre_result *result, mft_error *err);
 

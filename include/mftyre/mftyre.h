@@ -12,6 +12,7 @@
 #ifndef MFTYRE_MFTYRE_H
 #define MFTYRE_MFTYRE_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 #include "mftyre/export.h"
@@ -63,6 +64,26 @@ typedef struct mft_error {
 
 /// Writes "file:line: message" (or "file: message" when line is 0) into buf; returns buf.
 MFT_API char *mft_error_format(const mft_error *err, char *buf, size_t size);
+
+/* Lets the compiler check the format of a printf-like function (arguments a: format, b: first
+ * value; b = 0 for a va_list). */
+#ifndef MFT_PRINTF
+#if defined(__GNUC__) || defined(__clang__)
+#define MFT_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define MFT_PRINTF(a, b)
+#endif
+#endif
+
+/// Fills err (nothing when err is NULL) with code, place and a printf-style message (cut to
+/// the size of err->message). file NULL or "" and line 0 = no place. The one error setter of
+/// every mftyre library (core, ODE binding, vehicle) and of programs that report like them.
+MFT_API void mft_error_set(mft_error *err, mft_status code, const char *file, int line,
+                           const char *fmt, ...) MFT_PRINTF(5, 6);
+
+/// mft_error_set with a va_list, for functions that take a format of their own (ap is used up).
+MFT_API void mft_error_setv(mft_error *err, mft_status code, const char *file, int line,
+                            const char *fmt, va_list ap) MFT_PRINTF(5, 0);
 
 /// Receives a warning that is not fatal (unknown key, defaulted key, bad value of a key the
 /// model does not use). file may be "" and line 0 when there is no place.
@@ -168,7 +189,7 @@ MFT_API char *mft_param_str_ptr(mft_params *p, int id);
 /// Derives model (from FITTYP) and tyreside (from TYRESIDE, case-insensitive) and checks that
 /// every key the model uses is finite. MFT_ERR_MODEL names the FITTYP (PAC2002 files have none,
 /// MF 5.0 is 5, 60 is not a model MFeval evaluates). Loaders call it; call it yourself after
-/// changing p->FITTYP or TYRESIDE by hand.
+/// changing p->FITTYP or TYRESIDE by hand. err may be NULL.
 MFT_API mft_status mft_params_finalize(mft_params *p, mft_error *err);
 
 /// 1 when `model` evaluated with turn slip (turn_slip != 0) or without reads key id.
@@ -203,13 +224,13 @@ typedef struct mft_tir_options {
 } mft_tir_options;
 
 /// Reads a .tir file into p (SI units, [UNITS] applied) and finalizes it. On failure p holds
-/// defaults and err says file:line: what is wrong. opts may be NULL.
+/// defaults and err says file:line: what is wrong. opts may be NULL. err may be NULL.
 MFT_API mft_status mft_tir_load(const char *path, const mft_tir_options *opts, mft_params *p,
                                 mft_error *err);
-/// Same from memory: text need not be NUL-terminated; name is used in messages.
+/// Same from memory: text need not be NUL-terminated; name is used in messages. err may be NULL.
 MFT_API mft_status mft_tir_parse(const char *text, size_t len, const char *name,
                                  const mft_tir_options *opts, mft_params *p, mft_error *err);
-/// Writes p as a .tir in SI units: every key, in table order, under its section.
+/// Writes p as a .tir in SI units: every key, in table order, under its section. err may be NULL.
 MFT_API mft_status mft_tir_write(const char *path, const mft_params *p, mft_error *err);
 /// The text mft_tir_write writes, into buf (at most size bytes, NUL-terminated): [MDI_HEADER],
 /// [UNITS] naming SI units, then every section and key of params.def in table order (MASS1 as
@@ -217,7 +238,7 @@ MFT_API mft_status mft_tir_write(const char *path, const mft_params *p, mft_erro
 /// bit and p's strings; every key is written, so all keys read back count as given.
 /// *length (may be NULL) gets the full length without the NUL; buf NULL with size 0 only
 /// measures. MFT_ERR_NOMEM when size is too small, MFT_ERR_VALUE for a non-finite number or a
-/// text that cannot be quoted (both ' and ", or a line break).
+/// text that cannot be quoted (both ' and ", or a line break). err may be NULL.
 MFT_API mft_status mft_tir_format(const mft_params *p, char *buf, size_t size, size_t *length,
                                   mft_error *err);
 

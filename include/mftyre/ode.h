@@ -139,6 +139,7 @@ MFT_API void mft_ode_wheel_destroy(mft_ode_wheel *w);
 /// stiffness at FNOMIN; m: the wheel body plus the body its axle joint attaches it to, e.g.
 /// 9.7 ms for a lone 10 kg wheel on the MF 6.1 demo tyre; docs/wheel.md); MFT_ERR_INPUT for a
 /// non-finite body state. After an error the wheel holds no wrench (apply adds nothing).
+/// err may be NULL.
 MFT_API mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err);
 
 /// Adds the wrench of the last successful update to the body (ODE clears it after
@@ -146,6 +147,7 @@ MFT_API mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *
 MFT_API void mft_ode_wheel_apply(const mft_ode_wheel *w);
 
 /// mft_ode_wheel_update then mft_ode_wheel_apply. On an error nothing is applied.
+/// err may be NULL.
 MFT_API mft_status mft_ode_wheel_step(mft_ode_wheel *w, double dt, mft_error *err);
 
 /// Last step's results (valid until the next update or destroy).

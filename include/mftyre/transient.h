@@ -113,6 +113,7 @@ MFT_API mft_status mft_transient_step(mft_transient *s, const mft_params *p, mft
 /// Same as mft_transient_step with the model's quantities taken from `model`, an mft_eval output
 /// at (nearly) this load, e.g. the previous step's (sigmax, sigmay, Kxk, Kya, Cx, Cy, mux, muy
 /// are read). No evaluation in the linear and steady dynamics (the nonlinear one makes two).
+/// err may be NULL.
 MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p, mft_mode mode,
                                            const mft_transient_input *in, const mft_output *model,
                                            mft_input *out, mft_error *err);

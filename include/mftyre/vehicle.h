@@ -99,6 +99,7 @@ MFT_API mft_status mft_vehicle_load(const char *path, const mft_tir_options *opt
                                     mft_vehicle_params *vp, mft_error *err);
 /// Same from memory (text need not be NUL-terminated); name (may be NULL) is used in messages
 /// and its directory becomes vp->dir. Opens no file (the tyre files are not checked).
+/// err may be NULL.
 MFT_API mft_status mft_vehicle_parse(const char *text, size_t len, const char *name,
                                      const mft_tir_options *opts, mft_vehicle_params *vp,
                                      mft_error *err);
@@ -325,7 +326,7 @@ MFT_API mft_steady_options mft_steady_options_default(void);
 MFT_API mft_status mft_steady_solve(const mft_vehicle_params *vp, const mft_params tyres[2],
                                     double R, double V, int turn, const mft_steady_point *guess,
                                     mft_steady_point *out, mft_error *err);
-/// Same with options (NULL = defaults).
+/// Same with options (NULL = defaults). err may be NULL.
 MFT_API mft_status mft_steady_solve_opts(const mft_vehicle_params *vp, const mft_params tyres[2],
                                          double R, double V, int turn,
                                          const mft_steady_point *guess,
@@ -335,11 +336,11 @@ MFT_API mft_status mft_steady_solve_opts(const mft_vehicle_params *vp, const mft
 /// Steady-state sweep on radius R at ay = ay_step, 2 ay_step, ... until no equilibrium; fills
 /// at most max points and returns how many. When the sweep ends at the limit (not at max), the
 /// last point is the limit refined by bisection of the last step (to ay_step / 256): the largest
-/// ay with an equilibrium. 0 with err when not even the first point has one.
+/// ay with an equilibrium. 0 with err when not even the first point has one. err may be NULL.
 MFT_API int mft_steady_sweep(const mft_vehicle_params *vp, const mft_params tyres[2], double R,
                              int turn, double ay_step, mft_steady_point *points, int max,
                              mft_error *err);
-/// Same with options (NULL = defaults).
+/// Same with options (NULL = defaults). err may be NULL.
 MFT_API int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params tyres[2],
                                   double R, int turn, double ay_step,
                                   const mft_steady_options *opt, mft_steady_point *points,
@@ -426,13 +427,14 @@ MFT_API void mft_vehicle_destroy(mft_vehicle *v);
 MFT_API void mft_vehicle_set_controls(mft_vehicle *v, const mft_vehicle_controls *c);
 /// Everything before dWorldStep: steering, tyres, suspension, anti-roll, drive, brakes, aero
 /// forces. For a host that steps its own world. dt in [MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX].
+/// err may be NULL.
 MFT_API mft_status mft_vehicle_prestep(mft_vehicle *v, double dt, mft_error *err);
 /// After the host's dWorldStep: updates the state (accelerations, time).
 MFT_API void mft_vehicle_poststep(mft_vehicle *v, double dt);
 /// prestep, dWorldStep(world, dt), poststep; then checks the state (MFT_ERR_INPUT with the
 /// reason, "t = 12.345 s: wheel RL below the road", when it is not finite or a wheel centre is
 /// below the road; what the caller recorded stays valid). MFT_ERR_ARGUMENT for dt outside
-/// [MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX]. No allocation.
+/// [MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX]. No allocation. err may be NULL.
 MFT_API mft_status mft_vehicle_step(mft_vehicle *v, double dt, mft_error *err);
 /// State after the last step (after create: the initial state, t = 0). Valid until destroy.
 MFT_API const mft_vehicle_state *mft_vehicle_get_state(const mft_vehicle *v);
@@ -773,6 +775,7 @@ MFT_API int mft_format_number(char *buf, size_t size, double v, int digits);
 /// mft_sample_column and docs/mft-sim.md, not in the file). err may be NULL.
 MFT_API mft_status mft_sample_write_header(FILE *f, mft_error *err);
 /// Writes one CSV row of s with mft_format_number(digits). Same input, same bytes.
+/// err may be NULL.
 MFT_API mft_status mft_sample_write_row(FILE *f, const mft_sample *s, int digits, mft_error *err);
 
 /// A streaming JSON writer (no allocation): begin/end objects and arrays, keys, values. Numbers

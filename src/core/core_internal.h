@@ -6,15 +6,8 @@
 
 #include "mftyre/mftyre.h"
 
-#if defined(__GNUC__) || defined(__clang__)
-#define MFT_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define MFT_PRINTF(a, b)
-#endif
-
-/// Fills err (when not NULL) with code, place and a printf-style message.
-void mft_set_error(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
-                   ...) MFT_PRINTF(5, 6);
+/* The core's old name of the exported setter (mftyre.h); MFT_PRINTF comes from there too. */
+#define mft_set_error mft_error_set
 
 /// 1 and *side set when text (quotes and blanks around it allowed) is LEFT, RIGHT, L or R in
 /// any case; 0 otherwise (*side untouched).

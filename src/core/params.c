@@ -39,17 +39,28 @@ char *mft_error_format(const mft_error *err, char *buf, size_t size)
     return buf;
 }
 
-void mft_set_error(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
-                   ...)
+void mft_error_setv(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
+                    va_list ap)
 {
     if (!err)
         return;
+    /* Formatted aside first: file or an argument may be err's own text (a parser that names
+     * err->file, a caller that prefixes err->message), and snprintf may not overlap. */
+    char place[sizeof err->file], text[sizeof err->message];
+    snprintf(place, sizeof place, "%s", file ? file : "");
+    vsnprintf(text, sizeof text, fmt, ap);
     err->code = code;
     err->line = line;
-    snprintf(err->file, sizeof err->file, "%s", file ? file : "");
+    memcpy(err->file, place, strlen(place) + 1);
+    memcpy(err->message, text, strlen(text) + 1);
+}
+
+void mft_error_set(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
+                   ...)
+{
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    mft_error_setv(err, code, file, line, fmt, ap);
     va_end(ap);
 }
 

@@ -7,6 +7,7 @@
 
 #include "mftyre/ode.h"
 #include "mft_assert.h"
+#include "vec3.h"
 
 /* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
  * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
@@ -59,47 +60,6 @@ struct mft_ode_wheel {
     mft_transient tr;
     mft_ode_wheel_state st;
 };
-
-/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): the binding
- * fills the caller's mft_error itself. */
-static void set_error(mft_error *err, mft_status code, const char *message)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    snprintf(err->message, sizeof err->message, "%s", message);
-}
-
-/* ---- small vector helpers ---------------------------------------------------------------- */
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1];
-    double y = a[2] * b[0] - a[0] * b[2];
-    double z = a[0] * b[1] - a[1] * b[0];
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
-}
-
-static double norm3(const double a[3])
-{
-    return sqrt(dot3(a, a));
-}
-
-static void scale3(double a[3], double k)
-{
-    a[0] *= k;
-    a[1] *= k;
-    a[2] *= k;
-}
 
 /* ---- ground query -------------------------------------------------------------------------- */
 
@@ -293,6 +253,12 @@ mft_ode_wheel_def mft_ode_wheel_def_default(void)
     return d;
 }
 
+/* A friction scale, damping, pressure or time step: finite and >= 0 (NaN is not). */
+static int finite_nonneg(double x)
+{
+    return isfinite(x) && x >= 0.0;
+}
+
 static int valid_dynamics(mft_dynamics d)
 {
     return d == MFT_DYN_STEADY || d == MFT_DYN_LINEAR || d == MFT_DYN_NONLINEAR;
@@ -332,45 +298,45 @@ static double nominal_stiffness(const mft_params *p)
 mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err)
 {
     if (!def || !def->body || !def->params) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_ode_wheel_create: def, def->body and def->params are required");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: def, def->body and def->params are required");
         return NULL;
     }
     if (def->cookie_ != MFT_DEF_COOKIE) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_ode_wheel_create: def was not started from mft_ode_wheel_def_default()");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: def was not started from mft_ode_wheel_def_default()");
         return NULL;
     }
     if (!def->ground_geom && !def->ground_space && !def->ground_fn) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_ode_wheel_create: no ground (ground_geom, ground_space or ground_fn)");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: no ground (ground_geom, ground_space or ground_fn)");
         return NULL;
     }
     double alen = norm3(def->axis);
     if (!(alen > 0.0) || !isfinite(alen)) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_create: zero spin axis");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_ode_wheel_create: zero spin axis");
         return NULL;
     }
     if (def->params->model == MFT_MODEL_NONE) {
-        set_error(err, MFT_ERR_MODEL,
-                  "mft_ode_wheel_create: parameters have no model (load a .tir or call "
-                  "mft_params_finalize)");
+        mft_error_set(err, MFT_ERR_MODEL, NULL, 0,
+                      "mft_ode_wheel_create: parameters have no model (load a .tir or call "
+                      "mft_params_finalize)");
         return NULL;
     }
-    if (!(def->mu_road >= 0.0) || !isfinite(def->mu_road) || !isfinite(def->damping) ||
-        def->damping < 0.0 || !isfinite(def->pressure) || def->pressure < 0.0) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
+    if (!finite_nonneg(def->mu_road) || !finite_nonneg(def->damping) ||
+        !finite_nonneg(def->pressure)) {
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
         return NULL;
     }
     if (!valid_dynamics(def->dynamics)) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_ode_wheel_create: def->dynamics is not an mft_dynamics (0, 1 or 2)");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: def->dynamics is not an mft_dynamics (0, 1 or 2)");
         return NULL;
     }
     mft_ode_wheel *w = calloc(1, sizeof *w);
     if (!w) {
-        set_error(err, MFT_ERR_NOMEM, "mft_ode_wheel_create: out of memory");
+        mft_error_set(err, MFT_ERR_NOMEM, NULL, 0, "mft_ode_wheel_create: out of memory");
         return NULL;
     }
     w->body = def->body;
@@ -412,7 +378,7 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
         w->ray = dCreateRay(0, w->ray_length);
         if (!w->ray) {
             free(w);
-            set_error(err, MFT_ERR_NOMEM, "mft_ode_wheel_create: dCreateRay failed");
+            mft_error_set(err, MFT_ERR_NOMEM, NULL, 0, "mft_ode_wheel_create: dCreateRay failed");
             return NULL;
         }
         dGeomRaySetFirstContact(w->ray, 0); /* all contacts, the nearest is kept */
@@ -552,25 +518,19 @@ typedef struct wheel_step {
 /* dt must be finite, >= 0 and within the stability limit of the tyre's vertical mode. */
 static mft_status check_dt(mft_ode_wheel *w, double dt, mft_error *err)
 {
-    if (!isfinite(dt) || dt < 0.0) {
+    if (!finite_nonneg(dt)) {
         drop_wrench(w);
-        if (err) {
-            set_error(err, MFT_ERR_ARGUMENT, "");
-            snprintf(err->message, sizeof err->message,
-                     "mft_ode_wheel_update: dt = %g s (must be finite and >= 0)", dt);
-        }
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_update: dt = %g s (must be finite and >= 0)", dt);
         return MFT_ERR_ARGUMENT;
     }
     double k_vert, m_vert, dt_max = vertical_dt_limit(w, &k_vert, &m_vert);
     if (dt > dt_max) {
         drop_wrench(w);
-        if (err) {
-            set_error(err, MFT_ERR_ARGUMENT, "");
-            snprintf(err->message, sizeof err->message,
-                     "mft_ode_wheel_update: dt = %g s exceeds the stability limit %.3g s of the "
-                     "tyre's vertical mode (stiffness %.4g N/m, wheel and axle body %.4g kg)",
-                     dt, dt_max, k_vert, m_vert);
-        }
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_update: dt = %g s exceeds the stability limit %.3g s of the "
+                      "tyre's vertical mode (stiffness %.4g N/m, wheel and axle body %.4g kg)",
+                      dt, dt_max, k_vert, m_vert);
         return MFT_ERR_ARGUMENT;
     }
     return MFT_OK;
@@ -590,7 +550,8 @@ static mft_status read_body(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
     const double *c = ws->c, *s = ws->s;
     if (!isfinite(c[0] + c[1] + c[2] + s[0] + s[1] + s[2])) {
         airborne(w);
-        set_error(err, MFT_ERR_INPUT, "mft_ode_wheel_update: body state is not finite");
+        mft_error_set(err, MFT_ERR_INPUT, NULL, 0,
+                      "mft_ode_wheel_update: body state is not finite");
         return MFT_ERR_INPUT;
     }
     if (w->finite_rotation)
@@ -861,7 +822,7 @@ static void wrench(mft_ode_wheel *w, const wheel_step *ws)
 mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
 {
     if (!w) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_ode_wheel_update: NULL wheel");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_ode_wheel_update: NULL wheel");
         return MFT_ERR_ARGUMENT;
     }
     mft_status status = check_dt(w, dt, err);
@@ -944,12 +905,18 @@ const mft_transient *mft_ode_wheel_get_transient(const mft_ode_wheel *w)
     return &w->tr;
 }
 
+/* The setters of one number: stored when there is a wheel (field not NULL) and v is valid. */
+static mft_status set_checked(double *field, double v, int valid)
+{
+    if (!field || !valid)
+        return MFT_ERR_ARGUMENT;
+    *field = v;
+    return MFT_OK;
+}
+
 mft_status mft_ode_wheel_set_mu_road(mft_ode_wheel *w, double mu_road)
 {
-    if (!w || !isfinite(mu_road) || mu_road < 0.0)
-        return MFT_ERR_ARGUMENT;
-    w->mu_road = mu_road;
-    return MFT_OK;
+    return set_checked(w ? &w->mu_road : NULL, mu_road, finite_nonneg(mu_road));
 }
 
 mft_status mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
@@ -962,18 +929,13 @@ mft_status mft_ode_wheel_set_dynamics(mft_ode_wheel *w, mft_dynamics dynamics)
 
 mft_status mft_ode_wheel_set_pressure(mft_ode_wheel *w, double pressure)
 {
-    if (!w || !isfinite(pressure) || pressure < 0.0)
-        return MFT_ERR_ARGUMENT;
-    w->pressure = pressure;
-    return MFT_OK;
+    return set_checked(w ? &w->pressure : NULL, pressure, finite_nonneg(pressure));
 }
 
 mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_bound)
 {
-    if (!w || !(torque_bound >= 0.0)) /* INFINITY is a lock */
-        return MFT_ERR_ARGUMENT;
-    w->hold_bound = torque_bound;
-    return MFT_OK;
+    /* INFINITY is a lock: only >= 0 (not NaN) is asked. */
+    return set_checked(w ? &w->hold_bound : NULL, torque_bound, torque_bound >= 0.0);
 }
 
 void mft_ode_wheel_reset(mft_ode_wheel *w)

@@ -41,13 +41,8 @@ static double wrap_angle(double a)
 
 mft_speed_pi mft_speed_pi_default(void)
 {
-    mft_speed_pi pi;
-    pi.kp = 0.5;
-    pi.ki = 0.2;
-    pi.dead_band = 0.02;
-    pi.brake_gain = 0.5;
-    pi.integral = 0;
-    return pi;
+    /* The defaults vehicle.h states for each field. */
+    return (mft_speed_pi){.kp = 0.5, .ki = 0.2, .dead_band = 0.02, .brake_gain = 0.5};
 }
 
 double mft_speed_pi_update(mft_speed_pi *pi, double v_target, double v, double dt)
@@ -180,22 +175,18 @@ static void polyline_advance(const mft_path *p, int i, double t, double ld, doub
 
 mft_path_follower mft_path_follower_default(void)
 {
-    mft_path_follower pf;
-    pf.preview_time = 0.8;
-    pf.preview_min = 4;
-    pf.gain = 1;
-    pf.ff_curvature = 1;
-    pf.ff_preview_time = 0.1;
-    pf.understeer = 0;
-    pf.ki = 0;
-    pf.integral_max = 0.05;
-    pf.wheelbase = 2.7;
-    pf.cg_to_rear = 1.6;
-    pf.steering_ratio = 16;
-    pf.steer_ff = 0;
-    pf.integral = 0;
-    pf.last_index = -1;
-    return pf;
+    /* The defaults vehicle.h states for each field (those left out are 0); last_index -1: no
+     * nearest segment yet. */
+    return (mft_path_follower){.preview_time = 0.8,
+                               .preview_min = 4,
+                               .gain = 1,
+                               .ff_curvature = 1,
+                               .ff_preview_time = 0.1,
+                               .integral_max = 0.05,
+                               .wheelbase = 2.7,
+                               .cg_to_rear = 1.6,
+                               .steering_ratio = 16,
+                               .last_index = -1};
 }
 
 void mft_path_follower_set_vehicle(mft_path_follower *pf, const mft_vehicle_static *st)

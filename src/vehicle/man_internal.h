@@ -11,12 +11,6 @@
 #include "mftyre/manoeuvre.h"
 #include "mftyre/vehicle.h"
 
-#if defined(__GNUC__) || defined(__clang__)
-#define MAN_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define MAN_PRINTF(a, b)
-#endif
-
 #define MAN_PI 3.14159265358979323846
 #define MAN_DEG (MAN_PI / 180)
 
@@ -52,11 +46,13 @@ const mft_vehicle_state *man_state(const man_ctx *c);
 double man_time(const man_ctx *c);
 void man_table(man_ctx *c, const char *table, int ncols, const char *const *names,
                const char *const *units, const double *values);
-void man_progress(man_ctx *c, double fraction, const char *fmt, ...) MAN_PRINTF(3, 4);
-void man_error(mft_error *err, mft_status code, const char *fmt, ...) MAN_PRINTF(3, 4);
+void man_progress(man_ctx *c, double fraction, const char *fmt, ...) MFT_PRINTF(3, 4);
 /// A speed PI (defaults) whose integral starts at the throttle that holds speed V on a straight
 /// (drag and rolling resistance over the drive limit), so that a run starting at V keeps it.
 mft_speed_pi man_speed_pi(const man_ctx *c, double V);
+/// One step of the speed PI toward v_target from the measured speed v: u's throttle and brake.
+void man_pedals(const man_ctx *c, mft_speed_pi *pi, double v_target, double v,
+                mft_vehicle_controls *u);
 /// Quasi-static steady state on radius R at speed V, turn c->turn.
 mft_status man_steady(const man_ctx *c, double R, double V, const mft_steady_point *guess,
                       mft_steady_point *out);

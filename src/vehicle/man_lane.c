@@ -34,7 +34,7 @@ mft_status man_run_lane_change(man_ctx *c)
                    2 * (size_t)max_pts * sizeof(double) + 3 * (size_t)cap * sizeof(double);
     char *mem = malloc(bytes);
     if (!mem) {
-        man_error(c->err, MFT_ERR_NOMEM, "lane-change: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "lane-change: out of memory");
         return MFT_ERR_NOMEM;
     }
     double *xy = (double *)mem, *rx = xy + 2 * max_pts, *ry = rx + cap, *ryaw = ry + cap;
@@ -64,8 +64,7 @@ mft_status man_run_lane_change(man_ctx *c)
         if (variant == 2 && s->pos[0] >= x_entry) {
             u.throttle = u.brake = 0; /* ISO 3888-2: throttle released at the entry */
         } else {
-            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
-                               &u.brake);
+            man_pedals(c, &pi, V, s->vx, &u);
         }
         st = man_step(c, &u);
         s = man_state(c);

@@ -155,15 +155,10 @@ mft_status man_run_skidpad(man_ctx *c)
 
     points *pts = calloc(1, sizeof *pts);
     if (!pts) {
-        man_error(c->err, MFT_ERR_NOMEM, "skidpad: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "skidpad: out of memory");
         return MFT_ERR_NOMEM;
     }
-    mft_path path = {0};
-    path.is_circle = 1;
-    path.radius = R;
-    path.turn = turn;
-    path.cx = 0;
-    path.cy = turn * R;
+    mft_path path = {.is_circle = 1, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
 
     mft_path_follower pf = mft_path_follower_default();
     mft_path_follower_set_vehicle(&pf, &c->st);
@@ -201,8 +196,7 @@ mft_status man_run_skidpad(man_ctx *c)
             double tk = s->t - t0;
             double v_target = tk < ramp ? V_prev + (V_k - V_prev) * tk / ramp : V_k;
             u.steer = mft_path_follower_steer(&pf, &path, s, c->dt);
-            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, v_target, s->speed, c->dt),
-                               &u.throttle, &u.brake);
+            man_pedals(c, &pi, v_target, s->speed, &u);
             st = man_step(c, &u);
             if (st != MFT_OK)
                 break;

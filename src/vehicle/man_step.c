@@ -3,6 +3,7 @@
  * before the steering input; during it the throttle is fixed (ISO 7401) or released (FMVSS 126:
  * coasting). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,8 +14,113 @@
  * response's changes are taken from), s. */
 #define PRE_RECORD 0.5
 
+/* ---- the open-loop run of both standards ---------------------------------------------------- */
+
+/* What a run records, one column each. */
+enum { CH_T, CH_STEER, CH_YAW_RATE, CH_AY, CH_SPEED, CH_X, CH_Y, CH_YAW };
+
+static double channel(const mft_vehicle_state *s, int ch)
+{
+    switch (ch) {
+    case CH_T:
+        return s->t;
+    case CH_STEER:
+        return s->controls.steer;
+    case CH_YAW_RATE:
+        return s->yaw_rate;
+    case CH_AY:
+        return s->ay;
+    case CH_SPEED:
+        return s->speed;
+    case CH_X:
+        return s->pos[0];
+    case CH_Y:
+        return s->pos[1];
+    default:
+        return s->yaw;
+    }
+}
+
+/* The steering-wheel angle (rad) tau seconds after the start of the input. */
+typedef double (*steer_input)(const void *user, double tau);
+
+/* One open-loop steering run at speed V (ISO 7401, FMVSS 126): the speed PI holds V until
+ * t_before, then input(user, t - t_before) steers, the pedals held where the PI left them
+ * (ISO 7401) or released (coast: FMVSS 126), until t_end. */
+typedef struct open_loop {
+    double V, t_before, t_end;
+    int coast;
+    steer_input input;
+    const void *user;
+} open_loop;
+
+/* From t_before - PRE_RECORD on every sample goes into the records: channel ch[j] into col[j],
+ * at most cap rows. */
+typedef struct records {
+    int nch;
+    const int *ch;
+    double *const *col;
+    int cap;
+} records;
+
+/* Runs ol into rec; *n: the rows recorded. */
+static mft_status open_loop_run(man_ctx *c, const open_loop *ol, const records *rec, int *n)
+{
+    mft_status st = man_open(c, 0, 0, 0, ol->V);
+    mft_speed_pi pi = man_speed_pi(c, ol->V);
+    mft_vehicle_controls u = {0};
+    *n = 0;
+    while (st == MFT_OK && *n < rec->cap) {
+        const mft_vehicle_state *s = man_state(c);
+        if (s->t < ol->t_before) {
+            man_pedals(c, &pi, ol->V, s->vx, &u);
+        } else {
+            if (ol->coast)
+                u.throttle = u.brake = 0;
+            u.steer = ol->input(ol->user, s->t - ol->t_before);
+        }
+        st = man_step(c, &u);
+        s = man_state(c);
+        if (s->t >= ol->t_before - PRE_RECORD) {
+            for (int j = 0; j < rec->nch; ++j)
+                rec->col[j][*n] = channel(s, rec->ch[j]);
+            ++*n;
+        }
+        if (s->t >= ol->t_end)
+            break;
+    }
+    return st;
+}
+
 /* ---- ISO 7401 step steer ------------------------------------------------------------------------
  */
+
+/* The step: a ramp to steer within ramp seconds, then held. */
+typedef struct step_input {
+    double steer, ramp;
+} step_input;
+
+static double step_steer_at(const void *user, double tau)
+{
+    const step_input *in = user;
+    double w = tau / in->ramp;
+    return in->steer * (w < 1 ? w : 1);
+}
+
+/* The response metrics of one signal to the steering step (ISO 7401), named
+ * "<signal>_steady", "<signal>_gain", ... as in manoeuvre.def. */
+static void step_metrics(man_ctx *c, const char *signal, const mft_step_response *sr)
+{
+    static const char *const what[] = {"steady",    "gain",      "response_time",
+                                       "rise_time", "peak_time", "overshoot"};
+    const double value[] = {sr->steady,    sr->gain,      sr->response_time,
+                            sr->rise_time, sr->peak_time, sr->overshoot};
+    for (size_t i = 0; i < sizeof what / sizeof what[0]; ++i) {
+        char name[64];
+        snprintf(name, sizeof name, "%s_%s", signal, what[i]);
+        man_metric(c, name, value[i]);
+    }
+}
 
 mft_status man_run_step_steer(man_ctx *c)
 {
@@ -27,9 +133,9 @@ mft_status man_run_step_steer(man_ctx *c)
         /* ISO 7401: the steering-wheel angle that gives ay_target in the steady state, here from
          * the steady solver on R = V^2 / ay_target. */
         if (man_steady(c, V * V / ay_target, V, NULL, &qs) != MFT_OK) {
-            man_error(c->err, MFT_ERR_VALUE,
-                      "step-steer: no steady state at %g m/s on R = %g m (ay_target %g m/s2)", V,
-                      V * V / ay_target, ay_target);
+            mft_error_set(c->err, MFT_ERR_VALUE, NULL, 0,
+                          "step-steer: no steady state at %g m/s on R = %g m (ay_target %g m/s2)",
+                          V, V * V / ay_target, ay_target);
             return MFT_ERR_VALUE;
         }
         steer = qs.steer;
@@ -37,55 +143,25 @@ mft_status man_run_step_steer(man_ctx *c)
     int cap = (int)((PRE_RECORD + t_after) / c->dt) + RECORD_SLACK, n = 0;
     double *rec = malloc(5 * (size_t)cap * sizeof *rec);
     if (!rec) {
-        man_error(c->err, MFT_ERR_NOMEM, "step-steer: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "step-steer: out of memory");
         return MFT_ERR_NOMEM;
     }
     double *t = rec, *sw = rec + cap, *r = rec + 2 * cap, *ay = rec + 3 * cap, *v = rec + 4 * cap;
-    mft_status st = man_open(c, 0, 0, 0, V);
-    mft_speed_pi pi = man_speed_pi(c, V);
-    mft_vehicle_controls u = {0};
     man_progress(c, 0, "step steer %.4f rad at %.2f m/s", steer, V);
-    while (st == MFT_OK && n < cap) {
-        const mft_vehicle_state *s = man_state(c);
-        if (s->t < t_before) {
-            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
-                               &u.brake);
-        } else {
-            /* Throttle (and brake) fixed at their last values; the steering ramp. */
-            double w = (s->t - t_before) / ramp;
-            u.steer = steer * (w < 1 ? w : 1);
-        }
-        st = man_step(c, &u);
-        s = man_state(c);
-        if (s->t >= t_before - PRE_RECORD) {
-            t[n] = s->t;
-            sw[n] = s->controls.steer;
-            r[n] = s->yaw_rate;
-            ay[n] = s->ay;
-            v[n] = s->speed;
-            ++n;
-        }
-        if (s->t >= t_before + t_after)
-            break;
-    }
+    /* Throttle (and brake) fixed at their last values during the steering ramp. */
+    static const int ch[] = {CH_T, CH_STEER, CH_YAW_RATE, CH_AY, CH_SPEED};
+    double *const col[] = {t, sw, r, ay, v};
+    const step_input in = {steer, ramp};
+    const records rows = {5, ch, col, cap};
+    const open_loop ol = {V, t_before, t_before + t_after, 0, step_steer_at, &in};
+    mft_status st = open_loop_run(c, &ol, &rows, &n);
     if (st == MFT_OK) {
         mft_step_response yr, ar;
         man_metric(c, "steer", steer);
-        if (mft_metric_step_response(t, sw, r, n, window, &yr, NULL) == MFT_OK) {
-            man_metric(c, "yaw_rate_steady", yr.steady);
-            man_metric(c, "yaw_rate_gain", yr.gain);
-            man_metric(c, "yaw_rate_response_time", yr.response_time);
-            man_metric(c, "yaw_rate_rise_time", yr.rise_time);
-            man_metric(c, "yaw_rate_peak_time", yr.peak_time);
-            man_metric(c, "yaw_rate_overshoot", yr.overshoot);
-        }
+        if (mft_metric_step_response(t, sw, r, n, window, &yr, NULL) == MFT_OK)
+            step_metrics(c, "yaw_rate", &yr);
         if (mft_metric_step_response(t, sw, ay, n, window, &ar, NULL) == MFT_OK) {
-            man_metric(c, "ay_steady", ar.steady);
-            man_metric(c, "ay_gain", ar.gain);
-            man_metric(c, "ay_response_time", ar.response_time);
-            man_metric(c, "ay_rise_time", ar.rise_time);
-            man_metric(c, "ay_peak_time", ar.peak_time);
-            man_metric(c, "ay_overshoot", ar.overshoot);
+            step_metrics(c, "ay", &ar);
             /* The steady solver at the final speed and lateral acceleration. */
             double vs = 0;
             int nw = 0;
@@ -136,7 +212,7 @@ static mft_status sis_run(man_ctx *c, int dir, double *A)
     *A = NAN;
     while (st == MFT_OK) {
         const mft_vehicle_state *s = man_state(c);
-        mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle, &u.brake);
+        man_pedals(c, &pi, V, s->vx, &u);
         u.steer = s->t > t_before ? dir * rate * (s->t - t_before) : 0;
         st = man_step(c, &u);
         s = man_state(c);
@@ -155,9 +231,9 @@ static mft_status sis_run(man_ctx *c, int dir, double *A)
         return st;
     double det = n * sxx - sx * sx;
     if (n < 2 || !(det > 0)) {
-        man_error(c->err, MFT_ERR_VALUE,
-                  "sine-dwell: the slowly increasing steer did not reach %g m/s2 below %g deg",
-                  ay_to, SIS_STEER_MAX / MAN_DEG);
+        mft_error_set(c->err, MFT_ERR_VALUE, NULL, 0,
+                      "sine-dwell: the slowly increasing steer did not reach %g m/s2 below %g deg",
+                      ay_to, SIS_STEER_MAX / MAN_DEG);
         return MFT_ERR_VALUE;
     }
     double slope = (n * sxy - sx * sy) / det, icpt = (sy - slope * sx) / n;
@@ -198,6 +274,17 @@ static const char *const run_names[] = {
 static const char *const run_units[] = {"-", "rad", "-", "rad/s", "-", "-", "m", "-", "-", "-"};
 #define RUN_COLS ((int)(sizeof run_names / sizeof run_names[0]))
 
+/* The sine with dwell of amplitude amp (signed: the direction). */
+typedef struct sine_input {
+    double amp, freq, dwell;
+} sine_input;
+
+static double sine_steer_at(const void *user, double tau)
+{
+    const sine_input *in = user;
+    return mft_sine_dwell_steer(tau, in->amp, in->freq, in->dwell);
+}
+
 mft_status man_run_sine_dwell(man_ctx *c)
 {
     const double V = man_param(c, "speed"), freq = man_param(c, "frequency");
@@ -230,11 +317,14 @@ mft_status man_run_sine_dwell(man_ctx *c)
     int cap = (int)((PRE_RECORD + t_steer + t_after) / c->dt) + RECORD_SLACK;
     double *rec = malloc(6 * (size_t)cap * sizeof *rec);
     if (!rec) {
-        man_error(c->err, MFT_ERR_NOMEM, "sine-dwell: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "sine-dwell: out of memory");
         return MFT_ERR_NOMEM;
     }
     double *t = rec, *sw = rec + cap, *r = rec + 2 * cap, *x = rec + 3 * cap, *y = rec + 4 * cap,
            *yaw = rec + 5 * cap;
+    static const int ch[] = {CH_T, CH_STEER, CH_YAW_RATE, CH_X, CH_Y, CH_YAW};
+    double *const col[] = {t, sw, r, x, y, yaw};
+    const records rows = {6, ch, col, cap};
     double r1_max = NAN, r175_max = NAN, disp_worst = NAN, amp_max = NAN;
     int runs = 0, pass_all = 1;
     for (int d = 0; d < ndir && st == MFT_OK; ++d) {
@@ -242,34 +332,11 @@ mft_status man_run_sine_dwell(man_ctx *c)
             man_progress(c, 0.1 + 0.9 * (d * namp + k) / (ndir * namp),
                          "direction %+d, amplitude %.1f deg (%.2f A)", dirs[d], amp[k] / MAN_DEG,
                          factor[k]);
-            st = man_open(c, 0, 0, 0, V);
-            mft_speed_pi pi = man_speed_pi(c, V);
-            mft_vehicle_controls u = {0};
+            /* Coasting: both pedals released at the beginning of the steer. */
+            const sine_input in = {dirs[d] * amp[k], freq, dwell};
+            const open_loop ol = {V, t_before, t_before + t_steer + t_after, 1, sine_steer_at, &in};
             int n = 0;
-            while (st == MFT_OK && n < cap) {
-                const mft_vehicle_state *s = man_state(c);
-                if (s->t < t_before) {
-                    mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, V, s->vx, c->dt), &u.throttle,
-                                       &u.brake);
-                } else {
-                    /* Coasting: both pedals released at the beginning of the steer. */
-                    u.throttle = u.brake = 0;
-                    u.steer = mft_sine_dwell_steer(s->t - t_before, dirs[d] * amp[k], freq, dwell);
-                }
-                st = man_step(c, &u);
-                s = man_state(c);
-                if (s->t >= t_before - PRE_RECORD) {
-                    t[n] = s->t;
-                    sw[n] = s->controls.steer;
-                    r[n] = s->yaw_rate;
-                    x[n] = s->pos[0];
-                    y[n] = s->pos[1];
-                    yaw[n] = s->yaw;
-                    ++n;
-                }
-                if (s->t >= t_before + t_steer + t_after)
-                    break;
-            }
+            st = open_loop_run(c, &ol, &rows, &n);
             if (st != MFT_OK)
                 break;
             mft_sine_dwell_result sd;

@@ -40,7 +40,7 @@ mft_status man_run_braking(man_ctx *c)
     int cap = (int)((t_before + t_max) / c->dt) + RECORD_SLACK, n = 0;
     double *rec = malloc(3 * (size_t)cap * sizeof *rec);
     if (!rec) {
-        man_error(c->err, MFT_ERR_NOMEM, "braking: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "braking: out of memory");
         return MFT_ERR_NOMEM;
     }
     double *t = rec, *v = rec + cap, *brake = rec + 2 * cap;
@@ -53,8 +53,7 @@ mft_status man_run_braking(man_ctx *c)
         const mft_vehicle_state *s = man_state(c);
         mft_vehicle_controls u = {0};
         if (s->t < t_before) {
-            mft_speed_pi_split(&pi, mft_speed_pi_update(&pi, v0, s->vx, c->dt), &u.throttle,
-                               &u.brake);
+            man_pedals(c, &pi, v0, s->vx, &u);
         } else {
             u.brake = pedal;
             if (isnan(t_brake))
@@ -93,7 +92,8 @@ mft_status man_run_braking(man_ctx *c)
             man_metric(c, "speed_brake", br.v0);
             man_metric(c, "stopping_distance_ref", br.v0 * br.v0 / (2 * mux * c->g));
         } else if (!stopped) {
-            man_error(c->err, MFT_ERR_VALUE, "braking: not stopped within t_max = %g s", t_max);
+            mft_error_set(c->err, MFT_ERR_VALUE, NULL, 0,
+                          "braking: not stopped within t_max = %g s", t_max);
         }
     }
     free(rec);
@@ -107,7 +107,7 @@ mft_status man_run_acceleration(man_ctx *c)
     int cap = (int)(t_max / c->dt) + RECORD_SLACK, n = 0;
     double *rec = malloc(3 * (size_t)cap * sizeof *rec);
     if (!rec) {
-        man_error(c->err, MFT_ERR_NOMEM, "acceleration: out of memory");
+        mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "acceleration: out of memory");
         return MFT_ERR_NOMEM;
     }
     double *t = rec, *v = rec + cap, *dist = rec + 2 * cap;

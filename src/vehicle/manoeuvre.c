@@ -134,34 +134,22 @@ const mft_man_item_info *mft_manoeuvre_metric_info(mft_manoeuvre_kind kind, int 
     return r < 0 ? NULL : &metric_rows[r].info;
 }
 
-void man_error(mft_error *err, mft_status code, const char *fmt, ...)
-{
-    if (!err)
-        return;
-    va_list ap;
-    err->code = code;
-    err->line = 0;
-    snprintf(err->file, sizeof err->file, "%s", "");
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
-
 mft_status mft_manoeuvre_set(mft_manoeuvre *m, const char *name, double value, mft_error *err)
 {
     if (!m || !name || !valid_kind(m->kind)) {
-        man_error(err, MFT_ERR_ARGUMENT, "mft_manoeuvre_set: no manoeuvre or no name");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_manoeuvre_set: no manoeuvre or no name");
         return MFT_ERR_ARGUMENT;
     }
     int i = item_find(param_rows, N_PARAM_ROWS, m->kind, name);
     if (i < 0) {
-        man_error(err, MFT_ERR_ARGUMENT, "%s has no parameter '%s'", kind_name[m->kind], name);
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "%s has no parameter '%s'",
+                      kind_name[m->kind], name);
         return MFT_ERR_ARGUMENT;
     }
     const mft_man_item_info *pi = mft_manoeuvre_param_info(m->kind, i);
     if (!(value >= pi->min && value <= pi->max)) {
-        man_error(err, MFT_ERR_VALUE, "%s: %s = %g is outside [%g, %g] %s", kind_name[m->kind],
-                  pi->name, value, pi->min, pi->max, pi->unit);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0, "%s: %s = %g is outside [%g, %g] %s",
+                      kind_name[m->kind], pi->name, value, pi->min, pi->max, pi->unit);
         return MFT_ERR_VALUE;
     }
     m->param[i] = value;
@@ -292,7 +280,8 @@ mft_status man_step(man_ctx *c, const mft_vehicle_controls *u)
         const char *why = e.message;
         if (strncmp(why, "t = ", 4) == 0 && strstr(why, "s: "))
             why = strstr(why, "s: ") + 3;
-        man_error(c->err, st, "%s: stopped at t = %.4f s: %s", kind_name[c->m->kind], t, why);
+        mft_error_set(c->err, st, NULL, 0, "%s: stopped at t = %.4f s: %s", kind_name[c->m->kind],
+                      t, why);
     }
     return st;
 }
@@ -314,6 +303,12 @@ void man_progress(man_ctx *c, double fraction, const char *fmt, ...)
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
     c->setup->on_progress(c->setup->user, fraction, buf);
+}
+
+void man_pedals(const man_ctx *c, mft_speed_pi *pi, double v_target, double v,
+                mft_vehicle_controls *u)
+{
+    mft_speed_pi_split(pi, mft_speed_pi_update(pi, v_target, v, c->dt), &u->throttle, &u->brake);
 }
 
 mft_speed_pi man_speed_pi(const man_ctx *c, double V)
@@ -359,27 +354,28 @@ mft_status mft_manoeuvre_run(const mft_manoeuvre *m, const mft_sim_setup *setup,
     }
     if (!m || !setup || !result || !valid_kind(m->kind) || !setup->vehicle || !setup->tyre[0] ||
         !setup->tyre[1]) {
-        man_error(err, MFT_ERR_ARGUMENT,
-                  "mft_manoeuvre_run: manoeuvre, setup (vehicle, tyres) and result are required");
+        mft_error_set(
+            err, MFT_ERR_ARGUMENT, NULL, 0,
+            "mft_manoeuvre_run: manoeuvre, setup (vehicle, tyres) and result are required");
         return MFT_ERR_ARGUMENT;
     }
     if (m->n_param != mft_manoeuvre_param_count(m->kind)) {
-        man_error(err, MFT_ERR_ARGUMENT,
-                  "%s: %d parameters given, %d expected (start from "
-                  "mft_manoeuvre_default)",
-                  kind_name[m->kind], m->n_param, mft_manoeuvre_param_count(m->kind));
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "%s: %d parameters given, %d expected (start from "
+                      "mft_manoeuvre_default)",
+                      kind_name[m->kind], m->n_param, mft_manoeuvre_param_count(m->kind));
         return MFT_ERR_ARGUMENT;
     }
     if (!(setup->dt >= MFT_VEHICLE_DT_MIN && setup->dt <= MFT_VEHICLE_DT_MAX)) {
-        man_error(err, MFT_ERR_VALUE, "%s: dt = %g s is outside [%g, %g] s", kind_name[m->kind],
-                  setup->dt, MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0, "%s: dt = %g s is outside [%g, %g] s",
+                      kind_name[m->kind], setup->dt, MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX);
         return MFT_ERR_VALUE;
     }
     for (int i = 0; i < m->n_param; ++i) {
         const mft_man_item_info *pi = mft_manoeuvre_param_info(m->kind, i);
         if (!(m->param[i] >= pi->min && m->param[i] <= pi->max)) {
-            man_error(err, MFT_ERR_VALUE, "%s: %s = %g is outside [%g, %g] %s", kind_name[m->kind],
-                      pi->name, m->param[i], pi->min, pi->max, pi->unit);
+            mft_error_set(err, MFT_ERR_VALUE, NULL, 0, "%s: %s = %g is outside [%g, %g] %s",
+                          kind_name[m->kind], pi->name, m->param[i], pi->min, pi->max, pi->unit);
             return MFT_ERR_VALUE;
         }
     }

@@ -9,25 +9,6 @@
 
 #define PI 3.14159265358979323846
 
-/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): fill the
- * caller's mft_error here. */
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static void
-set_error(mft_error *err, mft_status code, const char *fmt, ...)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
-
 /* ---- signal helpers -------------------------------------------------------------------------- */
 
 /* Linear interpolation of v at time tq (t increasing); NaN outside [t[0], t[n-1]]. */
@@ -177,9 +158,9 @@ mft_status mft_metric_steady_gradients(const double *ay, const double *steer, co
 {
     if (!ay || !steer || !out || n < 0 || !(steering_ratio > 0.0) || !(ay_linear > 0.0) ||
         (curvature && !(wheelbase > 0.0))) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_metric_steady_gradients: needs ay, steer, n >= 0, steering_ratio > 0, "
-                  "ay_linear > 0 (and wheelbase > 0 with curvature)");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_metric_steady_gradients: needs ay, steer, n >= 0, steering_ratio > 0, "
+                      "ay_linear > 0 (and wheelbase > 0 with curvature)");
         return MFT_ERR_ARGUMENT;
     }
     out->ay_max = 0.0;
@@ -193,9 +174,9 @@ mft_status mft_metric_steady_gradients(const double *ay, const double *steer, co
         }
     }
     if (!curvature && left && right) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_metric_steady_gradients: points of both turn directions need the path "
-                  "curvature (the Ackermann term L/R changes sign)");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_metric_steady_gradients: points of both turn directions need the path "
+                      "curvature (the Ackermann term L/R changes sign)");
         return MFT_ERR_ARGUMENT;
     }
     double c;
@@ -210,10 +191,10 @@ mft_status mft_metric_steady_gradients(const double *ay, const double *steer, co
     if (roll)
         fit(ay, roll, 1.0, NULL, 0.0, n, -ay_linear, ay_linear, &out->roll, &c, NULL, NULL);
     if (!isfinite(out->understeer)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_steady_gradients: %d point(s) with |ay| <= %g m/s2: need 2 "
-                  "distinct ay in the linear range",
-                  out->points, ay_linear);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_steady_gradients: %d point(s) with |ay| <= %g m/s2: need 2 "
+                      "distinct ay in the linear range",
+                      out->points, ay_linear);
         return MFT_ERR_VALUE;
     }
     return MFT_OK;
@@ -226,8 +207,8 @@ mft_status mft_metric_step_response(const double *t, const double *steer, const 
                                     int n, double window, mft_step_response *out, mft_error *err)
 {
     if (!t || !steer || !signal || !out || n < 3 || !(window > 0.0)) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_metric_step_response: needs t, steer, signal, n >= 3 and window > 0");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_metric_step_response: needs t, steer, signal, n >= 3 and window > 0");
         return MFT_ERR_ARGUMENT;
     }
     double t_window = t[n - 1] - window, ss = 0.0, rs = 0.0;
@@ -248,10 +229,10 @@ mft_status mft_metric_step_response(const double *t, const double *steer, const 
     out->peak = out->steady;
     out->overshoot = 0.0;
     if (!(fabs(ds) > 0.0) || !(fabs(dr) > 0.0) || !isfinite(ds) || !isfinite(dr)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_step_response: no change (steer %g rad, signal %g) between the "
-                  "first sample and the final window",
-                  ds, dr);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_step_response: no change (steer %g rad, signal %g) between the "
+                      "first sample and the final window",
+                      ds, dr);
         return MFT_ERR_VALUE;
     }
     /* ISO 7401: the time origin is where the steering-wheel angle has made 50 % of its change;
@@ -260,9 +241,9 @@ mft_status mft_metric_step_response(const double *t, const double *steer, const 
     double t10 = cross_up(t, signal, n, 0, out->initial, dr, 0.1, NULL);
     double t90 = cross_up(t, signal, n, 0, out->initial, dr, 0.9, NULL);
     if (!isfinite(out->t_ref) || !isfinite(t10) || !isfinite(t90)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_step_response: the steer never reaches 50 %% or the signal never "
-                  "reaches 10 %% / 90 %% of its change");
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_step_response: the steer never reaches 50 %% or the signal never "
+                      "reaches 10 %% / 90 %% of its change");
         return MFT_ERR_VALUE;
     }
     out->response_time = t90 - out->t_ref;
@@ -315,8 +296,8 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
                                  double disp_min, mft_sine_dwell_result *out, mft_error *err)
 {
     if (!t || !steer || !yaw_rate || !x || !y || !yaw || !out || n < 3) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_metric_sine_dwell: needs t, steer, yaw_rate, x, y, yaw and n >= 3");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_metric_sine_dwell: needs t, steer, yaw_rate, x, y, yaw and n >= 3");
         return MFT_ERR_ARGUMENT;
     }
     if (!(disp_min > 0.0))
@@ -331,7 +312,8 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
     while (ib < n && !(fabs(steer[ib]) >= MFT_SINE_DWELL_BOS_ANGLE))
         ++ib;
     if (ib == n) {
-        set_error(err, MFT_ERR_VALUE, "mft_metric_sine_dwell: the steer never reaches 5 deg");
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_sine_dwell: the steer never reaches 5 deg");
         return MFT_ERR_VALUE;
     }
     double s1 = steer[ib] > 0.0 ? 1.0 : -1.0;
@@ -344,8 +326,9 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
     cross_up(t, steer, n, isc < n ? isc : n, 0.0, -s1, MFT_SINE_DWELL_BOS_ANGLE, &i2);
     out->t_cos = cross_up(t, steer, n, i2 < n ? i2 : n, 0.0, s1, 0.0, &ic);
     if (!isfinite(t_sc) || i2 >= n || !isfinite(out->t_cos)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_sine_dwell: no second half-wave of at least 5 deg returning to 0");
+        mft_error_set(
+            err, MFT_ERR_VALUE, NULL, 0,
+            "mft_metric_sine_dwell: no second half-wave of at least 5 deg returning to 0");
         return MFT_ERR_VALUE;
     }
     /* Peak yaw rate (S5.2.1): the first peak after the steer changes sign, in the direction of
@@ -359,8 +342,8 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
         }
     }
     if (ip < 0) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_sine_dwell: no yaw-rate peak after the steer changes sign");
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_sine_dwell: no yaw-rate peak after the steer changes sign");
         return MFT_ERR_VALUE;
     }
     double qp;
@@ -370,10 +353,10 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
     double r175 = interp(t, yaw_rate, n, out->t_cos + 1.75);
     double tb = out->t_bos, td = tb + MFT_SINE_DWELL_DISP_TIME;
     if (!isfinite(r175) || !(td <= t[n - 1])) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_sine_dwell: the record ends at %g s, before completion of steer "
-                  "(%g s) + 1.75 s",
-                  t[n - 1], out->t_cos);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_sine_dwell: the record ends at %g s, before completion of steer "
+                      "(%g s) + 1.75 s",
+                      t[n - 1], out->t_cos);
         return MFT_ERR_VALUE;
     }
     out->ratio_1s = r1 / out->yaw_rate_peak;     /* S5.2.1 */
@@ -406,8 +389,8 @@ mft_status mft_iso3888_layout(int variant, double vehicle_width, int side, mft_l
 {
     if (!out || (variant != 1 && variant != 2) || (side != 1 && side != -1) ||
         !(vehicle_width > 0.0) || !isfinite(vehicle_width)) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_iso3888_layout: variant 1 or 2, side +1 or -1, vehicle width > 0");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_iso3888_layout: variant 1 or 2, side +1 or -1, vehicle width > 0");
         return MFT_ERR_ARGUMENT;
     }
     double W = vehicle_width;
@@ -550,7 +533,7 @@ mft_status mft_metric_braking(const double *t, const double *v, const double *br
                               mft_braking_result *out, mft_error *err)
 {
     if (!t || !v || !out || n < 2) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_metric_braking: needs t, v and n >= 2");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_metric_braking: needs t, v and n >= 2");
         return MFT_ERR_ARGUMENT;
     }
     out->t_brake = out->v0 = out->t_stop = out->stopping_time = NAN;
@@ -560,8 +543,8 @@ mft_status mft_metric_braking(const double *t, const double *v, const double *br
         while (k < n && !(brake[k] > 0.0))
             ++k;
     if (k == n || !(v[k] > MFT_STOP_SPEED)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_braking: the brake is never applied while the vehicle moves");
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_braking: the brake is never applied while the vehicle moves");
         return MFT_ERR_VALUE;
     }
     out->t_brake = t[k];
@@ -569,9 +552,9 @@ mft_status mft_metric_braking(const double *t, const double *v, const double *br
     double s_stop, s_b, s_e;
     out->t_stop = fall_to(t, v, n, k, MFT_STOP_SPEED, &s_stop);
     if (!isfinite(out->t_stop)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_metric_braking: the vehicle does not stop (speed %g m/s at the end)",
-                  v[n - 1]);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                      "mft_metric_braking: the vehicle does not stop (speed %g m/s at the end)",
+                      v[n - 1]);
         return MFT_ERR_VALUE;
     }
     out->stopping_distance = s_stop;

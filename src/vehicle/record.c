@@ -9,16 +9,6 @@
 
 #include "mftyre/vehicle.h"
 
-static void set_error(mft_error *err, mft_status code, const char *message)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    snprintf(err->message, sizeof err->message, "%s", message);
-}
-
 /* ---- columns ------------------------------------------------------------------------------------
  */
 
@@ -82,7 +72,7 @@ int mft_format_number(char *buf, size_t size, double v, int digits)
 mft_status mft_sample_write_header(FILE *f, mft_error *err)
 {
     if (!f) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_sample_write_header: no file");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_sample_write_header: no file");
         return MFT_ERR_ARGUMENT;
     }
     for (int i = 0; i < MFT_SAMPLE_COLUMNS; ++i) {
@@ -92,7 +82,7 @@ mft_status mft_sample_write_header(FILE *f, mft_error *err)
     }
     fputc('\n', f);
     if (ferror(f)) {
-        set_error(err, MFT_ERR_IO, "mft_sample_write_header: write error");
+        mft_error_set(err, MFT_ERR_IO, NULL, 0, "mft_sample_write_header: write error");
         return MFT_ERR_IO;
     }
     return MFT_OK;
@@ -101,7 +91,7 @@ mft_status mft_sample_write_header(FILE *f, mft_error *err)
 mft_status mft_sample_write_row(FILE *f, const mft_sample *s, int digits, mft_error *err)
 {
     if (!f || !s) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_sample_write_row: no file or sample");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_sample_write_row: no file or sample");
         return MFT_ERR_ARGUMENT;
     }
     /* One buffer per row: a single fwrite (51 numbers of at most 24 characters). */
@@ -115,7 +105,7 @@ mft_status mft_sample_write_row(FILE *f, const mft_sample *s, int digits, mft_er
     }
     row[len++] = '\n';
     if (fwrite(row, 1, len, f) != len || ferror(f)) {
-        set_error(err, MFT_ERR_IO, "mft_sample_write_row: write error");
+        mft_error_set(err, MFT_ERR_IO, NULL, 0, "mft_sample_write_row: write error");
         return MFT_ERR_IO;
     }
     return MFT_OK;
@@ -341,7 +331,7 @@ void mft_json_sample_columns(mft_json *j)
 mft_status mft_json_finish(mft_json *j, mft_error *err)
 {
     if (!j->f) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_json_finish: no file");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_json_finish: no file");
         return MFT_ERR_ARGUMENT;
     }
     if (j->misuse || j->depth != 0 || j->have_key) {
@@ -353,12 +343,12 @@ mft_status mft_json_finish(mft_json *j, mft_error *err)
                                            "a key outside an object or twice"};
         char msg[128];
         snprintf(msg, sizeof msg, "mft_json_finish: misuse: %s", what[j->misuse]);
-        set_error(err, MFT_ERR_ARGUMENT, msg);
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "%s", msg);
         return MFT_ERR_ARGUMENT;
     }
     fputc('\n', j->f);
     if (ferror(j->f)) {
-        set_error(err, MFT_ERR_IO, "mft_json_finish: write error");
+        mft_error_set(err, MFT_ERR_IO, NULL, 0, "mft_json_finish: write error");
         return MFT_ERR_IO;
     }
     return MFT_OK;

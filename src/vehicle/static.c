@@ -22,16 +22,6 @@
 /* Load step of the central differences in Fz, share of the static load. */
 #define LOAD_STEP 1e-4
 
-static void set_error(mft_error *err, mft_status code, const char *message)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    snprintf(err->message, sizeof err->message, "%s", message);
-}
-
 /* Deflection rho (m) at which the MF vertical model at rest (omega = 0, no Fx/Fy, static camber)
  * carries Fz; *k gets dFz/drho there. -1 when it cannot be found. */
 static double static_deflection(const mft_params *p, double Fz, double gamma, double P, double *k)
@@ -154,20 +144,21 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
                                       mft_vehicle_static *out, mft_error *err)
 {
     if (!vp || !tyres || !out) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_static_compute: NULL argument");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_vehicle_static_compute: NULL argument");
         return MFT_ERR_ARGUMENT;
     }
     if (tyres[0].model == MFT_MODEL_NONE || tyres[1].model == MFT_MODEL_NONE) {
-        set_error(err, MFT_ERR_MODEL,
-                  "mft_vehicle_static_compute: tyre parameters not finalized (no model)");
+        mft_error_set(err, MFT_ERR_MODEL, NULL, 0,
+                      "mft_vehicle_static_compute: tyre parameters not finalized (no model)");
         return MFT_ERR_MODEL;
     }
     const double L = vp->WHEELBASE, as = vp->CG_TO_FRONT, bs = L - as;
     if (!(L > 0.0) || !(as >= 0.0) || !(bs > 0.0) || !(vp->SPRUNG_MASS > 0.0) ||
         !(vp->TRACK_F > 0.0) || !(vp->TRACK_R > 0.0)) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_vehicle_static_compute: need WHEELBASE > 0, 0 <= CG_TO_FRONT < WHEELBASE, "
-                  "SPRUNG_MASS > 0 and tracks > 0");
+        mft_error_set(
+            err, MFT_ERR_VALUE, NULL, 0,
+            "mft_vehicle_static_compute: need WHEELBASE > 0, 0 <= CG_TO_FRONT < WHEELBASE, "
+            "SPRUNG_MASS > 0 and tracks > 0");
         return MFT_ERR_VALUE;
     }
     memset(out, 0, sizeof *out);
@@ -182,41 +173,47 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
     const double Iw[2] = {vp->WHEEL_INERTIA_F, vp->WHEEL_INERTIA_R};
     const double xa[2] = {as, -bs};
 
+    /* The parameters the analysis reports as they are: (its field, the vehicle key). */
+#define COPIED(X)                                                                                  \
+    X(sprung_mass, SPRUNG_MASS)                                                                    \
+    X(unsprung_mass_f, UNSPRUNG_MASS_F)                                                            \
+    X(unsprung_mass_r, UNSPRUNG_MASS_R)                                                            \
+    X(wheelbase, WHEELBASE)                                                                        \
+    X(sprung_cg_to_front, CG_TO_FRONT)                                                             \
+    X(track_f, TRACK_F)                                                                            \
+    X(track_r, TRACK_R)                                                                            \
+    X(sprung_cg_height, CG_HEIGHT)                                                                 \
+    X(sprung_ixx, SPRUNG_IXX)                                                                      \
+    X(sprung_iyy, SPRUNG_IYY)                                                                      \
+    X(sprung_izz, SPRUNG_IZZ)                                                                      \
+    X(wheel_inertia_f, WHEEL_INERTIA_F)                                                            \
+    X(wheel_inertia_r, WHEEL_INERTIA_R)                                                            \
+    X(steering_ratio, STEERING_RATIO)                                                              \
+    X(width, WIDTH)                                                                                \
+    X(spring_f, SPRING_F)                                                                          \
+    X(spring_r, SPRING_R)                                                                          \
+    X(arb_f, ARB_F)                                                                                \
+    X(arb_r, ARB_R)                                                                                \
+    X(camber_f, CAMBER_F)                                                                          \
+    X(camber_r, CAMBER_R)                                                                          \
+    X(toe_f, TOE_F)                                                                                \
+    X(toe_r, TOE_R)                                                                                \
+    X(ackermann, ACKERMANN)                                                                        \
+    X(steer_lock, STEER_LOCK)                                                                      \
+    X(drive_split_f, DRIVE_SPLIT_F)                                                                \
+    X(air_density, AIR_DENSITY)                                                                    \
+    X(cda, CDA)                                                                                    \
+    X(cla_f, CLA_F)                                                                                \
+    X(cla_r, CLA_R)                                                                                \
+    X(drag_height, DRAG_HEIGHT)                                                                    \
+    X(roll_centre_height_f, ROLL_CENTRE_HEIGHT_F)                                                  \
+    X(roll_centre_height_r, ROLL_CENTRE_HEIGHT_R)
+#define COPY_(field, key) out->field = vp->key;
+    COPIED(COPY_)
+#undef COPY_
+#undef COPIED
     out->gravity = g;
-    out->sprung_mass = ms;
-    out->unsprung_mass_f = mu[0];
-    out->unsprung_mass_r = mu[1];
     out->mass = ms + 2.0 * (mu[0] + mu[1]);
-    out->wheelbase = L;
-    out->sprung_cg_to_front = as;
-    out->track_f = t[0];
-    out->track_r = t[1];
-    out->sprung_cg_height = vp->CG_HEIGHT;
-    out->sprung_ixx = vp->SPRUNG_IXX;
-    out->sprung_iyy = vp->SPRUNG_IYY;
-    out->sprung_izz = vp->SPRUNG_IZZ;
-    out->wheel_inertia_f = Iw[0];
-    out->wheel_inertia_r = Iw[1];
-    out->steering_ratio = vp->STEERING_RATIO;
-    out->width = vp->WIDTH;
-    out->spring_f = spring[0];
-    out->spring_r = spring[1];
-    out->arb_f = arb[0];
-    out->arb_r = arb[1];
-    out->camber_f = camber[0];
-    out->camber_r = camber[1];
-    out->toe_f = vp->TOE_F;
-    out->toe_r = vp->TOE_R;
-    out->ackermann = vp->ACKERMANN;
-    out->steer_lock = vp->STEER_LOCK;
-    out->drive_split_f = vp->DRIVE_SPLIT_F;
-    out->air_density = vp->AIR_DENSITY;
-    out->cda = vp->CDA;
-    out->cla_f = vp->CLA_F;
-    out->cla_r = vp->CLA_R;
-    out->drag_height = vp->DRAG_HEIGHT;
-    out->roll_centre_height_f = hrc[0];
-    out->roll_centre_height_r = hrc[1];
 
     /* Static corner loads: the sprung weight split by the lever rule about the axles, plus the
      * corner's own unsprung weight (a symmetric car: left = right). */
@@ -237,11 +234,11 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
         double k = 0.0;
         double rho = static_deflection(p, Fz[j], g0, P, &k);
         if (rho < 0.0 || rho >= Romega) {
-            set_error(err, MFT_ERR_VALUE,
-                      j == 0 ? "mft_vehicle_static_compute: front tyre cannot carry its static "
-                               "load (vertical model)"
-                             : "mft_vehicle_static_compute: rear tyre cannot carry its static "
-                               "load (vertical model)");
+            mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                          j == 0 ? "mft_vehicle_static_compute: front tyre cannot carry its static "
+                                   "load (vertical model)"
+                                 : "mft_vehicle_static_compute: rear tyre cannot carry its static "
+                                   "load (vertical model)");
             return MFT_ERR_VALUE;
         }
         double Rl = Romega - rho;
@@ -258,33 +255,29 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
         Ktyre[j] = Cz[j] * tc[j] * tc[j] / 2.0;
         Ktot[j] = Ksusp[j] * Ktyre[j] / (Ksusp[j] + Ktyre[j]);
         double pre = (Fz[j] - mu[j] * g) * c;
+        double ride = kw * Cz[j] / (kw + Cz[j]);
+        /* One list of the axle's outputs (field stem, value), stored as *_f or *_r. */
+#define AXLE_RIDE(X)                                                                               \
+    X(tyre_pressure, P)                                                                            \
+    X(free_radius, Romega)                                                                         \
+    X(loaded_radius, Rl)                                                                           \
+    X(effective_radius, Re[j])                                                                     \
+    X(wheel_centre_height, h0[j])                                                                  \
+    X(tyre_rate, Cz[j])                                                                            \
+    X(wheel_rate, kw)                                                                              \
+    X(ride_rate, ride)                                                                             \
+    X(line_angle, theta[j])                                                                        \
+    X(spring_preload, pre)                                                                         \
+    X(roll_stiffness_susp, Ksusp[j])                                                               \
+    X(roll_stiffness, Ktot[j])
+#define STORE_F(stem, v) out->stem##_f = v;
+#define STORE_R(stem, v) out->stem##_r = v;
         if (j == 0) {
-            out->tyre_pressure_f = P;
-            out->free_radius_f = Romega;
-            out->loaded_radius_f = Rl;
-            out->effective_radius_f = Re[j];
-            out->wheel_centre_height_f = h0[j];
-            out->tyre_rate_f = Cz[j];
-            out->wheel_rate_f = kw;
-            out->ride_rate_f = kw * Cz[j] / (kw + Cz[j]);
-            out->line_angle_f = theta[j];
-            out->spring_preload_f = pre;
-            out->roll_stiffness_susp_f = Ksusp[j];
-            out->roll_stiffness_f = Ktot[j];
+            AXLE_RIDE(STORE_F)
         } else {
-            out->tyre_pressure_r = P;
-            out->free_radius_r = Romega;
-            out->loaded_radius_r = Rl;
-            out->effective_radius_r = Re[j];
-            out->wheel_centre_height_r = h0[j];
-            out->tyre_rate_r = Cz[j];
-            out->wheel_rate_r = kw;
-            out->ride_rate_r = kw * Cz[j] / (kw + Cz[j]);
-            out->line_angle_r = theta[j];
-            out->spring_preload_r = pre;
-            out->roll_stiffness_susp_r = Ksusp[j];
-            out->roll_stiffness_r = Ktot[j];
+            AXLE_RIDE(STORE_R)
         }
+#undef AXLE_RIDE
     }
     out->roll_stiffness_share_f = Ktot[0] / (Ktot[0] + Ktot[1]);
 
@@ -324,9 +317,9 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
         }
         rhs[2] = m * out->cg_height + gyro;
         if (!solve3((const double(*)[3])A, rhs, X)) {
-            set_error(err, MFT_ERR_VALUE,
-                      "mft_vehicle_static_compute: no linear roll equilibrium (roll stiffness "
-                      "below the gravity moment)");
+            mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                          "mft_vehicle_static_compute: no linear roll equilibrium (roll stiffness "
+                          "below the gravity moment)");
             return MFT_ERR_VALUE;
         }
         out->load_transfer_gradient_f = X[0];
@@ -345,20 +338,23 @@ mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp, const mft_pa
             if (st != MFT_OK)
                 return st;
         }
-        out->cornering_stiffness_f = al[0].C;
-        out->cornering_stiffness_r = al[1].C;
-        out->trail_f = al[0].trail;
-        out->trail_r = al[1].trail;
-        out->camber_stiffness_f = al[0].Cg;
-        out->camber_stiffness_r = al[1].Cg;
-        out->camber_moment_stiffness_f = al[0].Mg;
-        out->camber_moment_stiffness_r = al[1].Mg;
-        out->offset_force_load_f = al[0].D;
-        out->offset_force_load_r = al[1].D;
-        out->offset_moment_load_f = al[0].E;
-        out->offset_moment_load_r = al[1].E;
-        out->rolling_resistance_f = al[0].f;
-        out->rolling_resistance_r = al[1].f;
+#define STORE_F_LIN(stem, m) STORE_F(stem, al[0].m)
+#define STORE_R_LIN(stem, m) STORE_R(stem, al[1].m)
+#define AXLE_LIN(X)                                                                                \
+    X(cornering_stiffness, C)                                                                      \
+    X(trail, trail)                                                                                \
+    X(camber_stiffness, Cg)                                                                        \
+    X(camber_moment_stiffness, Mg)                                                                 \
+    X(offset_force_load, D)                                                                        \
+    X(offset_moment_load, E)                                                                       \
+    X(rolling_resistance, f)
+        AXLE_LIN(STORE_F_LIN)
+        AXLE_LIN(STORE_R_LIN)
+#undef AXLE_LIN
+#undef STORE_F
+#undef STORE_R
+#undef STORE_F_LIN
+#undef STORE_R_LIN
         const double C[2] = {al[0].C, al[1].C}, tr[2] = {al[0].trail, al[1].trail};
         const double Ct[2] = {al[0].Ct, al[1].Ct};
         double mf = 2.0 * Fz[0] / g, mr = 2.0 * Fz[1] / g; /* axle masses W/g */

@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "mftyre/vehicle.h"
+#include "vec3.h"
 
 #define NX 18
 
@@ -51,31 +52,7 @@
 /* Bisections of the last ay step at the end of a sweep (limit to ay_step / 2^8). */
 #define SWEEP_BISECT 8
 
-static void set_error(mft_error *err, mft_status code, const char *message)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    snprintf(err->message, sizeof err->message, "%s", message);
-}
-
-/* ---- small vector helpers ------------------------------------------------------------------ */
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    c[0] = x;
-    c[1] = y;
-    c[2] = z;
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+/* ---- small vector helpers (dot3, cross3: vec3.h) --------------------------------------------- */
 
 static void mat_vec(const double M[3][3], const double v[3], double out[3])
 {
@@ -580,12 +557,12 @@ static mft_status setup(problem *pb, const mft_vehicle_params *vp, const mft_par
                         double R, double V, int turn, const mft_steady_options *opt, mft_error *err)
 {
     if (!vp || !tyres) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_steady_solve: NULL vehicle or tyres");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_steady_solve: NULL vehicle or tyres");
         return MFT_ERR_ARGUMENT;
     }
     if (!(R > 0.0) || !isfinite(R) || !(V > 0.0) || !isfinite(V) || (turn != 1 && turn != -1)) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_steady_solve: need R > 0, V > 0 (finite) and turn +1 or -1");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_steady_solve: need R > 0, V > 0 (finite) and turn +1 or -1");
         return MFT_ERR_ARGUMENT;
     }
     memset(pb, 0, sizeof *pb);
@@ -743,8 +720,8 @@ static mft_status check_point(const problem *pb, const mft_steady_point *p, mft_
         double tb = j == 0 ? vp->TRAVEL_BUMP_F : vp->TRAVEL_BUMP_R;
         double tr = j == 0 ? vp->TRAVEL_REBOUND_F : vp->TRAVEL_REBOUND_R;
         if (p->wheel[c].travel > tb || p->wheel[c].travel < -tr) {
-            set_error(err, MFT_ERR_VALUE,
-                      "mft_steady_solve: no equilibrium: a suspension is beyond its travel");
+            mft_error_set(err, MFT_ERR_VALUE, NULL, 0,
+                          "mft_steady_solve: no equilibrium: a suspension is beyond its travel");
             return MFT_ERR_VALUE;
         }
     }
@@ -762,9 +739,10 @@ static mft_status check_point(const problem *pb, const mft_steady_point *p, mft_
     if (vp->DRIVE_TORQUE_MAX < Tmax)
         Tmax = vp->DRIVE_TORQUE_MAX;
     if (p->drive_torque > Tmax) {
-        set_error(err, MFT_ERR_VALUE,
-                  "mft_steady_solve: no equilibrium: needs more drive torque than the driveline "
-                  "gives");
+        mft_error_set(
+            err, MFT_ERR_VALUE, NULL, 0,
+            "mft_steady_solve: no equilibrium: needs more drive torque than the driveline "
+            "gives");
         return MFT_ERR_VALUE;
     }
     return MFT_OK;
@@ -822,7 +800,7 @@ static mft_status solve_problem(problem *pb, const mft_steady_point *guess, mft_
         char msg[200];
         snprintf(msg, sizeof msg, "mft_steady_solve: no equilibrium at R %.6g m, V %.6g m/s (%s)",
                  pb->R, pb->V, why);
-        set_error(err, MFT_ERR_VALUE, msg);
+        mft_error_set(err, MFT_ERR_VALUE, NULL, 0, "%s", msg);
         return MFT_ERR_VALUE;
     }
     return check_point(pb, out, err);
@@ -834,7 +812,7 @@ mft_status mft_steady_solve_opts(const mft_vehicle_params *vp, const mft_params 
                                  mft_error *err)
 {
     if (!out) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_steady_solve: NULL out");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_steady_solve: NULL out");
         return MFT_ERR_ARGUMENT;
     }
     problem pb;
@@ -856,7 +834,8 @@ int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params tyres[2
                           mft_steady_point *points, int max, mft_error *err)
 {
     if (!points || max <= 0 || !(ay_step > 0.0) || !isfinite(ay_step)) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_steady_sweep: need points, max > 0, ay_step > 0");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_steady_sweep: need points, max > 0, ay_step > 0");
         return 0;
     }
     problem pb;

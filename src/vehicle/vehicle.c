@@ -52,25 +52,6 @@ struct mft_vehicle {
     mft_vehicle_state s;
 };
 
-/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): fill the
- * caller's mft_error here. No file, no line: these are not file errors. */
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static void
-set_error(mft_error *err, mft_status code, const char *fmt, ...)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = 0;
-    err->file[0] = '\0';
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
-
 static double clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);
@@ -174,12 +155,12 @@ static double wheel_steer(const mft_vehicle *v, int c)
 static int check_def(const mft_vehicle_def *def, mft_error *err)
 {
     if (!def) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_create: def is NULL");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_vehicle_create: def is NULL");
         return 0;
     }
     if (def->cookie_ != MFT_DEF_COOKIE) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_vehicle_create: def was not started from mft_vehicle_def_default()");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_vehicle_create: def was not started from mft_vehicle_def_default()");
         return 0;
     }
     const char *missing = !def->params    ? "params"
@@ -190,22 +171,23 @@ static int check_def(const mft_vehicle_def *def, mft_error *err)
                               ? "ground (ground_geom, ground_space or ground_fn)"
                               : NULL;
     if (missing) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_create: def->%s is required", missing);
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_vehicle_create: def->%s is required",
+                      missing);
         return 0;
     }
     for (int a = 0; a < 2; ++a) {
         if (def->tyre[a]->model == MFT_MODEL_NONE) {
-            set_error(err, MFT_ERR_MODEL,
-                      "mft_vehicle_create: %s tyre has no model (load a .tir or call "
-                      "mft_params_finalize)",
-                      a ? "rear" : "front");
+            mft_error_set(err, MFT_ERR_MODEL, NULL, 0,
+                          "mft_vehicle_create: %s tyre has no model (load a .tir or call "
+                          "mft_params_finalize)",
+                          a ? "rear" : "front");
             return 0;
         }
     }
     double sum = def->position[0] + def->position[1] + def->position[2] + def->yaw + def->speed;
     if (!isfinite(sum) || !(def->mu_road >= 0.0) || !isfinite(def->mu_road)) {
-        set_error(err, MFT_ERR_ARGUMENT,
-                  "mft_vehicle_create: position, yaw, speed must be finite and mu_road >= 0");
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_vehicle_create: position, yaw, speed must be finite and mu_road >= 0");
         return 0;
     }
     return 1;
@@ -224,7 +206,7 @@ mft_vehicle *mft_vehicle_create(const mft_vehicle_def *def, mft_error *err)
         return NULL;
     mft_vehicle *v = calloc(1, sizeof *v);
     if (!v) {
-        set_error(err, MFT_ERR_NOMEM, "mft_vehicle_create: out of memory");
+        mft_error_set(err, MFT_ERR_NOMEM, NULL, 0, "mft_vehicle_create: out of memory");
         return NULL;
     }
     v->vp = *vp;
@@ -397,8 +379,9 @@ void mft_vehicle_set_controls(mft_vehicle *v, const mft_vehicle_controls *c)
 mft_status mft_vehicle_prestep(mft_vehicle *v, double dt, mft_error *err)
 {
     if (!v || !(dt >= MFT_VEHICLE_DT_MIN && dt <= MFT_VEHICLE_DT_MAX)) {
-        set_error(err, MFT_ERR_ARGUMENT, "mft_vehicle_prestep: dt = %g s is outside [%g, %g] s", dt,
-                  MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX);
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_vehicle_prestep: dt = %g s is outside [%g, %g] s", dt,
+                      MFT_VEHICLE_DT_MIN, MFT_VEHICLE_DT_MAX);
         return MFT_ERR_ARGUMENT;
     }
     const mft_vehicle_params *vp = &v->vp;
@@ -557,7 +540,7 @@ static int state_ok(const mft_vehicle *v, mft_error *err)
     double sum = s->pos[0] + s->pos[1] + s->pos[2] + s->vx + s->vy + s->vz + s->yaw_rate + s->roll +
                  s->pitch;
     if (!isfinite(sum)) {
-        set_error(err, MFT_ERR_INPUT, "t = %.3f s: vehicle state is not finite", s->t);
+        mft_error_set(err, MFT_ERR_INPUT, NULL, 0, "t = %.3f s: vehicle state is not finite", s->t);
         return 0;
     }
     for (int c = 0; c < MFT_CORNERS; ++c) {
@@ -565,15 +548,15 @@ static int state_ok(const mft_vehicle *v, mft_error *err)
         const dReal *p = dBodyGetPosition(v->wheel[c]);
         double d[3] = {p[0] - ws->contact[0], p[1] - ws->contact[1], p[2] - ws->contact[2]};
         if (!isfinite(p[0] + p[1] + p[2])) {
-            set_error(err, MFT_ERR_INPUT, "t = %.3f s: wheel %s is not finite", s->t,
-                      corner_name[c]);
+            mft_error_set(err, MFT_ERR_INPUT, NULL, 0, "t = %.3f s: wheel %s is not finite", s->t,
+                          corner_name[c]);
             return 0;
         }
         /* below_road: the wheel found its centre inside a solid ground (no contact then) */
         if (ws->below_road ||
             (ws->in_contact && d[0] * ws->ez[0] + d[1] * ws->ez[1] + d[2] * ws->ez[2] < 0.0)) {
-            set_error(err, MFT_ERR_INPUT, "t = %.3f s: wheel %s below the road", s->t,
-                      corner_name[c]);
+            mft_error_set(err, MFT_ERR_INPUT, NULL, 0, "t = %.3f s: wheel %s below the road", s->t,
+                          corner_name[c]);
             return 0;
         }
     }

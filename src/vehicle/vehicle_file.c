@@ -30,12 +30,6 @@
 #include "mftyre/propfile.h"
 #include "mftyre/vehicle.h"
 
-#if defined(__GNUC__) || defined(__clang__)
-#define VEH_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define VEH_PRINTF(a, b)
-#endif
-
 /* Largest vehicle file read: a real one has a few kB; this stops a mistaken path. */
 #define VEH_MAX_FILE_BYTES ((size_t)1 << 20)
 /* Longest key name compared with the table (the longest in vehicle.def has 20 characters). */
@@ -78,24 +72,6 @@ static const char *str_cptr(const mft_vehicle_params *vp, int sid)
 /* The [UNITS] text key of each dimension of units.c. */
 static const int unit_str_id[MFT_DIM_COUNT] = {MFT_VS_LENGTH, MFT_VS_FORCE, MFT_VS_ANGLE,
                                                MFT_VS_MASS,   MFT_VS_TIME,  MFT_VS_PRESSURE};
-
-/* The core's mft_set_error is internal to libmftyre (hidden in a shared build): this library
- * fills the caller's mft_error itself. */
-static void set_err(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
-                    ...) VEH_PRINTF(5, 6);
-static void set_err(mft_error *err, mft_status code, const char *file, int line, const char *fmt,
-                    ...)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = line;
-    snprintf(err->file, sizeof err->file, "%s", file ? file : "");
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
 
 static size_t bounded_len(const char *s, size_t max)
 {
@@ -160,7 +136,7 @@ typedef struct relation {
     char msg[200];
 } relation;
 
-static int fail_rel(relation *r, int a, int b, int c, const char *fmt, ...) VEH_PRINTF(5, 6);
+static int fail_rel(relation *r, int a, int b, int c, const char *fmt, ...) MFT_PRINTF(5, 6);
 static int fail_rel(relation *r, int a, int b, int c, const char *fmt, ...)
 {
     r->id[0] = a;
@@ -288,19 +264,19 @@ static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t s
 mft_status mft_vehicle_check(const mft_vehicle_params *vp, mft_error *err)
 {
     if (!vp) {
-        set_err(err, MFT_ERR_ARGUMENT, "", 0, "no vehicle parameters");
+        mft_error_set(err, MFT_ERR_ARGUMENT, "", 0, "no vehicle parameters");
         return MFT_ERR_ARGUMENT;
     }
     char msg[256];
     int id = -1;
     mft_status st = check_values(vp, msg, sizeof msg, &id);
     if (st != MFT_OK) {
-        set_err(err, st, "", 0, "%s", msg);
+        mft_error_set(err, st, "", 0, "%s", msg);
         return st;
     }
     relation r;
     if (check_relations(vp, &r)) {
-        set_err(err, MFT_ERR_VALUE, "", 0, "%s", r.msg);
+        mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s", r.msg);
         return MFT_ERR_VALUE;
     }
     return MFT_OK;
@@ -343,7 +319,7 @@ typedef struct veh_parser {
     int seen_str[MFT_VEHICLE_STR_COUNT];
 } veh_parser;
 
-static void warnf(veh_parser *ps, int line, const char *fmt, ...) VEH_PRINTF(3, 4);
+static void warnf(veh_parser *ps, int line, const char *fmt, ...) MFT_PRINTF(3, 4);
 static void warnf(veh_parser *ps, int line, const char *fmt, ...)
 {
     if (!ps->opts || !ps->opts->warn)
@@ -357,17 +333,13 @@ static void warnf(veh_parser *ps, int line, const char *fmt, ...)
 }
 
 static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
-    VEH_PRINTF(4, 5);
+    MFT_PRINTF(4, 5);
 static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
 {
-    if (ps->err) {
-        char msg[sizeof ps->err->message];
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, sizeof msg, fmt, ap);
-        va_end(ap);
-        set_err(ps->err, code, ps->name, line, "%s", msg);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    mft_error_setv(ps->err, code, ps->name, line, fmt, ap);
+    va_end(ap);
     return code;
 }
 
@@ -627,15 +599,16 @@ static mft_status parse_impl(const char *text, size_t len, const char *name,
 {
     const char *nm = (name && name[0]) ? name : VEH_MEMORY_NAME;
     if (!vp || (!text && len)) {
-        set_err(err, MFT_ERR_ARGUMENT, nm, 0, "%s", !vp ? "no vehicle parameters" : "no text");
+        mft_error_set(err, MFT_ERR_ARGUMENT, nm, 0, "%s",
+                      !vp ? "no vehicle parameters" : "no text");
         if (vp)
             mft_vehicle_params_default(vp);
         return MFT_ERR_ARGUMENT;
     }
     mft_vehicle_params_default(vp);
     if (name && !set_dir(vp, name)) {
-        set_err(err, MFT_ERR_ARGUMENT, nm, 0, "directory name longer than %d bytes",
-                MFT_VEH_STR_MAX - 1);
+        mft_error_set(err, MFT_ERR_ARGUMENT, nm, 0, "directory name longer than %d bytes",
+                      MFT_VEH_STR_MAX - 1);
         return MFT_ERR_ARGUMENT;
     }
     veh_parser ps;
@@ -664,8 +637,8 @@ mft_status mft_vehicle_load(const char *path, const mft_tir_options *opts, mft_v
                             mft_error *err)
 {
     if (!path || !vp) {
-        set_err(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
-                !vp ? "no vehicle parameters" : "no file name");
+        mft_error_set(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
+                      !vp ? "no vehicle parameters" : "no file name");
         if (vp)
             mft_vehicle_params_default(vp);
         return MFT_ERR_ARGUMENT;
@@ -687,13 +660,13 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
     char where[sizeof err->file];
     snprintf(where, sizeof where, "--set %s", assignment ? assignment : "");
     if (!vp || !assignment) {
-        set_err(err, MFT_ERR_ARGUMENT, where, 0, "%s",
-                !vp ? "no vehicle parameters" : "no assignment");
+        mft_error_set(err, MFT_ERR_ARGUMENT, where, 0, "%s",
+                      !vp ? "no vehicle parameters" : "no assignment");
         return MFT_ERR_ARGUMENT;
     }
     const char *eq = strchr(assignment, '=');
     if (!eq) {
-        set_err(err, MFT_ERR_SYNTAX, where, 0, "expected KEY=VALUE or SECTION.KEY=VALUE");
+        mft_error_set(err, MFT_ERR_SYNTAX, where, 0, "expected KEY=VALUE or SECTION.KEY=VALUE");
         return MFT_ERR_SYNTAX;
     }
     span key = mft_span_trim((span){assignment, (size_t)(eq - assignment)});
@@ -713,28 +686,28 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         }
     char kbuf[VEH_KEY_MAX];
     if (key.n == 0 || key.n >= sizeof kbuf) {
-        set_err(err, MFT_ERR_SYNTAX, where, 0, "'%.*s%s' is not a key of a vehicle file",
-                MFT_SPAN_QUOTE(key));
+        mft_error_set(err, MFT_ERR_SYNTAX, where, 0, "'%.*s%s' is not a key of a vehicle file",
+                      MFT_SPAN_QUOTE(key));
         return MFT_ERR_SYNTAX;
     }
     memcpy(kbuf, key.s, key.n);
     kbuf[key.n] = '\0';
     if (mft_units_dim(key) >= 0) {
-        set_err(err, MFT_ERR_SYNTAX, where, 0,
-                "%s is a unit of a file; --set values are in SI units already", kbuf);
+        mft_error_set(err, MFT_ERR_SYNTAX, where, 0,
+                      "%s is a unit of a file; --set values are in SI units already", kbuf);
         return MFT_ERR_SYNTAX;
     }
     int id = mft_vehicle_param_find(kbuf);
     int sid = id < 0 ? mft_vehicle_str_find(kbuf) : -1;
     if (id < 0 && sid < 0) {
-        set_err(err, MFT_ERR_SYNTAX, where, 0, "unknown key %s", kbuf);
+        mft_error_set(err, MFT_ERR_SYNTAX, where, 0, "unknown key %s", kbuf);
         return MFT_ERR_SYNTAX;
     }
     const char *own = id >= 0 ? mft_vehicle_param_info_get(id)->section : str_info[sid].section;
     const char *kname = id >= 0 ? mft_vehicle_param_info_get(id)->name : str_info[sid].name;
     if (section.n && !mft_span_ieq(section, own)) {
-        set_err(err, MFT_ERR_SYNTAX, where, 0, "%s is in [%s], not in [%.*s%s]", kname, own,
-                MFT_SPAN_QUOTE(section));
+        mft_error_set(err, MFT_ERR_SYNTAX, where, 0, "%s is in [%s], not in [%.*s%s]", kname, own,
+                      MFT_SPAN_QUOTE(section));
         return MFT_ERR_SYNTAX;
     }
     char msg[256];
@@ -746,7 +719,7 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         if (st == MFT_OK && (st = mft_vehicle_check(vp, NULL)) != MFT_OK)
             mft_vehicle_check(vp, err);
         else if (st != MFT_OK)
-            set_err(err, st, where, 0, "%s", msg);
+            mft_error_set(err, st, where, 0, "%s", msg);
         if (st != MFT_OK) {
             memcpy(str_ptr(vp, sid), old, sizeof old);
             vp->given_str[sid] = old_given;
@@ -756,19 +729,19 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         return st;
     }
     if (quoted) {
-        set_err(err, MFT_ERR_VALUE, where, 0, "%s = '%.*s%s' is text, a number is expected", kname,
-                MFT_SPAN_QUOTE(value));
+        mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s = '%.*s%s' is text, a number is expected",
+                      kname, MFT_SPAN_QUOTE(value));
         return MFT_ERR_VALUE;
     }
     double v = 0;
     mft_number_status ns = mft_propfile_number(value, 0, &v);
     if (ns != MFT_NUMBER_OK) {
         number_message(ns, kname, value, mft_vehicle_param_info_get(id)->unit, msg, sizeof msg);
-        set_err(err, MFT_ERR_VALUE, where, 0, "%s", msg);
+        mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", msg);
         return MFT_ERR_VALUE;
     }
     if (out_of_range(id, v, &value, msg, sizeof msg)) {
-        set_err(err, MFT_ERR_VALUE, where, 0, "%s", msg);
+        mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", msg);
         return MFT_ERR_VALUE;
     }
     double *field = mft_vehicle_param_ptr(vp, id);
@@ -777,7 +750,7 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
     relation r;
     if (check_relations(vp, &r)) {
         *field = old;
-        set_err(err, MFT_ERR_VALUE, where, 0, "%s", r.msg);
+        mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", r.msg);
         return MFT_ERR_VALUE;
     }
     vp->given[id] = 1;
@@ -790,7 +763,8 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
                                   mft_params tyres[2], mft_error *err)
 {
     if (!vp || !tyres) {
-        set_err(err, MFT_ERR_ARGUMENT, "", 0, "%s", !vp ? "no vehicle parameters" : "no tyres");
+        mft_error_set(err, MFT_ERR_ARGUMENT, "", 0, "%s",
+                      !vp ? "no vehicle parameters" : "no tyres");
         return MFT_ERR_ARGUMENT;
     }
     const int ids[2] = {MFT_VS_TYRE_F, MFT_VS_TYRE_R};
@@ -799,8 +773,8 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
         const char *t = str_cptr(vp, ids[k]);
         if (bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
             !tyre_path(vp, ids[k], path[k], sizeof path[k])) {
-            set_err(err, MFT_ERR_VALUE, "", 0, "%s: %s", str_info[ids[k]].name,
-                    t[0] ? "path too long" : "no tyre file given");
+            mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s: %s", str_info[ids[k]].name,
+                          t[0] ? "path too long" : "no tyre file given");
             return MFT_ERR_VALUE;
         }
         if (k == 1 && strcmp(path[0], path[1]) == 0) { /* the same file: read it once */
@@ -809,15 +783,9 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
         }
         mft_status st = mft_tir_load(path[k], opts, &tyres[k], err);
         if (st != MFT_OK) {
-            if (err) { /* say which tyre: "TYRE_R: <the tyre reader's message>" */
-                char m[sizeof err->message + VEH_KEY_MAX];
-                snprintf(m, sizeof m, "%s: %s", str_info[ids[k]].name, err->message);
-                size_t n = strlen(m);
-                if (n >= sizeof err->message)
-                    n = sizeof err->message - 1;
-                memcpy(err->message, m, n);
-                err->message[n] = '\0';
-            }
+            if (err) /* say which tyre: "TYRE_R: <the tyre reader's message>" */
+                mft_error_set(err, err->code, err->file, err->line, "%s: %s", str_info[ids[k]].name,
+                              err->message);
             return st;
         }
     }
@@ -831,7 +799,7 @@ typedef struct emitter {
     size_t size, len;
 } emitter;
 
-static void emit(emitter *em, const char *fmt, ...) VEH_PRINTF(2, 3);
+static void emit(emitter *em, const char *fmt, ...) MFT_PRINTF(2, 3);
 static void emit(emitter *em, const char *fmt, ...)
 {
     va_list ap;
@@ -848,8 +816,8 @@ static mft_status emit_text(emitter *em, const char *key, const char *s, size_t 
 {
     int has_single = memchr(s, '\'', n) != NULL, has_double = memchr(s, '"', n) != NULL;
     if ((has_single && has_double) || memchr(s, '\n', n) || memchr(s, '\r', n)) {
-        set_err(err, MFT_ERR_VALUE, "", 0,
-                "%s: text with both quote characters or a line break cannot be written", key);
+        mft_error_set(err, MFT_ERR_VALUE, "", 0,
+                      "%s: text with both quote characters or a line break cannot be written", key);
         return MFT_ERR_VALUE;
     }
     char q = has_single ? '"' : '\'';
@@ -896,8 +864,8 @@ static mft_status format_all(const mft_vehicle_params *vp, emitter *em, mft_erro
                 continue;
             double v = *mft_vehicle_param_cptr(vp, i);
             if (!isfinite(v)) {
-                set_err(err, MFT_ERR_VALUE, "", 0, "%s = %g is not finite and cannot be written",
-                        info->name, v);
+                mft_error_set(err, MFT_ERR_VALUE, "", 0,
+                              "%s = %g is not finite and cannot be written", info->name, v);
                 return MFT_ERR_VALUE;
             }
             char num[64];
@@ -912,8 +880,8 @@ static mft_status format_all(const mft_vehicle_params *vp, emitter *em, mft_erro
 mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft_error *err)
 {
     if (!path || !vp) {
-        set_err(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
-                !vp ? "no vehicle parameters" : "no file name");
+        mft_error_set(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
+                      !vp ? "no vehicle parameters" : "no file name");
         return MFT_ERR_ARGUMENT;
     }
     emitter em = {NULL, 0, 0};
@@ -925,7 +893,7 @@ mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft
     }
     char *buf = malloc(em.len + 1);
     if (!buf) {
-        set_err(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", em.len + 1);
+        mft_error_set(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", em.len + 1);
         return MFT_ERR_NOMEM;
     }
     size_t len = em.len;
@@ -933,7 +901,7 @@ mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft
     format_all(vp, &em, err);
     FILE *f = fopen(path, "wb");
     if (!f) {
-        set_err(err, MFT_ERR_IO, path, 0, "cannot create: %s", strerror(errno));
+        mft_error_set(err, MFT_ERR_IO, path, 0, "cannot create: %s", strerror(errno));
         free(buf);
         return MFT_ERR_IO;
     }
@@ -945,7 +913,7 @@ mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft
     }
     free(buf);
     if (bad) {
-        set_err(err, MFT_ERR_IO, path, 0, "cannot write: %s", strerror(write_errno));
+        mft_error_set(err, MFT_ERR_IO, path, 0, "cannot write: %s", strerror(write_errno));
         return MFT_ERR_IO;
     }
     return MFT_OK;
