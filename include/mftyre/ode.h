@@ -59,7 +59,8 @@ typedef struct mft_ode_wheel_def {
     double axis[3];           /* spin axis in the body frame (normalised here), default +y */
     const mft_params *params; /* finalized tyre parameters; required; copied */
     mft_side side;            /* mounting side, default MFT_SIDE_ASIS (as the file) */
-    mft_mode mode;            /* evaluator use mode, default 111 (limits, low-speed model) */
+    mft_mode mode;            /* evaluator use mode, default 111 (limits, low-speed model);
+                                 its side stays MFT_SIDE_ASIS: the mounting side is def.side */
     mft_dynamics dynamics;    /* slip dynamics, default MFT_DYN_LINEAR */
     double damping;           /* s, low-speed carcass damping time constant, default
                                  MFT_TRANSIENT_DAMPING_DEFAULT */

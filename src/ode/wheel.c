@@ -329,6 +329,19 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
                       "mft_ode_wheel_create: mu_road, damping and pressure must be >= 0");
         return NULL;
     }
+    /* One setting, one place: the mounting side is def->side. A def->mode.side that says
+     * something else would be overridden without a word, so it is refused. */
+    if (def->mode.side != MFT_SIDE_ASIS && def->mode.side != def->side) {
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: set the mounting side in def->side, not in "
+                      "def->mode.side (leave it MFT_SIDE_ASIS)");
+        return NULL;
+    }
+    if (def->side != MFT_SIDE_ASIS && def->side != MFT_SIDE_LEFT && def->side != MFT_SIDE_RIGHT) {
+        mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
+                      "mft_ode_wheel_create: def->side is not an mft_side (ASIS, LEFT or RIGHT)");
+        return NULL;
+    }
     if (!valid_dynamics(def->dynamics)) {
         mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
                       "mft_ode_wheel_create: def->dynamics is not an mft_dynamics (0, 1 or 2)");
