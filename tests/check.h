@@ -78,6 +78,8 @@ static int check_failed_;
 static const char *check_filter_;
 
 #define CHECK_ARGS(argc, argv) (check_filter_ = (argc) > 1 ? (argv)[1] : NULL)
+/* For runners with options of their own: the plain word among them is the filter. */
+#define CHECK_FILTER(word) (check_filter_ = (word))
 #define RUN(fn) check_run_(#fn, fn)
 
 static inline void check_run_(const char *name, void (*fn)(void))

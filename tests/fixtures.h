@@ -20,7 +20,18 @@
 #define FIXTURE_TYRE_MF61 "MagicFormula61_Paramerters.tir"
 #define FIXTURE_TYRE_BOOK "PacejkaBook_Defaults.tir"
 #define FIXTURE_TYRE_FSAE "FSAE_Defaults.tir"
+#define FIXTURE_TYRE_MF62 "MagicFormula62_Paramerters.tir"
+#define FIXTURE_TYRE_MF52 "MagicFormula52_Paramerters.tir"
+#define FIXTURE_TYRE_HOOSIER "HoosierR20.tir"
+#define FIXTURE_TYRE_HMMWV "HMMWV_Pac02Tire.tir"
+#define FIXTURE_TYRE_TRUCK "335_65R22_5_G275MSA_40psi.tir"
+#define FIXTURE_TYRE_UNSTABLE "Model_Unstable.tir"
+/* The full path of one of the above, as a string literal: FIXTURE_TYRE(FIXTURE_TYRE_MF61). */
+#define FIXTURE_TYRE(name) FIXTURE_TYRE_DIR name
 #define FIXTURE_VEHICLE_PASSENGER MFT_SOURCE_DIR "/demos/vehicles/passenger.veh"
+
+/* One degree in radians. */
+#define FIXTURE_DEG (3.14159265358979323846 / 180.0)
 
 /* Loads tyres/<name> into p: 1; else a failed check with the file and the reader's error, 0. */
 static inline int fixture_load_tyre(const char *name, mft_params *p)

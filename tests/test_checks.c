@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "fixtures.h"
 #include "mftyre/mftyre.h"
 
 #ifndef M_PI
@@ -619,13 +620,10 @@ static int load(const char *path, mft_params *p)
     return st == MFT_OK;
 }
 
+/* tyres/<name>: fixture_load_tyre, the reader's error in the failed check. */
 static int load_shipped(const char *name, mft_params *p)
 {
-    char path[512];
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
-    int ok = load(path, p);
-    CHECK_MSG(ok, "cannot load %s", path);
-    return ok;
+    return fixture_load_tyre(name, p);
 }
 
 /* The issues of n, as "KEY KEY ..." in order. */
@@ -649,7 +647,7 @@ static void expect_keys(const char *name, int n, const char *keys)
 static void test_model_unstable(void)
 {
     mft_params p;
-    if (!load_shipped("Model_Unstable.tir", &p))
+    if (!load_shipped(FIXTURE_TYRE_UNSTABLE, &p))
         return;
     int n = run(&p);
     print_issues("Model_Unstable.tir", n);
@@ -668,7 +666,7 @@ static void test_model_unstable(void)
     const mft_check_issue *is;
     if ((is = issue_of(n, "PDX1")) != NULL) {
         CHECK_INT(is->param, MFT_P_PDX1);
-        CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), 0, 0, 0); /* PDX1 = PDX2 = 0 */
+        CHECK_NEAR(value_after(is->reason, "mux = Dx/Fz = "), 0, 0, 0); /* exact: PDX1 = PDX2 = 0 */
     }
     if ((is = issue_of(n, "PDY1")) != NULL) {
         /* most negative muy: Fz = 0 (dfz = -1), gamma = CAMMAX^2, P = PRESMAX */
@@ -707,10 +705,10 @@ static void test_shipped_files_pass(void)
         if (errors_of(n) || (good[i].clean && n))
             print_issues(good[i].name, n);
     }
-    static const char *const refused[] = {"335_65R22_5_G275MSA_40psi.tir", "HMMWV_Pac02Tire.tir"};
+    static const char *const refused[] = {FIXTURE_TYRE_TRUCK, FIXTURE_TYRE_HMMWV};
     for (size_t i = 0; i < sizeof refused / sizeof refused[0]; ++i) {
         char path[512];
-        snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, refused[i]);
+        snprintf(path, sizeof path, "%s%s", FIXTURE_TYRE_DIR, refused[i]);
         mft_params p;
         mft_error err;
         CHECK_MSG(mft_tir_load(path, NULL, &p, &err) != MFT_OK, "%s loads", refused[i]);
@@ -724,7 +722,7 @@ static void test_shipped_files_pass(void)
 static void test_mf52_findings(void)
 {
     mft_params p;
-    if (!load_shipped("MagicFormula52_Paramerters.tir", &p))
+    if (!load_shipped(FIXTURE_TYRE_MF52, &p))
         return;
     int n = run(&p);
     print_issues("MagicFormula52_Paramerters.tir", n);
@@ -762,7 +760,7 @@ static void test_mf52_findings(void)
 static void test_hoosier_findings(void)
 {
     mft_params p;
-    if (!load_shipped("HoosierR20.tir", &p))
+    if (!load_shipped(FIXTURE_TYRE_HOOSIER, &p))
         return;
     int n = run(&p);
     print_issues("HoosierR20.tir", n);
@@ -855,7 +853,7 @@ static void test_domains(void)
     }
     /* Q_RE0 = 0: Re printed is R_omega minus the deflection, negative. */
     mft_params p;
-    if (load_shipped("MagicFormula61_Paramerters.tir", &p)) {
+    if (load_shipped(FIXTURE_TYRE_MF61, &p)) {
         p.Q_RE0 = 0;
         int n = run(&p);
         const mft_check_issue *is = issue_of(n, "Q_RE0");
@@ -1121,26 +1119,27 @@ static void print_extra_files(void)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_defaults_pass();
-    test_longitudinal();
-    test_between_mfeval_grid_points();
-    test_lateral();
-    test_aligning();
-    test_combined();
-    test_structure();
-    test_bad_input();
-    test_counting_and_order();
-    test_default_range_note();
-    test_defaults_only();
-    test_model_unstable();
-    test_shipped_files_pass();
-    test_mf52_findings();
-    test_hoosier_findings();
-    test_domains();
-    test_turn_slip_data();
-    test_passing_never_substitutes();
-    print_extra_files();
+    CHECK_ARGS(argc, argv);
+    RUN(test_defaults_pass);
+    RUN(test_longitudinal);
+    RUN(test_between_mfeval_grid_points);
+    RUN(test_lateral);
+    RUN(test_aligning);
+    RUN(test_combined);
+    RUN(test_structure);
+    RUN(test_bad_input);
+    RUN(test_counting_and_order);
+    RUN(test_default_range_note);
+    RUN(test_defaults_only);
+    RUN(test_model_unstable);
+    RUN(test_shipped_files_pass);
+    RUN(test_mf52_findings);
+    RUN(test_hoosier_findings);
+    RUN(test_domains);
+    RUN(test_turn_slip_data);
+    RUN(test_passing_never_substitutes);
+    RUN(print_extra_files);
     return check_report("test_checks");
 }

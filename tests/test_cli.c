@@ -11,11 +11,12 @@
 
 #include "check.h"
 #include "mftyre/mftyre.h"
+#include "fixtures.h"
 #include <sys/wait.h>
 
 #if defined(MFT_EVAL_EXE) && defined(MFT_CLI_TMP)
 
-#define TYRE61 MFT_SOURCE_DIR "/tyres/MagicFormula61_Paramerters.tir"
+#define TYRE61 FIXTURE_TYRE(FIXTURE_TYRE_MF61)
 #define MAX_ROWS 16
 #define MAX_TEXT (1 << 20)
 /* The long-line test: a row far longer than any fixed buffer a reader might use. */
@@ -181,14 +182,13 @@ static void test_eval_matches_library(void)
     check_output_matches("mode 221, right side", TYRE61, points, NPOINTS_, 221, MFT_SIDE_RIGHT);
 
     /* Turn slip on, on another model. */
-    const char *tyre62 = MFT_SOURCE_DIR "/tyres/MagicFormula62_Paramerters.tir";
+    const char *tyre62 = FIXTURE_TYRE(FIXTURE_TYRE_MF62);
     write_file(MFT_CLI_TMP "/in2.csv", "Fz,kappa,alpha,gamma,phit,Vx\n5000,0.03,-0.04,0.02,"
                                        "0.05,20\n");
     const mft_input p2[] = {{5000, 0.03, -0.04, 0.02, 0.05, 20, 0, 0}};
-    CHECK_INT(run("--mode 112 \"" MFT_SOURCE_DIR
-                  "/tyres/MagicFormula62_Paramerters.tir\" \"" MFT_CLI_TMP "/in2.csv\"",
-                  NULL),
-              EXIT_OK);
+    CHECK_INT(
+        run("--mode 112 \"" FIXTURE_TYRE(FIXTURE_TYRE_MF62) "\" \"" MFT_CLI_TMP "/in2.csv\"", NULL),
+        EXIT_OK);
     check_output_matches("MF 6.2 mode 112", tyre62, p2, 1, 112, MFT_SIDE_ASIS);
 }
 
@@ -279,7 +279,7 @@ static void test_bad_tyre(void)
     CHECK_INT(run("\"" MFT_CLI_TMP "/no-such.tir\"", NULL), EXIT_FAIL);
     CHECK_STR_CONTAINS(result.err, "no-such.tir");
     /* PAC2002 files are refused with the reader's message. */
-    CHECK_INT(run("\"" MFT_SOURCE_DIR "/tyres/HMMWV_Pac02Tire.tir\"", NULL), EXIT_FAIL);
+    CHECK_INT(run("\"" FIXTURE_TYRE(FIXTURE_TYRE_HMMWV) "\"", NULL), EXIT_FAIL);
     CHECK_STR_CONTAINS(result.err, "HMMWV_Pac02Tire.tir");
     CHECK_STR_CONTAINS(result.err, "FITTYP");
 }
@@ -288,13 +288,13 @@ static void test_defaults_reported(void)
 {
     /* HoosierR20.tir gives no [DIMENSION] values: the model's defaulted keys are listed. */
     write_file(MFT_CLI_TMP "/one.csv", "Fz,kappa,alpha,gamma,phit,Vx\n1000,0,0.05,0,0,15\n");
-    const char *tyre = MFT_SOURCE_DIR "/tyres/HoosierR20.tir";
+    const char *tyre = FIXTURE_TYRE(FIXTURE_TYRE_HOOSIER);
     mft_params p;
     mft_error err;
     CHECK(mft_tir_load(tyre, NULL, &p, &err) == MFT_OK);
     int defaulted = mft_params_report_defaults(&p, 0, NULL, NULL);
     CHECK(defaulted > 0);
-    CHECK_INT(run("\"" MFT_SOURCE_DIR "/tyres/HoosierR20.tir\" \"" MFT_CLI_TMP "/one.csv\"", NULL),
+    CHECK_INT(run("\"" FIXTURE_TYRE(FIXTURE_TYRE_HOOSIER) "\" \"" MFT_CLI_TMP "/one.csv\"", NULL),
               EXIT_OK);
     int count = 0;
     for (const char *s = result.err; (s = strstr(s, "not given, using MFeval's default")); ++s)
@@ -309,10 +309,10 @@ static void test_check_and_help(void)
     /* Model_Unstable.tir is broken on purpose: issues, exit 3, one "KEY: reason" per line. */
     mft_params p;
     mft_error err;
-    CHECK(mft_tir_load(MFT_SOURCE_DIR "/tyres/Model_Unstable.tir", NULL, &p, &err) == MFT_OK);
+    CHECK(mft_tir_load(FIXTURE_TYRE(FIXTURE_TYRE_UNSTABLE), NULL, &p, &err) == MFT_OK);
     int issues = mft_check_params(&p, NULL, 0);
     CHECK(issues > 0);
-    CHECK_INT(run("--check \"" MFT_SOURCE_DIR "/tyres/Model_Unstable.tir\"", NULL), EXIT_ISSUES);
+    CHECK_INT(run("--check \"" FIXTURE_TYRE(FIXTURE_TYRE_UNSTABLE) "\"", NULL), EXIT_ISSUES);
     int lines = 0;
     for (const char *s = result.out; (s = strchr(s, '\n')); ++s)
         ++lines;
@@ -335,8 +335,7 @@ static void test_check_and_help(void)
         CHECK_STR_CONTAINS(result.out, "no issues");
 
     /* Warnings alone exit 0 (MagicFormula52 has curvature factors E > 1, no errors). */
-    CHECK_INT(run("--check \"" MFT_SOURCE_DIR "/tyres/MagicFormula52_Paramerters.tir\"", NULL),
-              EXIT_OK);
+    CHECK_INT(run("--check \"" FIXTURE_TYRE(FIXTURE_TYRE_MF52) "\"", NULL), EXIT_OK);
     CHECK_STR_CONTAINS(result.out, ": warning: ");
     CHECK_STR_CONTAINS(result.out, "0 errors");
 
@@ -416,7 +415,7 @@ static void test_limits_column_and_summary(void)
 
 static void test_refuses_errors(void)
 {
-    const char *unstable = MFT_SOURCE_DIR "/tyres/Model_Unstable.tir";
+    const char *unstable = FIXTURE_TYRE(FIXTURE_TYRE_UNSTABLE);
     write_file(MFT_CLI_TMP "/one.csv", "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.05,0,0,16\n");
     char args[1024];
     snprintf(args, sizeof args, "\"%s\" \"%s/one.csv\"", unstable, MFT_CLI_TMP);
@@ -465,7 +464,7 @@ static void test_turn_slip_without_data(void)
 {
     /* HoosierR20 has no turn-slip data: mode 112 warns naming the keys and gives mode 111's
      * Mz (it was 0: 0/0 in DDrp replaced by 0, silently). */
-    const char *hoosier = MFT_SOURCE_DIR "/tyres/HoosierR20.tir";
+    const char *hoosier = FIXTURE_TYRE(FIXTURE_TYRE_HOOSIER);
     write_file(MFT_CLI_TMP "/ts.csv", "Fz,kappa,alpha,gamma,phit,Vx\n1500,0.1,0.1,0,0.1,20\n");
     char args[1024];
     snprintf(args, sizeof args, "--mode 112 \"%s\" \"%s/ts.csv\"", hoosier, MFT_CLI_TMP);
@@ -494,26 +493,31 @@ static void test_streaming_documented(void)
     CHECK_STR_CONTAINS(result.out, "--force");
 }
 
-int main(void)
+/* The two CHECK_NEAR(..., 0, 0) are exact on purpose: the CSV is written with %.17g, which
+ * round-trips a double, so the program's value is the library's bit for bit. */
+
+int main(int argc, char **argv)
 {
-    test_eval_matches_library();
-    test_long_line();
-    test_bad_input();
-    test_bad_command_line();
-    test_bad_tyre();
-    test_defaults_reported();
-    test_check_and_help();
-    test_limits_column_and_summary();
-    test_refuses_errors();
-    test_turn_slip_without_data();
-    test_streaming_documented();
+    CHECK_ARGS(argc, argv);
+    RUN(test_eval_matches_library);
+    RUN(test_long_line);
+    RUN(test_bad_input);
+    RUN(test_bad_command_line);
+    RUN(test_bad_tyre);
+    RUN(test_defaults_reported);
+    RUN(test_check_and_help);
+    RUN(test_limits_column_and_summary);
+    RUN(test_refuses_errors);
+    RUN(test_turn_slip_without_data);
+    RUN(test_streaming_documented);
     return check_report("test_cli");
 }
 
 #else
 
-int main(void)
+int main(int argc, char **argv)
 {
+    CHECK_ARGS(argc, argv);
     printf("test_cli: mft-eval is not built (MFT_BUILD_DEMOS=OFF), skipped\n");
     return check_report("test_cli");
 }

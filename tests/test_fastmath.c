@@ -96,6 +96,14 @@ static void report(const char *what, const err_stat *s)
     CHECK_MSG(s->max_ulp <= 2.0, "%s: %.3f ulp at %a", what, s->max_ulp, s->worst_x);
 }
 
+/* atan at 1 and near pi/2: within about one ulp (2e-16 relative, just under the double epsilon)
+ * of the correctly rounded value, the 1-ulp bound of the header. */
+#define ATAN_POINT_REL_TOL 2e-16
+/* sin(double pi) and cos(double pi/2) are the tiny remainders pi - double(pi) and half of it
+ * (1.22e-16, 6.12e-17), where the reduction cancels every leading digit: those to 1e-15
+ * relative (about 4.5 double epsilons), i.e. the reduction keeps pi's tail to a few ulps. */
+#define TRIG_ZERO_REL_TOL 1e-15
+
 static void test_atan(void)
 {
     err_stat st = {0, 0, 0};
@@ -160,8 +168,8 @@ static void test_atan(void)
         CHECK(fm_atan(huge[i]) == atan(huge[i]));
         CHECK(fm_atan(-huge[i]) == atan(-huge[i]));
     }
-    CHECK_NEAR(fm_atan(1.0), (double)(TEST_PI / 4), 0, 2e-16);
-    CHECK_NEAR(fm_atan(1e8), (double)(TEST_PI / 2) - 1e-8, 0, 2e-16);
+    CHECK_NEAR(fm_atan(1.0), (double)(TEST_PI / 4), 0, ATAN_POINT_REL_TOL);
+    CHECK_NEAR(fm_atan(1e8), (double)(TEST_PI / 2) - 1e-8, 0, ATAN_POINT_REL_TOL);
 }
 
 typedef double (*fm_fn)(double);
@@ -244,16 +252,17 @@ static void test_trig(void)
         sym &= fm_sin(-x) == -fm_sin(x) && fm_cos(-x) == fm_cos(x);
     }
     CHECK_MSG(sym, "fm_sin odd, fm_cos even");
-    CHECK_NEAR(fm_sin((double)TEST_PI), 1.2246467991473532e-16, 0, 1e-15);
-    CHECK_NEAR(fm_cos((double)(TEST_PI / 2)), 6.123233995736766e-17, 0, 1e-15);
-    CHECK_NEAR(fm_cos((double)TEST_PI), -1, 0, 0);
+    CHECK_NEAR(fm_sin((double)TEST_PI), 1.2246467991473532e-16, 0, TRIG_ZERO_REL_TOL);
+    CHECK_NEAR(fm_cos((double)(TEST_PI / 2)), 6.123233995736766e-17, 0, TRIG_ZERO_REL_TOL);
+    CHECK_NEAR(fm_cos((double)TEST_PI), -1, 0, 0); /* exact: cos(pi) rounds to -1 */
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    CHECK_ARGS(argc, argv);
     printf("fastmath against %s%s:\n", REF_NAME,
            FM_TEST_SLOW ? " (sanitizer: 1/4 the points)" : "");
-    test_atan();
-    test_trig();
+    RUN(test_atan);
+    RUN(test_trig);
     return check_report("test_fastmath");
 }

@@ -9,28 +9,42 @@
 
 #include "check.h"
 #include "mftyre/mftyre.h"
+#include "fixtures.h"
 
 /* Same-rounding identities (mirroring flips signs only): exact. */
 #define EXACT 0.0
 /* iKya is a central difference with a 1e-6 rad step: agrees with Kya to ~1e-8 relative. */
 #define IKYA_REL 1e-6
+/* iKya against a central difference of 1e-4 rad done here: its truncation, h^2 / 6 times the
+ * third derivative of Fy over the first, is below 1e-5 relative near alpha = 0.08. */
+#define IKYA_FD_REL 1e-5
+/* Turn slip at phit = 1e-7 1/m vs phit = 0 (the limit taken in the code): first order in phit
+ * times the large zeta derivatives; 1e-3 N or N.m absolute, 1e-4 (Mz) and 1e-6 (Fy) relative. */
+#define PHIT_LIMIT_ABS 1e-3
+#define PHIT_LIMIT_MZ_REL 1e-4
+#define PHIT_LIMIT_FY_REL 1e-6
+/* Forces that vanish (standstill Fx, zero-load forces): rounding of 0-scaled terms, N. */
+#define STANDSTILL_FX_ABS 1e-9
+#define UNLOADED_ABS 1e-12
+/* (A3.3) solved back for Fz, and Cz = Fz / rho: rounding of a few products, 1e-12 relative
+ * (1e-9 N absolute). */
+#define DEFLECTION_REL 1e-12
+#define DEFLECTION_ABS 1e-9
+/* Saturated or scaled values computed in another order: a few ulps, 1e-15 relative; the
+ * low-speed reduction of kappa (an exact 0.5 factor) to 1e-15 absolute. */
+#define ULPS_REL 1e-15
+#define ULPS_ABS 1e-15
+/* Batch (lane-parallel) vs scalar: the issue's bound 1e-12 relative and absolute (measured
+ * worst 2e-14). */
+#define BATCH_REL 1e-12
+#define BATCH_ABS 1e-12
+/* CHECK_NEAR(..., 0, 0) elsewhere is exact on purpose: the input copied to the output, the
+ * unasked iKya 0, a degenerate file's Re 0, the same operations in both paths. */
 
-static const char *tyre(const char *name)
-{
-    static char path[512];
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
-    return path;
-}
-
+/* fixture_load_tyre: the path and the reader's error in a failed check. */
 static int load(const char *name, mft_params *p)
 {
-    mft_error err;
-    mft_status s = mft_tir_load(tyre(name), NULL, p, &err);
-    if (s != MFT_OK) {
-        char buf[600];
-        fprintf(stderr, "cannot load %s: %s\n", name, mft_error_format(&err, buf, sizeof buf));
-    }
-    return s == MFT_OK;
+    return fixture_load_tyre(name, p);
 }
 
 static double urand(unsigned *state, double lo, double hi)
@@ -199,19 +213,19 @@ static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
     CHECK(all_finite(&o));
     in.phit = 1e-7;
     mft_eval(p61, &in, ts, &o_small, NULL);
-    CHECK_NEAR(o.Mz, o_small.Mz, 1e-3, 1e-4);
-    CHECK_NEAR(o.Fy, o_small.Fy, 1e-3, 1e-6);
+    CHECK_NEAR(o.Mz, o_small.Mz, PHIT_LIMIT_ABS, PHIT_LIMIT_MZ_REL);
+    CHECK_NEAR(o.Fy, o_small.Fy, PHIT_LIMIT_ABS, PHIT_LIMIT_FY_REL);
     /* Turn slip mode at standstill: MFeval's Fy, Mx, Mz are NaN. */
     mft_input still = {4000, 0, 0.05, 0.01, 0.01, 0, 0, 0};
     CHECK_INT(mft_eval(p61, &still, ts, &o, NULL), MFT_OK);
     CHECK(all_finite(&o));
-    CHECK_NEAR(o.Fx, 0, 1e-9, 0);
+    CHECK_NEAR(o.Fx, 0, STANDSTILL_FX_ABS, 0);
     /* Zero load in turn slip: all finite, forces zero. */
     mft_input unloaded = {0, 0.1, 0.1, 0.02, 0.05, 16, 0, 0};
     CHECK_INT(mft_eval(p61, &unloaded, ts, &o, NULL), MFT_OK);
     CHECK(all_finite(&o));
-    CHECK_NEAR(o.Fx, 0, 1e-12, 0);
-    CHECK_NEAR(o.Fy, 0, 1e-12, 0);
+    CHECK_NEAR(o.Fx, 0, UNLOADED_ABS, 0);
+    CHECK_NEAR(o.Fy, 0, UNLOADED_ABS, 0);
     /* Q_FZ2 = 0 (PacejkaBook): MFeval gives rho = 0 and Cz = Inf. The deflection equation
      * (A3.3) is then linear: Fz = Q_FZ1 (rho/R0) Fz0 (free rolling, no force terms). */
     CHECK(book->Q_FZ2 == 0);
@@ -223,8 +237,9 @@ static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
     const double ext = 1 + book->Q_V2 * (book->UNLOADED_RADIUS / book->LONGVL) * fabs(o.omega) -
                        pow(book->Q_FCX * o.Fx / book->FNOMIN, 2) -
                        pow(book->Q_FCY * o.Fy / book->FNOMIN, 2);
-    CHECK_NEAR(Q_FZ1 * (o.rho / book->UNLOADED_RADIUS) * book->FNOMIN * ext, 4000, 1e-9, 1e-12);
-    CHECK_NEAR(o.Cz, 4000 / o.rho, 0, 1e-12);
+    CHECK_NEAR(Q_FZ1 * (o.rho / book->UNLOADED_RADIUS) * book->FNOMIN * ext, 4000, DEFLECTION_ABS,
+               DEFLECTION_REL);
+    CHECK_NEAR(o.Cz, 4000 / o.rho, 0, DEFLECTION_REL);
     CHECK(o.rho > 0.005 && o.rho < 0.05);
 }
 
@@ -238,7 +253,7 @@ static void test_mfeval_nonfinite(const mft_params *p61, const mft_params *book)
 static void test_turn_slip_without_data(const mft_params *book)
 {
     mft_params h;
-    if (!load("HoosierR20.tir", &h))
+    if (!load(FIXTURE_TYRE_HOOSIER, &h))
         return;
     mft_mode m111, m112;
     mft_mode_decode(111, &m111, NULL);
@@ -299,7 +314,7 @@ static void test_turn_slip_without_data(const mft_params *book)
 static void test_degenerate_file(void)
 {
     mft_params p;
-    CHECK(load("Model_Unstable.tir", &p));
+    CHECK(load(FIXTURE_TYRE_UNSTABLE, &p));
     mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
     mft_output o;
     CHECK_INT(mft_eval(&p, &in, mft_mode_default(), &o, NULL), MFT_OK);
@@ -308,7 +323,7 @@ static void test_degenerate_file(void)
     CHECK_NEAR(o.Re, 0, 0, 0);
     /* A good file at the same point raises no such flag. */
     mft_params q;
-    CHECK(load("MagicFormula61_Paramerters.tir", &q));
+    CHECK(load(FIXTURE_TYRE_MF61, &q));
     CHECK_INT(mft_eval(&q, &in, mft_mode_default(), &o, NULL), MFT_OK);
     CHECK(!(o.limits & MFT_LIM_NONFINITE));
 }
@@ -323,17 +338,17 @@ static void test_limits(const mft_params *p)
     CHECK_NEAR(o.Fz, p->FZMAX * 1.5, 0, 0); /* the reported Fz is the input */
     in.Fz = p->FZMAX;
     mft_eval(p, &in, mode, &o_edge, NULL);
-    CHECK_NEAR(o.Fy, o_edge.Fy, 0, 1e-15); /* saturated */
+    CHECK_NEAR(o.Fy, o_edge.Fy, 0, ULPS_REL); /* saturated */
     in = (mft_input){4000, 0, p->ALPMAX + 0.3, 0, 0, 16, 0, 0};
     mft_eval(p, &in, mode, &o, NULL);
     CHECK(o.limits & MFT_LIM_ALPHA);
     in.alpha = p->ALPMAX;
     mft_eval(p, &in, mode, &o_edge, NULL);
-    CHECK_NEAR(o.Fx, o_edge.Fx, 0, 1e-15);
+    CHECK_NEAR(o.Fx, o_edge.Fx, 0, ULPS_REL);
     in = (mft_input){4000, 0.05, 0, 0, 0, 0.5 * p->VXLOW, 0, 0};
     mft_eval(p, &in, mode, &o, NULL);
     CHECK(o.limits & MFT_LIM_LOW_SPEED);
-    CHECK_NEAR(o.kappa, 0.05 * 0.5, 1e-15, 0); /* linear reduction of the reported slip */
+    CHECK_NEAR(o.kappa, 0.05 * 0.5, ULPS_ABS, 0); /* linear reduction of the reported slip */
     in.Vx = 2 * p->VXLOW;
     mft_eval(p, &in, mode, &o, NULL);
     CHECK(!(o.limits & MFT_LIM_LOW_SPEED));
@@ -362,7 +377,7 @@ static void test_ikya(void)
     CHECK_NEAR(o.iKya, o.Kya, 0, IKYA_REL);
     /* Off zero it is the local slope: compare with our own wider difference. */
     mft_params q;
-    CHECK(load("MagicFormula61_Paramerters.tir", &q));
+    CHECK(load(FIXTURE_TYRE_MF61, &q));
     in = (mft_input){5000, 0.05, 0.08, 0.02, 0, 20, 0, 0};
     CHECK_INT(mft_eval(&q, &in, mode, &o, NULL), MFT_OK);
     mft_output a, b;
@@ -372,7 +387,7 @@ static void test_ikya(void)
     im.alpha -= 1e-4;
     mft_eval(&q, &ip, plain, &a, NULL);
     mft_eval(&q, &im, plain, &b, NULL);
-    CHECK_NEAR(o.iKya, (a.Fy - b.Fy) / 2e-4, 0, 1e-5);
+    CHECK_NEAR(o.iKya, (a.Fy - b.Fy) / 2e-4, 0, IKYA_FD_REL);
     CHECK_NEAR(a.iKya, 0, 0, 0); /* not asked for: 0 */
 }
 
@@ -403,7 +418,7 @@ static void test_batch(const mft_params *p)
         CHECK_INT(st[i], s);
         CHECK_INT(ob[i].limits, os.limits);
         for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
-            CHECK_NEAR(mft_output_get(&ob[i], j), mft_output_get(&os, j), 1e-12, 1e-12);
+            CHECK_NEAR(mft_output_get(&ob[i], j), mft_output_get(&os, j), BATCH_ABS, BATCH_REL);
     }
     CHECK_INT(mft_eval_batch(p, in, 0, mode, NULL, NULL), MFT_OK);
 }
@@ -412,7 +427,7 @@ static void test_batch(const mft_params *p)
 static void test_mf62_radius(void)
 {
     mft_params p;
-    CHECK(load("MagicFormula62_Paramerters.tir", &p));
+    CHECK(load(FIXTURE_TYRE_MF62, &p));
     unsigned seed = 99;
     int unconverged = 0, above_free = 0;
     mft_mode mode = mft_mode_default();
@@ -534,7 +549,7 @@ static int sweep_file(const char *path, const char *name)
 static void test_all_files(void)
 {
     char dirs[3][600];
-    snprintf(dirs[0], sizeof dirs[0], "%s/tyres", MFT_SOURCE_DIR);
+    snprintf(dirs[0], sizeof dirs[0], "%s", FIXTURE_TYRE_DIR);
     snprintf(dirs[1], sizeof dirs[1], "%s/tyres", MFT_SHARED_DIR);
     snprintf(dirs[2], sizeof dirs[2], "%s/tyres-extra", MFT_SHARED_DIR);
     int files = 0;
@@ -603,35 +618,78 @@ static void test_unreferenced_paths(const mft_params *p61)
     mft_output o1, o2;
     mft_eval(p61, &in, plain, &o1, NULL);
     mft_eval(&q, &in, plain, &o2, NULL);
-    CHECK_NEAR(o2.Kxk, 2 * o1.Kxk, 0, 1e-15);
-    CHECK_NEAR(o2.Kya, 3 * o1.Kya, 0, 1e-15);
+    CHECK_NEAR(o2.Kxk, 2 * o1.Kxk, 0, ULPS_REL);
+    CHECK_NEAR(o2.Kya, 3 * o1.Kya, 0, ULPS_REL);
     /* Fz above FZMAX is saturated for the forces but reported as given. */
     in.Fz = 2 * p61->FZMAX;
     mft_eval(p61, &in, plain, &o1, NULL);
     in.Fz = p61->FZMAX;
     mft_eval(p61, &in, plain, &o2, NULL);
-    CHECK_NEAR(o1.Fx, o2.Fx, 0, 1e-15);
+    CHECK_NEAR(o1.Fx, o2.Fx, 0, ULPS_REL);
     CHECK_NEAR(o1.Fz, 2 * p61->FZMAX, 0, 0);
 }
 
-int main(void)
+/* The two files most cases use, loaded once in main. */
+static mft_params p61, book;
+
+static void bad_inputs(void)
 {
-    mft_params p61, book;
-    if (!load("MagicFormula61_Paramerters.tir", &p61) || !load("PacejkaBook_Defaults.tir", &book))
+    test_bad_inputs(&p61);
+}
+
+static void mirror(void)
+{
+    test_mirror(&p61);
+}
+
+static void mfeval_nonfinite(void)
+{
+    test_mfeval_nonfinite(&p61, &book);
+}
+
+static void turn_slip_without_data(void)
+{
+    test_turn_slip_without_data(&book);
+}
+
+static void limits(void)
+{
+    test_limits(&p61);
+}
+
+static void batch(void)
+{
+    test_batch(&p61);
+}
+
+static void threads(void)
+{
+    test_threads(&p61);
+}
+
+static void unreferenced_paths(void)
+{
+    test_unreferenced_paths(&p61);
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
+    if (!load(FIXTURE_TYRE_MF61, &p61) || !load(FIXTURE_TYRE_BOOK, &book))
         return 1;
     CHECK(p61.tyreside == MFT_SIDE_RIGHT);
-    test_modes();
-    test_bad_inputs(&p61);
-    test_mirror(&p61);
-    test_mfeval_nonfinite(&p61, &book);
-    test_turn_slip_without_data(&book);
-    test_limits(&p61);
-    test_degenerate_file();
-    test_ikya();
-    test_batch(&p61);
-    test_mf62_radius();
-    test_threads(&p61);
-    test_all_files();
-    test_unreferenced_paths(&p61);
+    RUN(test_modes);
+    RUN(bad_inputs);
+    RUN(mirror);
+    RUN(mfeval_nonfinite);
+    RUN(turn_slip_without_data);
+    RUN(limits);
+    RUN(test_degenerate_file);
+    RUN(test_ikya);
+    RUN(batch);
+    RUN(test_mf62_radius);
+    RUN(threads);
+    RUN(test_all_files);
+    RUN(unreferenced_paths);
     return check_report("test_mf");
 }

@@ -7,25 +7,22 @@
 #include "check.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
-int main(void)
+/* The three shipped files of the three formula versions, loaded once in main. */
+#define N_FILES 3
+static mft_params files[N_FILES];
+static int loaded[N_FILES];
+
+/* mft_eval in six modes with iKya, and the batch call. */
+static void eval_and_batch(void)
 {
-    const char *names[] = {"MagicFormula61_Paramerters.tir", "MagicFormula62_Paramerters.tir",
-                           "MagicFormula52_Paramerters.tir"};
     const int codes[] = {111, 121, 211, 221, 112, 122};
-    long loads = 0;
-    for (int f = 0; f < 3; ++f) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, names[f]);
-        mft_params p;
-        mft_error err;
-        long before = alloc_count;
-        if (mft_tir_load(path, NULL, &p, &err) != MFT_OK) {
-            CHECK_MSG(0, "cannot load %s", path);
+    mft_error err;
+    for (int f = 0; f < N_FILES; ++f) {
+        if (!loaded[f])
             continue;
-        }
-        loads += alloc_count - before;
-
+        const mft_params *pp = &files[f];
         alloc_count = 0;
         for (int m = 0; m < 6; ++m) {
             mft_mode mode;
@@ -37,16 +34,26 @@ int main(void)
                                 0.001 * (i % 50),  0.01 * (i % 7),   -2 + 0.2 * i,
                                 i % 3 ? 0 : 2.4e5, i % 5 ? 0 : 60};
                 mft_output out;
-                mft_eval(&p, &in, mode, &out, &err);
+                mft_eval(pp, &in, mode, &out, &err);
             }
         }
         mft_input batch[64];
         mft_output outs[64];
         for (int i = 0; i < 64; ++i)
             batch[i] = (mft_input){3000, 0.01 * i, -0.01 * i, 0, 0, 20, 0, 0};
-        mft_eval_batch(&p, batch, 64, mft_mode_default(), outs, NULL);
+        mft_eval_batch(pp, batch, 64, mft_mode_default(), outs, NULL);
         CHECK_INT(alloc_count, 0);
+    }
+}
 
+/* The transient step in every dynamics, each followed by an evaluation. */
+static void transient_step(void)
+{
+    mft_error err;
+    for (int f = 0; f < N_FILES; ++f) {
+        if (!loaded[f])
+            continue;
+        const mft_params *pp = &files[f];
         alloc_count = 0;
         for (int dyn = MFT_DYN_STEADY; dyn <= MFT_DYN_NONLINEAR; ++dyn) {
             mft_transient s;
@@ -61,17 +68,40 @@ int main(void)
                 ti.Fz = 4000;
                 mft_input in;
                 mft_output out;
-                mft_transient_step(&s, &p, mft_mode_default(), &ti, &in, &err);
-                mft_eval(&p, &in, mft_mode_default(), &out, &err);
+                mft_transient_step(&s, pp, mft_mode_default(), &ti, &in, &err);
+                mft_eval(pp, &in, mft_mode_default(), &out, &err);
             }
         }
         CHECK_INT(alloc_count, 0);
+    }
+}
 
+/* The coefficient checks. */
+static void check_params(void)
+{
+    for (int f = 0; f < N_FILES; ++f) {
+        if (!loaded[f])
+            continue;
         alloc_count = 0;
         mft_check_issue issues[8];
-        mft_check_params(&p, issues, 8);
+        mft_check_params(&files[f], issues, 8);
         CHECK_INT(alloc_count, 0);
     }
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
+    const char *names[N_FILES] = {FIXTURE_TYRE_MF61, FIXTURE_TYRE_MF62, FIXTURE_TYRE_MF52};
+    long loads = 0;
+    for (int f = 0; f < N_FILES; ++f) {
+        long before = alloc_count;
+        loaded[f] = fixture_load_tyre(names[f], &files[f]);
+        loads += alloc_count - before;
+    }
+    RUN(eval_and_batch);
+    RUN(transient_step);
+    RUN(check_params);
     printf("test_noalloc: the reader made %ld allocations for 3 files; the hot paths none\n",
            loads);
     return check_report("test_noalloc");

@@ -23,7 +23,7 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-#define DEG (M_PI / 180.0)
+#define DEG FIXTURE_DEG
 
 /* The bound: forces within 0.5 % of the peak force of the sweep. */
 #define FORCE_TOL_OF_PEAK 0.005
@@ -464,16 +464,17 @@ static void test_relaxation(void)
     CHECK(t63[1] > 0.0 && t63[1] < t63[0]);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    CHECK_ARGS(argc, argv);
     if (!fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre))
         return check_report("test_ode_rig");
     dInitODE2(0);
     CHECK(dCheckConfiguration("ODE_double_precision"));
-    test_sweeps();
-    test_mirror();
-    test_other_models();
-    test_relaxation();
+    RUN(test_sweeps);
+    RUN(test_mirror);
+    RUN(test_other_models);
+    RUN(test_relaxation);
     dCloseODE();
     return check_report("test_ode_rig");
 }

@@ -26,7 +26,7 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-#define DEG (M_PI / 180.0)
+#define DEG FIXTURE_DEG
 #define GRAVITY FIXTURE_RIG_GRAVITY
 
 /* Geometry of one update is closed-form: only rounding separates the wheel and the test. */
@@ -53,6 +53,32 @@
 /* Landing: ODE's step is 1 ms against a ~20 ms contact; peak within 5 % of a 1-DOF RK4
  * reference of the same vertical model. */
 #define LANDING_PEAK_REL_TOL 0.05
+/* The vertical force recomputed from the same closed form (A3.3) with the same rho: rounding of
+ * a ~5e3 N force, 1e-6 N. */
+#define FZ_ABS_TOL 1e-6
+/* ODE's accumulators vs F and M_patch + r x F built here: dReal is double, a few products:
+ * 1e-12 relative, 1e-6 N (N.m) absolute for components that cancel to near zero. */
+#define APPLY_REL_TOL 1e-12
+#define APPLY_ABS_TOL 1e-6
+/* Turn slip phit = -psidot / |V| recomputed: rounding of a division, 1e-9 relative, 1e-12 1/m
+ * absolute. */
+#define PHIT_REL_TOL 1e-9
+#define PHIT_ABS_TOL 1e-12
+/* Speeds and heights that are the same numbers through another frame (moving belt vs still
+ * road, the road above the centre): rounding of velocities ~10 m/s, 1e-12 absolute. */
+#define BELT_ABS_TOL 1e-12
+/* Forces from the same slips through two paths (belt and road, setter and def field): the
+ * slips agree to BELT_ABS_TOL, times slip stiffnesses ~1e5 N: 1e-9 N absolute. */
+#define SAME_FORCE_ABS_TOL 1e-9
+/* mu_road 0.5 scales LMUY by one multiplication: an ulp or two, 1e-15 relative. */
+#define SCALE_REL_TOL 1e-15
+/* Static balances of a simulated body after it settled (not closed forms evaluated once): the
+ * load carries the weight, on the slope Fx balances m g sin(theta), each within 1 %. */
+#define WEIGHT_REL_TOL 0.01
+/* With no contact force the body is in free fall: ODE integrates g exactly up to rounding of
+ * the summed velocity, 1e-9 m/s. */
+#define FREE_FALL_ABS_TOL 1e-9
+/* CHECK_NEAR(..., 0, 0) is exact on purpose: the wheel's output is mft_eval of its input. */
 
 static mft_params tyre;
 
@@ -184,7 +210,7 @@ static void test_kinematics(void)
             mft_vertical_force(&tyre, Romega - Rl, -dot3(vC, n), omega, gamma, 0, 0, 0, NULL);
         double Re;
         mft_effective_radius(&tyre, Fz, omega, 0, NULL, &Re);
-        CHECK_NEAR(st->out.Fz, Fz, 1e-6, 0);
+        CHECK_NEAR(st->out.Fz, Fz, FZ_ABS_TOL, 0);
         CHECK_NEAR(st->Re, Re, GEOM_TOL, 0);
         CHECK_NEAR(st->input.kappa, -(Vx - omega * Re) / Vx, GEOM_TOL, 0);
         CHECK_NEAR(st->input.alpha, atan(Vy / fabs(Vx)), GEOM_TOL, 0);
@@ -208,9 +234,9 @@ static void test_kinematics(void)
         double rF[3];
         cross3(r, F, rF);
         for (int k = 0; k < 3; ++k) {
-            CHECK_NEAR(f[k], F[k], 1e-6, 1e-12);
-            CHECK_NEAR(t[k], Mp[k] + rF[k], 1e-6, 1e-12);
-            CHECK_NEAR(st->torque_centre[k], Mp[k] + rF[k], 1e-6, 1e-12);
+            CHECK_NEAR(f[k], F[k], APPLY_ABS_TOL, APPLY_REL_TOL);
+            CHECK_NEAR(t[k], Mp[k] + rF[k], APPLY_ABS_TOL, APPLY_REL_TOL);
+            CHECK_NEAR(st->torque_centre[k], Mp[k] + rF[k], APPLY_ABS_TOL, APPLY_REL_TOL);
         }
         /* Turn-slip modes (xx2): phit = -psidot / max(|V|, VXLOW) (MFeval's psidot = -phit Vc). */
         mft_ode_wheel_def def2 = def;
@@ -220,7 +246,8 @@ static void test_kinematics(void)
         if (w2) {
             CHECK_INT(mft_ode_wheel_update(w2, 1e-3, &err), MFT_OK);
             const mft_ode_wheel_state *s2 = mft_ode_wheel_get_state(w2);
-            CHECK_NEAR(s2->input.phit, -s2->psidot / sqrt(Vx * Vx + Vy * Vy), 1e-12, 1e-9);
+            CHECK_NEAR(s2->input.phit, -s2->psidot / sqrt(Vx * Vx + Vy * Vy), PHIT_ABS_TOL,
+                       PHIT_REL_TOL);
             CHECK(s2->input.phit != 0.0);
             mft_output o2;
             mft_mode m2 = mft_mode_default();
@@ -387,7 +414,7 @@ static void test_ground_types(void)
             CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
             const mft_ode_wheel_state *st = mft_ode_wheel_get_state(w);
             CHECK(st->in_contact);
-            CHECK_NEAR(st->Rl, -0.02, 1e-12, 0);
+            CHECK_NEAR(st->Rl, -0.02, BELT_ABS_TOL, 0);
             CHECK(st->out.Fz > 1e5 && isfinite(st->out.Fz)); /* rho = R_omega + 2 cm */
             mft_ode_wheel_destroy(w);
         }
@@ -429,12 +456,12 @@ static void test_ground_types(void)
             dSpaceDestroy(space);
         }
         dWorldDestroy(world);
-        CHECK_NEAR(belt.Vx, still.Vx, 1e-12, 0);
-        CHECK_NEAR(belt.Vsx, still.Vsx, 1e-12, 0);
-        CHECK_NEAR(belt.Vsy, still.Vsy, 1e-12, 0);
-        CHECK_NEAR(belt.omega, 27.0, 1e-12, 0);
-        CHECK_NEAR(belt.out.Fx, still.out.Fx, 1e-9, 1e-12);
-        CHECK_NEAR(belt.out.Fy, still.out.Fy, 1e-9, 1e-12);
+        CHECK_NEAR(belt.Vx, still.Vx, BELT_ABS_TOL, 0);
+        CHECK_NEAR(belt.Vsx, still.Vsx, BELT_ABS_TOL, 0);
+        CHECK_NEAR(belt.Vsy, still.Vsy, BELT_ABS_TOL, 0);
+        CHECK_NEAR(belt.omega, 27.0, BELT_ABS_TOL, 0);
+        CHECK_NEAR(belt.out.Fx, still.out.Fx, SAME_FORCE_ABS_TOL, APPLY_REL_TOL);
+        CHECK_NEAR(belt.out.Fy, still.out.Fy, SAME_FORCE_ABS_TOL, APPLY_REL_TOL);
         CHECK(fabs(still.out.Fx) > 100.0 && fabs(still.out.Fy) > 100.0);
     }
     /* A hole: no contact, no force, no NaN. */
@@ -476,13 +503,14 @@ static void test_mu_road(void)
     if (w) {
         CHECK_INT(mft_ode_wheel_set_mu_road(w, 0.5), MFT_OK);
         CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
-        CHECK_NEAR(mft_ode_wheel_get_state(w)->out.Fy, half_cb.out.Fy, 1e-9, 1e-12);
-        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
+        CHECK_NEAR(mft_ode_wheel_get_state(w)->out.Fy, half_cb.out.Fy, SAME_FORCE_ABS_TOL,
+                   APPLY_REL_TOL);
+        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, SCALE_REL_TOL);
         CHECK_INT(mft_ode_wheel_set_mu_road(w, -1.0), MFT_ERR_ARGUMENT); /* refused, kept */
         CHECK_INT(mft_ode_wheel_set_mu_road(w, NAN), MFT_ERR_ARGUMENT);
         CHECK_INT(mft_ode_wheel_set_mu_road(w, INFINITY), MFT_ERR_ARGUMENT);
         CHECK_INT(mft_ode_wheel_update(w, 1e-3, NULL), MFT_OK);
-        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, 1e-15);
+        CHECK_NEAR(mft_ode_wheel_get_params(w)->LMUY, 0.5 * tyre.LMUY, 0, SCALE_REL_TOL);
         mft_ode_wheel_destroy(w);
     }
     dSpaceDestroy(space);
@@ -695,7 +723,7 @@ static void test_airborne_landing(void)
     CHECK(air_Fz == 0.0);
     CHECK_INT(nan, 0);
     CHECK_NEAR(peak, ref, 0, LANDING_PEAK_REL_TOL);
-    CHECK_NEAR(rest, r.mass_z * GRAVITY, 0, 0.01);
+    CHECK_NEAR(rest, r.mass_z * GRAVITY, 0, WEIGHT_REL_TOL);
     xz_rig_free(&r);
 
     /* Landing while rolling at 15 m/s with the wheel not spinning: a locked-wheel impact; the
@@ -852,7 +880,7 @@ static void test_slope_standstill(double dt)
     CHECK(ok);
     CHECK_MSG(fabs(drift) < SLOPE_DRIFT_MAX, "drift %.3g m", drift);
     CHECK(lateral < SLOPE_DRIFT_MAX);
-    CHECK_NEAR(Fx, (CART_MASS + 4 * wheel_mass()) * GRAVITY * sin(theta), 0, 0.01);
+    CHECK_NEAR(Fx, (CART_MASS + 4 * wheel_mass()) * GRAVITY * sin(theta), 0, WEIGHT_REL_TOL);
     cart_free(&ct);
 }
 
@@ -1042,6 +1070,23 @@ static void test_bad_input(void)
         CHECK(mft_ode_wheel_create(&raw, &err) == NULL);
         CHECK_STR_CONTAINS(err.message, "mft_ode_wheel_def_default");
     }
+    /* the mounting side has one place, def.side: a def.mode.side that disagrees is refused,
+     * one that agrees (or stays ASIS) is fine */
+    def.side = MFT_SIDE_LEFT;
+    def.mode.side = MFT_SIDE_RIGHT;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_STR_CONTAINS(err.message, "def->side");
+    def.mode.side = MFT_SIDE_LEFT;
+    {
+        mft_ode_wheel *ok = mft_ode_wheel_create(&def, &err);
+        CHECK(ok != NULL);
+        mft_ode_wheel_destroy(ok);
+    }
+    def.mode.side = MFT_SIDE_ASIS;
+    def.side = (mft_side)7;
+    CHECK(mft_ode_wheel_create(&def, &err) == NULL);
+    CHECK_STR_CONTAINS(err.message, "mft_side");
+    def.side = MFT_SIDE_ASIS;
     def.mu_road = -1.0;
     CHECK(mft_ode_wheel_create(&def, &err) == NULL);
     def.mu_road = 1.0;
@@ -1273,7 +1318,7 @@ static void test_inside_ground(void)
                    "%.4f m/s (free fall %.4f m/s)\n",
                    name, pushed, steps, steps * 1e-3, vz, -GRAVITY * steps * 1e-3);
             CHECK_INT(pushed, 0);
-            CHECK_NEAR(vz, -GRAVITY * steps * 1e-3, 1e-9, 0);
+            CHECK_NEAR(vz, -GRAVITY * steps * 1e-3, FREE_FALL_ABS_TOL, 0);
             mft_ode_wheel_destroy(w);
         }
         dBodyDestroy(b);
@@ -1284,31 +1329,72 @@ static void test_inside_ground(void)
     dWorldDestroy(world);
 }
 
-int main(void)
+static void slope_standstill_1ms(void)
 {
+    test_slope_standstill(1e-3);
+}
+
+static void slope_standstill_5ms(void)
+{
+    test_slope_standstill(5e-3);
+}
+
+static void slope_standstill_10ms(void)
+{
+    test_slope_standstill(1e-2);
+}
+
+static void flat_rest_1ms(void)
+{
+    test_flat_rest(1e-3, 0.1);
+}
+
+static void flat_rest_5ms(void)
+{
+    test_flat_rest(5e-3, 0.5);
+}
+
+static void flat_rest_10ms(void)
+{
+    test_flat_rest(1e-2, 3.0);
+}
+
+static void drive_brake_1ms(void)
+{
+    test_drive_brake(1e-3);
+}
+
+static void drive_brake_5ms(void)
+{
+    test_drive_brake(5e-3);
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
     if (!fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre))
         return check_report("test_ode_wheel");
     dInitODE2(0);
     CHECK(dCheckConfiguration("ODE_double_precision"));
-    test_kinematics();
-    test_ground_types();
-    test_mu_road();
-    test_free_rolling();
-    test_slow_reverse();
-    test_airborne_landing();
-    test_slope_standstill(1e-3);
-    test_slope_standstill(5e-3);
-    test_flat_rest(1e-3, 0.1);
-    test_flat_rest(5e-3, 0.5);
-    test_flat_rest(1e-2, 3.0);
-    test_slope_standstill(1e-2);
-    test_drive_brake(1e-3);
-    test_drive_brake(5e-3);
-    test_bad_input();
-    test_setters();
-    test_failed_update_applies_nothing();
-    test_dt_limit();
-    test_inside_ground();
+    RUN(test_kinematics);
+    RUN(test_ground_types);
+    RUN(test_mu_road);
+    RUN(test_free_rolling);
+    RUN(test_slow_reverse);
+    RUN(test_airborne_landing);
+    RUN(slope_standstill_1ms);
+    RUN(slope_standstill_5ms);
+    RUN(flat_rest_1ms);
+    RUN(flat_rest_5ms);
+    RUN(flat_rest_10ms);
+    RUN(slope_standstill_10ms);
+    RUN(drive_brake_1ms);
+    RUN(drive_brake_5ms);
+    RUN(test_bad_input);
+    RUN(test_setters);
+    RUN(test_failed_update_applies_nothing);
+    RUN(test_dt_limit);
+    RUN(test_inside_ground);
     dCloseODE();
     return check_report("test_ode_wheel");
 }

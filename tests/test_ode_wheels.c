@@ -12,6 +12,7 @@
 #include "check.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/ode.h"
+#include "fixtures.h"
 
 #define NW 4
 #define STEPS 200
@@ -28,7 +29,7 @@ static int rig_make(rig *r, const mft_params *tyre)
 {
     r->world = dWorldCreate();
     r->space = dSimpleSpaceCreate(0);
-    dWorldSetGravity(r->world, 0, 0, -9.81);
+    dWorldSetGravity(r->world, 0, 0, -FIXTURE_RIG_GRAVITY);
     dCreatePlane(r->space, 0, 0, 1, 0);
     const double R = tyre->UNLOADED_RADIUS;
     int ok = 1;
@@ -65,8 +66,7 @@ static void rig_free(rig *r)
 static void same_as_one_by_one(void)
 {
     mft_params tyre;
-    CHECK(mft_tir_load(MFT_SOURCE_DIR "/tyres/MagicFormula61_Paramerters.tir", NULL, &tyre, NULL) ==
-          MFT_OK);
+    fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre);
     rig a, b;
     CHECK(rig_make(&a, &tyre));
     CHECK(rig_make(&b, &tyre));
@@ -106,8 +106,7 @@ static void same_as_one_by_one(void)
 static void errors(void)
 {
     mft_params tyre;
-    CHECK(mft_tir_load(MFT_SOURCE_DIR "/tyres/MagicFormula61_Paramerters.tir", NULL, &tyre, NULL) ==
-          MFT_OK);
+    fixture_load_tyre(FIXTURE_TYRE_MF61, &tyre);
     rig a;
     CHECK(rig_make(&a, &tyre));
     CHECK_INT(mft_ode_wheels_step(NULL, 2, DT, NULL, NULL), MFT_ERR_ARGUMENT);

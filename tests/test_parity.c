@@ -5,7 +5,7 @@
  * that directory exists. For each file and output column (all but iKya, which MFeval leaves 0)
  * the worst scaled error and its row are printed, and a summary table per tyre at the end.
  *
- * usage: test_parity [--only SUBSTRING] [--no-shared] [--quiet]
+ * usage: test_parity [--only SUBSTRING] [--no-shared] [--quiet] [CASE]
  */
 #include <float.h>
 #include <math.h>
@@ -306,8 +306,14 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     long batch_diff = 0;
     for (long r = 0; bin && bout && ref && r < nrows; ++r) {
         const double *row = &ref[r * MAX_FIELDS];
-        bin[r] = (mft_input){row[0], row[1], row[2], row[3], row[4], row[5],
-                             e->ninputs > 6 ? row[6] : 0.0, e->ninputs > 7 ? row[7] : 0.0};
+        bin[r] = (mft_input){row[0],
+                             row[1],
+                             row[2],
+                             row[3],
+                             row[4],
+                             row[5],
+                             e->ninputs > 6 ? row[6] : 0.0,
+                             e->ninputs > 7 ? row[7] : 0.0};
         if (isnan(row[0]))
             bin[r] = (mft_input){0};
     }
@@ -392,8 +398,8 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     }
     CHECK_MSG(eval_failures == 0, "%s: mft_eval failed on %ld of %ld rows", e->file, eval_failures,
               nrows);
-    CHECK_MSG(bin && bout && batch_diff == 0, "%s: mft_eval_batch differs on %ld outputs",
-              e->file, batch_diff);
+    CHECK_MSG(bin && bout && batch_diff == 0, "%s: mft_eval_batch differs on %ld outputs", e->file,
+              batch_diff);
     free(bin);
     free(bout);
     CHECK_MSG(nonfinite == 0, "%s: %ld non-finite outputs (first: row %ld column %s)", e->file,
@@ -475,23 +481,19 @@ static void run_set(run_state *st, const char *dir, const char *label)
     putchar('\n');
 }
 
-int main(int argc, char **argv)
+/* The options, read in main. */
+static run_state st;
+static int shared = 1;
+
+/* The reference rows shipped in tests/data/ref. */
+static void shipped_subset(void)
 {
-    static run_state st;
-    int shared = 1;
-    for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
-            st.only = argv[++i];
-        } else if (strcmp(argv[i], "--no-shared") == 0) {
-            shared = 0;
-        } else if (strcmp(argv[i], "--quiet") == 0) {
-            st.quiet = 1;
-        } else {
-            fprintf(stderr, "usage: test_parity [--only SUBSTRING] [--no-shared] [--quiet]\n");
-            return 2;
-        }
-    }
     run_set(&st, MFT_TEST_DATA "/ref", "shipped subset");
+}
+
+/* The full reference set in ../shared/reference, when it is there (and not --no-shared). */
+static void full_reference_set(void)
+{
     char dir[1024];
     snprintf(dir, sizeof dir, "%s/reference", MFT_SHARED_DIR);
     FILE *probe = NULL;
@@ -506,5 +508,26 @@ int main(int argc, char **argv)
     } else if (shared) {
         printf("== full reference set: %s absent, skipped\n", dir);
     }
+}
+
+int main(int argc, char **argv)
+{
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
+            st.only = argv[++i];
+        } else if (strcmp(argv[i], "--no-shared") == 0) {
+            shared = 0;
+        } else if (strcmp(argv[i], "--quiet") == 0) {
+            st.quiet = 1;
+        } else if (argv[i][0] != '-') {
+            CHECK_FILTER(argv[i]); /* the case to run: shipped_subset, full_reference_set */
+        } else {
+            fprintf(stderr, "usage: test_parity [--only SUBSTRING] [--no-shared] [--quiet] "
+                            "[CASE]\n");
+            return 2;
+        }
+    }
+    RUN(shipped_subset);
+    RUN(full_reference_set);
     return check_report("test_parity");
 }

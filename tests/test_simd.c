@@ -20,6 +20,7 @@
 #include "mf_simd.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
 /* The agreement the issue asks of the vector path: 1e-12 relative, or 1e-12 of the column's
  * scale (the largest |value| of that output over the batch) where the value itself is small
@@ -52,10 +53,11 @@ static long points_compared, worst_row;
 static double worst_err;
 static char worst_where[200];
 
+/* tyres/<name>, without a check of its own: the callers' checks name the context. */
 static int load_tyre(const char *name, mft_params *p)
 {
     char path[512];
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
+    snprintf(path, sizeof path, "%s%s", FIXTURE_TYRE_DIR, name);
     mft_error err;
     if (mft_tir_load(path, NULL, p, &err) != MFT_OK)
         return 0;

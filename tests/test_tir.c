@@ -21,6 +21,7 @@
 #include "check.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/propfile.h"
+#include "fixtures.h"
 
 /* Angles in degrees are multiplied by pi/180 (not exact in binary): the mm/deg file's values
  * were printed with 17 digits, so the two files agree to a few ulp; 1e-12 is the brief's bound. */
@@ -394,7 +395,7 @@ static void test_units_files(void)
 
 /* This test's own table of factors from the file unit names to SI. */
 #define T_INCH 0.0254
-#define T_LBF (0.45359237 * 9.80665)
+#define T_LBF (0.45359237 * FIXTURE_GRAVITY)
 #define T_LBM 0.45359237
 #define T_PI 3.14159265358979323846
 
@@ -632,7 +633,7 @@ static void test_shipped(void)
     };
     for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
         char path[1024];
-        snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, files[i].name);
+        snprintf(path, sizeof path, "%s%s", FIXTURE_TYRE_DIR, files[i].name);
         mft_params p;
         mft_error err;
         memset(&err, 0, sizeof err);
@@ -654,7 +655,7 @@ static void test_shipped(void)
     warnings w;
     memset(&w, 0, sizeof w);
     mft_tir_options o = {collect, &w};
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula61_Paramerters.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_MF61));
     CHECK_INT(mft_tir_load(path, &o, &p, &err), MFT_OK);
     CHECK(p.FNOMIN == 6752 && p.PCX1 == 1.457908 && p.PKY1 == 27.42326);
     CHECK(p.UNLOADED_RADIUS == 0.393581 && p.INFLPRES == 260000 && p.LONGVL == 16.6);
@@ -662,22 +663,22 @@ static void test_shipped(void)
     CHECK(strcmp(p.TYRESIDE, "RIGHT") == 0 && p.tyreside == MFT_SIDE_RIGHT);
     CHECK(p.given[MFT_P_FNOMIN] && p.given_str[MFT_S_TYRESIDE]);
     CHECK_INT(w.count, 0);
-    snprintf(path, sizeof path, "%s/tyres/HoosierR20.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_HOOSIER));
     memset(&w, 0, sizeof w);
     CHECK_INT(mft_tir_load(path, &o, &p, &err), MFT_OK);
     CHECK(p.UNLOADED_RADIUS == 0.3135 && !p.given[MFT_P_UNLOADED_RADIUS]);
     CHECK(p.FNOMIN == 1500 && p.PCX1 == 1.9 && p.tyreside == MFT_SIDE_LEFT);
     CHECK_INT(w.count, 1);
     CHECK(find_warning(&w, 25, "MASS = kg is not a number") >= 0);
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula52_Paramerters.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_MF52));
     CHECK_INT(mft_tir_load(path, NULL, &p, &err), MFT_OK);
     CHECK(p.FITTYP == 6 && p.FNOMIN == 9416.6 && p.PCX1 == 1.3605 && p.PKY1 == -29.1);
     CHECK(p.tyreside == MFT_SIDE_LEFT && !p.given_str[MFT_S_TYRESIDE]);
-    snprintf(path, sizeof path, "%s/tyres/HMMWV_Pac02Tire.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_HMMWV));
     CHECK_INT(mft_tir_load(path, NULL, &p, &err), MFT_ERR_MODEL);
     CHECK_STR_CONTAINS(err.message, "no FITTYP");
     CHECK(is_default(&p));
-    snprintf(path, sizeof path, "%s/tyres/335_65R22_5_G275MSA_40psi.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_TRUCK));
     CHECK_INT(mft_tir_load(path, NULL, &p, &err), MFT_ERR_MODEL);
     CHECK_INT(err.line, 49);
     CHECK_STR_CONTAINS(err.message, "FITTYP = 5");
@@ -740,7 +741,7 @@ static void test_writer(void)
     mft_params p;
     mft_error err;
     char path[1024];
-    snprintf(path, sizeof path, "%s/tyres/MagicFormula62_Paramerters.tir", MFT_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s", FIXTURE_TYRE(FIXTURE_TYRE_MF62));
     CHECK_INT(mft_tir_load(path, NULL, &p, &err), MFT_OK);
     const char *tmp = getenv("TMPDIR");
     char out[1024];
@@ -913,19 +914,20 @@ static void test_no_silent_values(void)
     CHECK_INT(w.count, 0);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    test_features();
-    test_details();
-    test_units_files();
-    test_units_every_key();
-    test_errors();
-    test_bad_unused();
-    test_shipped();
-    test_shared();
-    test_writer();
-    test_locale();
-    test_propfile_reader();
-    test_no_silent_values();
+    CHECK_ARGS(argc, argv);
+    RUN(test_features);
+    RUN(test_details);
+    RUN(test_units_files);
+    RUN(test_units_every_key);
+    RUN(test_errors);
+    RUN(test_bad_unused);
+    RUN(test_shipped);
+    RUN(test_shared);
+    RUN(test_writer);
+    RUN(test_locale);
+    RUN(test_propfile_reader);
+    RUN(test_no_silent_values);
     return check_report("test_tir");
 }

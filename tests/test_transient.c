@@ -12,6 +12,7 @@
 #include "check.h"
 #include "mftyre/mftyre.h"
 #include "mftyre/transient.h"
+#include "fixtures.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -35,17 +36,43 @@
 /* Spin mode at standstill: "at rest" in the issue's sense (1e-3 m/s) in the second half of
  * 20 s. */
 #define SPIN_REST_MAX 1e-3
+/* Converged transient slips vs the steady ones they lag (3000 steps, many time constants):
+ * what is left is the rounding of the exponential update, as STEADY_REL_TOL; 1e-12 absolute
+ * for slips near zero. */
+#define SLIP_REL_TOL 1e-9
+#define SLIP_ABS_TOL 1e-12
+/* Creep deflection sigma * slip vs the integral of -Vsx dt (a sum of 100 equal terms): 1e-9. */
+#define DEFLECTION_REL_TOL 1e-9
+/* A closed form recomputed in another order (damping term, Re, K/C relaxation lengths):
+ * rounding only, 1e-12 relative (and absolute, in its unit). */
+#define FORMULA_REL_TOL 1e-12
+#define FORMULA_ABS_TOL 1e-12
+/* Values of order 1 that are exact up to a few roundings (the low-speed weight): ~5 ulps. */
+#define ULP_ABS_TOL 1e-15
+/* The spin mode's held drive force (300 N) after 20 s: at rest to SPIN_REST_MAX, so the force
+ * is the drive to 1e-6 N absolute. */
+#define DRIVE_ABS_TOL 1e-6
+/* The ratio form of the vertical model solves the same equation as mft_vertical_force by
+ * iteration: 1e-11 relative, 1e-9 N absolute. */
+#define FZ_RATIO_REL_TOL 1e-11
+#define FZ_RATIO_ABS_TOL 1e-9
+/* Damping force = VERTICAL_DAMPING * 0.1 m/s as the difference of two ~1e3 N forces: the
+ * difference loses ~4 digits of 1e-16, so 1e-9 N absolute and relative. */
+#define VERTICAL_DAMPING_REL_TOL 1e-9
+#define VERTICAL_DAMPING_ABS_TOL 1e-9
+/* Bottoming: the added 2e6 N/m * 2 mm = 4000 N is a difference of two forces ~1e4 N:
+ * 1e-6 N absolute; 1e-9 relative on the force, 1e-12 on the stiffness (a plain sum). */
+#define BOTTOM_ABS_TOL 1e-6
+#define BOTTOM_FORCE_REL_TOL 1e-9
+/* CHECK_NEAR(..., 0.0, 0.0) is exact on purpose: at standstill nothing moves, bit for bit, and
+ * the low-speed weight is exactly 1 above VXLOW. */
 
 static mft_params p61, p52, p62;
 
+/* fixture_load_tyre: the path and the reader's error in the failed check. */
 static int load(const char *name, mft_params *p)
 {
-    char path[512];
-    mft_error err;
-    snprintf(path, sizeof path, "%s/tyres/%s", MFT_SOURCE_DIR, name);
-    mft_status st = mft_tir_load(path, NULL, p, &err);
-    CHECK_MSG(st == MFT_OK, "cannot load %s: %s", path, err.message);
-    return st == MFT_OK;
+    return fixture_load_tyre(name, p);
 }
 
 /* Relaxation lengths of the model at this point. */
@@ -185,8 +212,8 @@ static void test_steady_limit(void)
                               MFT_OK);
                 mft_output o;
                 CHECK_INT(mft_eval(&p61, &in, mft_mode_default(), &o, NULL), MFT_OK);
-                CHECK_NEAR(in.kappa, kappas[i], 1e-12, 1e-9);
-                CHECK_NEAR(in.alpha, alphas[j], 1e-12, 1e-9);
+                CHECK_NEAR(in.kappa, kappas[i], SLIP_ABS_TOL, SLIP_REL_TOL);
+                CHECK_NEAR(in.alpha, alphas[j], SLIP_ABS_TOL, SLIP_REL_TOL);
                 CHECK_NEAR(o.Fx, ref.Fx, STEADY_ABS_TOL, STEADY_REL_TOL);
                 CHECK_NEAR(o.Fy, ref.Fy, STEADY_ABS_TOL, STEADY_REL_TOL);
                 CHECK_NEAR(o.Mz, ref.Mz, STEADY_ABS_TOL, STEADY_REL_TOL);
@@ -210,8 +237,8 @@ static void test_standstill(void)
         /* The deflection is the integral of -Vsx (Vsy): sigma * slip in the linear model. */
         double k0 = s.kappa, t0 = s.tan_alpha;
         if (!nl) {
-            CHECK_NEAR(k0 * s.sigmax, 1e-3, 0.0, 1e-9);
-            CHECK_NEAR(t0 * s.sigmay, 4e-4, 0.0, 1e-9);
+            CHECK_NEAR(k0 * s.sigmax, 1e-3, 0.0, DEFLECTION_REL_TOL);
+            CHECK_NEAR(t0 * s.sigmay, 4e-4, 0.0, DEFLECTION_REL_TOL);
         }
         mft_output o0;
         CHECK_INT(mft_eval(&p61, &in, mft_mode_default(), &o0, NULL), MFT_OK);
@@ -251,21 +278,22 @@ static void test_damping(void)
     mft_transient_input ti = {0.0, 0.0, 0.02, 0.0, 0.0, p61.FNOMIN, 0.0, 0.0, 0.0, 0.0, 0.0};
     mft_input in;
     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
-    CHECK_NEAR(in.kappa, -MFT_TRANSIENT_DAMPING_DEFAULT * 0.02 / s.sigmax, 1e-15, 1e-12);
+    CHECK_NEAR(in.kappa, -MFT_TRANSIENT_DAMPING_DEFAULT * 0.02 / s.sigmax, ULP_ABS_TOL,
+               FORMULA_REL_TOL);
     CHECK(s.kappa == 0.0); /* dt = 0: the state did not move */
     /* Above VXLOW the damping is off: fed slip = state. */
     ti.Vx = 2.0 * p61.VXLOW;
     CHECK_INT(mft_transient_step(&s, &p61, mft_mode_default(), &ti, &in, NULL), MFT_OK);
     CHECK(in.kappa == s.kappa);
     /* The low-speed weight: 0 at standstill, 1/2 at VXLOW/2, 1 above VXLOW. */
-    CHECK_NEAR(mft_low_speed_weight(&p61, 0.0), 0.0, 1e-15, 0.0);
-    CHECK_NEAR(mft_low_speed_weight(&p61, 0.5 * p61.VXLOW), 0.5, 1e-15, 0.0);
-    CHECK_NEAR(mft_low_speed_weight(&p61, -p61.VXLOW), 1.0, 1e-15, 0.0);
+    CHECK_NEAR(mft_low_speed_weight(&p61, 0.0), 0.0, ULP_ABS_TOL, 0.0);
+    CHECK_NEAR(mft_low_speed_weight(&p61, 0.5 * p61.VXLOW), 0.5, ULP_ABS_TOL, 0.0);
+    CHECK_NEAR(mft_low_speed_weight(&p61, -p61.VXLOW), 1.0, ULP_ABS_TOL, 0.0);
     CHECK_NEAR(mft_low_speed_weight(&p61, 3.0), 1.0, 0.0, 0.0);
     /* A file without a low-speed threshold still gets one (1 m/s): no 0/0. */
     mft_params p0 = p61;
     p0.VXLOW = 0.0;
-    CHECK_NEAR(mft_low_speed_weight(&p0, 0.5), 0.5, 1e-15, 0.0);
+    CHECK_NEAR(mft_low_speed_weight(&p0, 0.5), 0.5, ULP_ABS_TOL, 0.0);
     mft_transient s0;
     mft_transient_init(&s0, MFT_DYN_LINEAR);
     mft_transient_input t0 = {1e-3, 0.0, 0.01, 0.01, 0.0, 4000.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -369,8 +397,8 @@ static void test_implicit_coupling(void)
         CHECK(v_exp > 0.1); /* explicit: a limit cycle held only by the slip range */
         CHECK(v_imp < SPIN_REST_MAX);
         CHECK(v_ref < SPIN_REST_MAX);
-        CHECK_NEAR(F_imp, 300.0, 1e-6, 1e-9);
-        CHECK_NEAR(F_ref, 300.0, 1e-6, 1e-9);
+        CHECK_NEAR(F_imp, 300.0, DRIVE_ABS_TOL, STEADY_REL_TOL);
+        CHECK_NEAR(F_ref, 300.0, DRIVE_ABS_TOL, STEADY_REL_TOL);
     }
     /* The coupling does not move the steady state of a rolling tyre either. */
     const double Vx = 12.0, kappa = 0.04, alpha = 0.03, Fz = 4500.0;
@@ -390,9 +418,9 @@ static void test_implicit_coupling(void)
         ti.mobility_y = 0.1;
         CHECK_INT(mft_transient_step(&b, &p61, mft_mode_default(), &ti, &ib, NULL), MFT_OK);
     }
-    CHECK_NEAR(ib.kappa, ia.kappa, 1e-12, 1e-9);
-    CHECK_NEAR(ib.alpha, ia.alpha, 1e-12, 1e-9);
-    CHECK_NEAR(ia.kappa, kappa, 1e-12, 1e-9);
+    CHECK_NEAR(ib.kappa, ia.kappa, SLIP_ABS_TOL, SLIP_REL_TOL);
+    CHECK_NEAR(ib.alpha, ia.alpha, SLIP_ABS_TOL, SLIP_REL_TOL);
+    CHECK_NEAR(ia.kappa, kappa, SLIP_ABS_TOL, SLIP_REL_TOL);
 }
 
 static void test_bad_input(void)
@@ -463,15 +491,16 @@ static void test_vertical(const mft_params *p, const char *name)
             /* The ratio form solves the same equation for the load the forces scale with. */
             double Fz_ratio = mft_vertical_force_ratio(p, rho_geo, 0.0, omegas[j], in.gamma,
                                                        o.Fx / Fz, o.Fy / Fz, 0.0, NULL);
-            CHECK_NEAR(Fz_ratio, Fz_back, 1e-9, 1e-11);
+            CHECK_NEAR(Fz_ratio, Fz_back, FZ_RATIO_ABS_TOL, FZ_RATIO_REL_TOL);
             double Re;
             mft_effective_radius(p, Fz, omegas[j], 0.0, NULL, &Re);
-            CHECK_NEAR(Re, o.Re, 1e-12, 1e-12);
+            CHECK_NEAR(Re, o.Re, FORMULA_ABS_TOL, FORMULA_REL_TOL);
             /* Damping adds VERTICAL_DAMPING * rho_dot; the stiffness is the derivative. */
             double k;
             double F0 = mft_vertical_force(p, o.rho, 0.0, omegas[j], 0.0, 0.0, 0.0, 0.0, &k);
             double F1 = mft_vertical_force(p, o.rho, 0.1, omegas[j], 0.0, 0.0, 0.0, 0.0, NULL);
-            CHECK_NEAR(F1 - F0, p->VERTICAL_DAMPING * 0.1, 1e-9, 1e-9);
+            CHECK_NEAR(F1 - F0, p->VERTICAL_DAMPING * 0.1, VERTICAL_DAMPING_ABS_TOL,
+                       VERTICAL_DAMPING_REL_TOL);
             double h = 1e-7;
             double Fp = mft_vertical_force(p, o.rho + h, 0.0, omegas[j], 0.0, 0.0, 0.0, 0.0, NULL);
             if (p->model != MFT_MODEL_MF62)
@@ -496,8 +525,8 @@ static void test_bottoming(void)
     double kb, k0;
     double Fb = mft_vertical_force(&p, rho_b + 0.002, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, &kb);
     double F0 = mft_vertical_force(&p61, rho_b + 0.002, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, &k0);
-    CHECK_NEAR(Fb - F0, 2e6 * 0.002, 1e-6, 1e-9);
-    CHECK_NEAR(kb - k0, 2e6, 1e-6, 1e-12);
+    CHECK_NEAR(Fb - F0, 2e6 * 0.002, BOTTOM_ABS_TOL, BOTTOM_FORCE_REL_TOL);
+    CHECK_NEAR(kb - k0, 2e6, BOTTOM_ABS_TOL, FORMULA_REL_TOL);
     double Fa = mft_vertical_force(&p, rho_b - 0.002, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, NULL);
     CHECK(Fa == mft_vertical_force(&p61, rho_b - 0.002, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, NULL));
 }
@@ -517,29 +546,44 @@ static void test_no_sigma(void)
     mft_transient_input ti = {1e-3, Vx, -0.01 * Vx, 0.0, Vx / 0.4, Fz, 0.0, 0.0, 0.0, 0.0, 0.0};
     mft_input in;
     CHECK_INT(mft_transient_step(&s, &p, mft_mode_default(), &ti, &in, NULL), MFT_OK);
-    CHECK_NEAR(s.sigmax, fabs(o.Kxk) / o.Cx, 1e-12, 1e-12);
-    CHECK_NEAR(s.sigmay, fabs(o.Kya) / o.Cy, 1e-12, 1e-12);
+    CHECK_NEAR(s.sigmax, fabs(o.Kxk) / o.Cx, FORMULA_ABS_TOL, FORMULA_REL_TOL);
+    CHECK_NEAR(s.sigmay, fabs(o.Kya) / o.Cy, FORMULA_ABS_TOL, FORMULA_REL_TOL);
     CHECK(s.sigmax > 0.1);
 }
 
-int main(void)
+static void vertical_mf61(void)
 {
-    if (!load("MagicFormula61_Paramerters.tir", &p61) ||
-        !load("MagicFormula52_Paramerters.tir", &p52) ||
-        !load("MagicFormula62_Paramerters.tir", &p62))
-        return check_report("test_transient");
-    test_time_constant();
-    test_nonlinear_faster();
-    test_steady_limit();
-    test_standstill();
-    test_damping();
-    test_stability();
-    test_implicit_coupling();
-    test_bad_input();
     test_vertical(&p61, "MF 6.1");
+}
+
+static void vertical_mf52(void)
+{
     test_vertical(&p52, "MF 5.2");
+}
+
+static void vertical_mf62(void)
+{
     test_vertical(&p62, "MF 6.2");
-    test_bottoming();
-    test_no_sigma();
+}
+
+int main(int argc, char **argv)
+{
+    CHECK_ARGS(argc, argv);
+    if (!load(FIXTURE_TYRE_MF61, &p61) || !load(FIXTURE_TYRE_MF52, &p52) ||
+        !load(FIXTURE_TYRE_MF62, &p62))
+        return check_report("test_transient");
+    RUN(test_time_constant);
+    RUN(test_nonlinear_faster);
+    RUN(test_steady_limit);
+    RUN(test_standstill);
+    RUN(test_damping);
+    RUN(test_stability);
+    RUN(test_implicit_coupling);
+    RUN(test_bad_input);
+    RUN(vertical_mf61);
+    RUN(vertical_mf52);
+    RUN(vertical_mf62);
+    RUN(test_bottoming);
+    RUN(test_no_sigma);
     return check_report("test_transient");
 }

@@ -24,6 +24,17 @@
 #define PI_OVERSHOOT_REL 0.02
 /* Steady error after 20 s: the integral removes it; 1 mm/s is far below any metric's need. */
 #define PI_STEADY_TOL 1e-3
+/* Pedals at full demand are 1 and brake_gain up to a rounding: an ulp or so, 1e-15. */
+#define PEDAL_ABS_TOL 1e-15
+/* Kinematic steady road-wheel angle of the bicycle vs the follower's settled one, rad: the
+ * lagged follower settles to PATH_SETTLED_TOL of offset, which tilts delta by ~1e-4 rad. */
+#define KINEMATIC_DELTA_TOL 1e-4
+/* Offsets from a circle or polyline of 10 m at a few metres: rounding of hypot and the
+ * projection, 1e-12 m. */
+#define OFFSET_ABS_TOL 1e-12
+/* Linear interpolation at a knot or midpoint of the table: one rounding, 1e-15. The two exact
+ * CHECK_NEAR(..., 0, 0) are the clamped ends, which return the end values as they are. */
+#define TABLE_ABS_TOL 1e-15
 
 static void speed_pi(void)
 {
@@ -67,9 +78,9 @@ static void speed_pi(void)
     mft_speed_pi_split(&pi, 0.01, &th, &br);
     CHECK(th == 0 && br == 0);
     mft_speed_pi_split(&pi, 1, &th, &br);
-    CHECK_NEAR(th, 1, 1e-15, 0);
+    CHECK_NEAR(th, 1, PEDAL_ABS_TOL, 0);
     mft_speed_pi_split(&pi, -1, &th, &br);
-    CHECK_NEAR(br, pi.brake_gain, 1e-15, 0);
+    CHECK_NEAR(br, pi.brake_gain, PEDAL_ABS_TOL, 0);
     CHECK(th == 0);
 }
 
@@ -148,7 +159,7 @@ static void circle_at(int turn)
            "(kinematic %.6f)\n",
            turn, err_late, b.delta, delta_ref);
     CHECK(err_late < PATH_SETTLED_TOL);
-    CHECK_NEAR(b.delta, delta_ref, 1e-4, 0);
+    CHECK_NEAR(b.delta, delta_ref, KINEMATIC_DELTA_TOL, 0);
 }
 
 /* A lane change like ISO 3888-1's centre line: straight to x0, half-cosine transition of length
@@ -221,24 +232,24 @@ static void offsets_and_tables(void)
     c.is_circle = 1;
     c.radius = 10;
     c.turn = 1;
-    CHECK_NEAR(mft_path_offset(&c, 9, 0), 1, 1e-12, 0);   /* inside a left circle: left */
-    CHECK_NEAR(mft_path_offset(&c, 0, 12), -2, 1e-12, 0); /* outside: right */
+    CHECK_NEAR(mft_path_offset(&c, 9, 0), 1, OFFSET_ABS_TOL, 0);   /* inside a left circle: left */
+    CHECK_NEAR(mft_path_offset(&c, 0, 12), -2, OFFSET_ABS_TOL, 0); /* outside: right */
     c.turn = -1;
-    CHECK_NEAR(mft_path_offset(&c, 9, 0), -1, 1e-12, 0);
+    CHECK_NEAR(mft_path_offset(&c, 9, 0), -1, OFFSET_ABS_TOL, 0);
     const double xy[] = {0, 0, 10, 0, 10, 10};
     mft_path p = {0};
     p.xy = xy;
     p.n = 3;
-    CHECK_NEAR(mft_path_offset(&p, 5, 1), 1, 1e-12, 0);
-    CHECK_NEAR(mft_path_offset(&p, 5, -2), -2, 1e-12, 0);
-    CHECK_NEAR(mft_path_offset(&p, 11, 5), -1, 1e-12, 0);
-    CHECK_NEAR(mft_path_offset(&p, -5, 3), 3, 1e-12, 0); /* first segment extended */
+    CHECK_NEAR(mft_path_offset(&p, 5, 1), 1, OFFSET_ABS_TOL, 0);
+    CHECK_NEAR(mft_path_offset(&p, 5, -2), -2, OFFSET_ABS_TOL, 0);
+    CHECK_NEAR(mft_path_offset(&p, 11, 5), -1, OFFSET_ABS_TOL, 0);
+    CHECK_NEAR(mft_path_offset(&p, -5, 3), 3, OFFSET_ABS_TOL, 0); /* first segment extended */
 
     const double t[] = {0, 1, 3}, v[] = {0, 2, -2};
     mft_table tab = {t, v, 3};
     CHECK_NEAR(mft_table_eval(&tab, -1), 0, 0, 0);
-    CHECK_NEAR(mft_table_eval(&tab, 0.5), 1, 1e-15, 0);
-    CHECK_NEAR(mft_table_eval(&tab, 2), 0, 1e-15, 0);
+    CHECK_NEAR(mft_table_eval(&tab, 0.5), 1, TABLE_ABS_TOL, 0);
+    CHECK_NEAR(mft_table_eval(&tab, 2), 0, TABLE_ABS_TOL, 0);
     CHECK_NEAR(mft_table_eval(&tab, 5), -2, 0, 0);
 }
 

@@ -11,10 +11,14 @@
 #include "check.h"
 #include "mftyre/propfile.h"
 #include "mftyre/vehicle.h"
+#include "fixtures.h"
 
 /* A degree converted by the reader is value * pi / 180 in one rounding order; a closed form in
  * another order may differ by an ulp or two: 4 ulps relative. */
 #define DEG_REL_TOL (4 * 2.220446049250313e-16)
+/* 100 inch = 100 * 0.0254 m in one rounding: within about one ulp of 2.54 (1.7e-16
+ * relative), 2.3e-16 with the margin. */
+#define INCH_REL_TOL 2.3e-16
 
 static const double pi = 3.14159265358979323846;
 
@@ -100,8 +104,7 @@ static void passenger_is_the_defaults(void)
     warnings w = {0};
     mft_tir_options opts = {on_warn, &w};
     mft_vehicle_params_default(&def);
-    mft_status st =
-        mft_vehicle_load(MFT_SOURCE_DIR "/demos/vehicles/passenger.veh", &opts, &vp, &err);
+    mft_status st = mft_vehicle_load(FIXTURE_VEHICLE_PASSENGER, &opts, &vp, &err);
     CHECK_MSG(st == MFT_OK, "%s:%d: %s", err.file, err.line, err.message);
     CHECK_INT(w.count, 0);
     /* The defaults of vehicle.def are this car: every number bit for bit, every key given. */
@@ -221,7 +224,7 @@ static void units_twin(void)
     /* Inches and pounds: exact definitions, one rounding. */
     CHECK_INT(parse_str("[UNITS]\nLENGTH = 'inch'\n[VEHICLE]\nWHEELBASE = 100\n", &b, &err, NULL),
               MFT_OK);
-    CHECK_NEAR(b.WHEELBASE, 2.54, 0, 2.3e-16);
+    CHECK_NEAR(b.WHEELBASE, 2.54, 0, INCH_REL_TOL);
 }
 
 /* ---- round trip -------------------------------------------------------------------------------
@@ -449,7 +452,7 @@ static void tyre_files(void)
     const char *p = scratch_path("tyres.veh");
     /* A missing tyre file: mft_vehicle_load says so at the line of its key. */
     write_text(p, "[MDI_HEADER]\nFILE_TYPE = 'veh'\n[TYRES]\nTYRE_F = "
-                  "'" MFT_SOURCE_DIR "/tyres/FSAE_Defaults.tir'\nTYRE_R = 'missing.tir'\n");
+                  "'" FIXTURE_TYRE(FIXTURE_TYRE_FSAE) "'\nTYRE_R = 'missing.tir'\n");
     CHECK_INT(mft_vehicle_load(p, NULL, &vp, &err), MFT_ERR_IO);
     CHECK_INT(err.line, 5);
     CHECK(strcmp(err.file, p) == 0);
@@ -469,7 +472,7 @@ static void tyre_files(void)
     CHECK(tyres[0].FNOMIN == 1000 && tyres[1].FNOMIN == 4000);
     /* Parsed from memory nothing is opened; mft_vehicle_load_tyres reports the tyre. */
     CHECK_INT(parse_str("[TYRES]\nTYRE_R = 'missing.tir'\n", &vp, &err, NULL), MFT_OK);
-    snprintf(vp.TYRE_F, sizeof vp.TYRE_F, MFT_SOURCE_DIR "/tyres/FSAE_Defaults.tir");
+    snprintf(vp.TYRE_F, sizeof vp.TYRE_F, FIXTURE_TYRE(FIXTURE_TYRE_FSAE));
     CHECK_INT(mft_vehicle_load_tyres(&vp, NULL, tyres, &err), MFT_ERR_IO);
     CHECK_STR_CONTAINS(err.message, "TYRE_R: ");
     CHECK(strcmp(err.file, "missing.tir") == 0); /* dir of "test.veh" is "" */
@@ -579,7 +582,7 @@ static void check_ranges(void)
 
 static void robust_on_damaged_files(void)
 {
-    static const char *const files[] = {MFT_SOURCE_DIR "/demos/vehicles/passenger.veh",
+    static const char *const files[] = {FIXTURE_VEHICLE_PASSENGER,
                                         MFT_SOURCE_DIR "/demos/vehicles/fsae.veh"};
     static const char bytes[] = "=$!'\"[]{} \n\r\t0.e-9aZ_";
     mft_vehicle_params vp, def;

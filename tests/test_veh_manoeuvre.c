@@ -14,8 +14,16 @@
 #include "mftyre/vehicle.h"
 #include "fixtures.h"
 
-#define PI_ 3.14159265358979323846
-#define DEG (PI_ / 180)
+#define DEG FIXTURE_DEG
+
+/* A value the manoeuvre writes as it computed it, compared with the same formula here (the
+ * bicycle gradient, the amplitudes 2 A and 5 A, the last sample time): rounding, 1e-12. The
+ * exact CHECK_NEAR(..., 0, 0) is the direction, -1 as written. */
+#define SAME_VALUE_ABS_TOL 1e-12
+/* The speed PI holds the entry and exit speed (ISO 3888-1) and the braking speed within 1 %. */
+#define SPEED_HOLD_REL_TOL 0.01
+/* stopping_distance_ref = v0^2 / (2 mux g) recomputed from the reported metrics: 1e-9 m. */
+#define STOP_REF_ABS_TOL 1e-9
 
 static mft_vehicle_params vehicle;
 static mft_params tyres[2];
@@ -306,7 +314,7 @@ static void skidpad_understeer_500m(void)
                metric(&m, &r, "qs_understeer_gradient"));
         CHECK_INT(metric(&m, &r, "points"), 6);
         CHECK_NEAR(u, u_lin, 0, US_REL_TOL);
-        CHECK_NEAR(metric(&m, &r, "bicycle_understeer_gradient"), u_lin, 1e-12, 0);
+        CHECK_NEAR(metric(&m, &r, "bicycle_understeer_gradient"), u_lin, SAME_VALUE_ABS_TOL, 0);
     }
     free(c);
 }
@@ -443,8 +451,8 @@ static void sine_dwell(void)
                c.rows[i][col(&c, "ratio_175s")], c.rows[i][id], c.rows[i][col(&c, "pass")]);
     if (c.nrows == 4) {
         /* A is A rounded to 0.1 deg; the runs are 2 A and 5 A in each direction, mirrored. */
-        CHECK_NEAR(c.rows[0][ia], 2 * A, 1e-12, 0);
-        CHECK_NEAR(c.rows[1][ia], 5 * A, 1e-12, 0);
+        CHECK_NEAR(c.rows[0][ia], 2 * A, SAME_VALUE_ABS_TOL, 0);
+        CHECK_NEAR(c.rows[1][ia], 5 * A, SAME_VALUE_ABS_TOL, 0);
         CHECK_NEAR(c.rows[2][idir], -1, 0, 0);
         for (int i = 0; i < 2; ++i) {
             CHECK_NEAR(-c.rows[2 + i][ip], c.rows[i][ip], 0, MIRROR_REL_TOL);
@@ -477,8 +485,8 @@ static void lane_change(void)
     CHECK_INT(metric(&m, &r, "cones_hit"), 0);
     CHECK_INT(c.nrows, (int)metric(&m, &r, "cones"));
     /* ISO 3888-1 holds the speed: the PI keeps it within 1 %. */
-    CHECK_NEAR(metric(&m, &r, "speed_entry"), m.param[1], 0, 0.01);
-    CHECK_NEAR(metric(&m, &r, "speed_exit"), m.param[1], 0, 0.01);
+    CHECK_NEAR(metric(&m, &r, "speed_entry"), m.param[1], 0, SPEED_HOLD_REL_TOL);
+    CHECK_NEAR(metric(&m, &r, "speed_exit"), m.param[1], 0, SPEED_HOLD_REL_TOL);
     /* The lane offset of 3.5 m in 30 m at 16.7 m/s needs a few m/s2. */
     CHECK(metric(&m, &r, "ay_peak") > 2 && metric(&m, &r, "ay_peak") < 8);
     if (run(&m, -1, "cones", &c, &rr) == MFT_OK) {
@@ -545,10 +553,10 @@ static void braking(void)
     /* The peak friction is a bound no locked wheel reaches. */
     CHECK(d > metric(&m, &r, "stopping_distance_ref"));
     CHECK_NEAR(metric(&m, &r, "stopping_distance_ref"),
-               v0 * v0 / (2 * metric(&m, &r, "mux_static") * gravity), 1e-9, 0);
+               v0 * v0 / (2 * metric(&m, &r, "mux_static") * gravity), STOP_REF_ABS_TOL, 0);
     CHECK(metric(&m, &r, "lockup_time_f") > 0 && metric(&m, &r, "lockup_time_f") < 0.5);
     CHECK(metric(&m, &r, "lockup_time_r") > 0 && metric(&m, &r, "lockup_time_r") < 0.5);
-    CHECK_NEAR(v0, m.param[0], 0, 0.01);
+    CHECK_NEAR(v0, m.param[0], 0, SPEED_HOLD_REL_TOL);
 
     /* Two identical runs: the same samples, bit for bit, and the same metrics. */
     if (run(&m, 1, "none", &c2, &r2) == MFT_OK) {
@@ -611,7 +619,7 @@ static void blow_up(void)
     CHECK_INT(r.aborted, 1);
     CHECK_STR_CONTAINS(err.message, "braking: stopped at t = ");
     CHECK(c.samples >= 1 && c.samples == r.steps); /* one per step at dt = the interval */
-    CHECK_NEAR(c.last_t, r.sim_time, 1e-12, 0);
+    CHECK_NEAR(c.last_t, r.sim_time, SAME_VALUE_ABS_TOL, 0);
     CHECK(isnan(metric(&m, &r, "stopping_distance")));
 }
 

@@ -6,9 +6,10 @@
 
 #include "check.h"
 #include "mftyre/vehicle.h"
+#include "fixtures.h"
 
 #define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define DEG FIXTURE_DEG
 
 /* Exact data through the same arithmetic: only rounding (a few ulps of the slope). */
 #define EXACT_TOL 1e-12
@@ -18,6 +19,19 @@
 /* Overshoot from the parabola through the three samples around the peak: the brief's bound. */
 #define OVERSHOOT_TOL 1e-3
 #define DT 1e-3 /* s: the sampling of the synthetic records */
+/* Gain from the final window of a settled response: a first-order lag leaves e^(-5 s / 0.15 s)
+ * of the change (nothing: 1e-9), a second order e^(-z wn 4 s) = 1e-7 of it oscillating (1e-8
+ * on the mean). */
+#define GAIN_FIRST_ORDER_TOL 1e-9
+#define GAIN_SECOND_ORDER_TOL 1e-8
+/* The sine with dwell 1e-9 s either side of a joint: the slope there is at most 2 pi f A
+ * ~ 7 rad/s, so 7e-9 rad of change; 1e-6 rad says "continuous" with room. */
+#define SINE_JOINT_TOL 1e-6
+/* Time of the yaw-rate peak from the parabola through the three 1 ms samples around it: a tenth
+ * of a sample, s. */
+#define PEAK_TIME_TOL 1e-4
+/* CHECK_NEAR(..., 0, 0) is exact on purpose: band edges and values copied from the input, the
+ * sine with dwell outside its motion and in the dwell, the mirrored record. */
 
 /* ---- ISO 4138 ----------------------------------------------------------------------------------
  */
@@ -240,7 +254,8 @@ static void step_first_order(void)
         CHECK_NEAR(r.response_time, tau90 - 0.5 * ramp, STEP_TIME_TOL, 0);
         if (ramp == 0)
             CHECK_NEAR(r.rise_time, tau90 - tau10, STEP_TIME_TOL, 0);
-        CHECK_NEAR(r.gain, K, 1e-9, 0); /* e^(-5 s / 0.15 s) of the change is left: nothing */
+        CHECK_NEAR(r.gain, K, GAIN_FIRST_ORDER_TOL,
+                   0); /* e^(-5 s / 0.15 s) of the change is left: nothing */
         CHECK_NEAR(r.overshoot, 0.0, 0, 0);
         CHECK(isnan(r.peak_time));
         printf("     first order, ramp %.2f s: response time %.6f s (exact %.6f)\n", ramp,
@@ -280,7 +295,7 @@ static void step_second_order(void)
         CHECK_NEAR(r.response_time, tau90 - t0, STEP_TIME_TOL, 0);
         CHECK_NEAR(r.rise_time, tau90 - tau10, STEP_TIME_TOL, 0);
         /* e^(-z wn 4 s) = 1e-7 of the change still oscillates in the final window */
-        CHECK_NEAR(r.gain, K, 1e-8, 0);
+        CHECK_NEAR(r.gain, K, GAIN_SECOND_ORDER_TOL, 0);
         printf("     second order, ramp %.2f s: peak time %.6f s (exact %.6f), overshoot %.6f "
                "(exact %.6f)\n",
                ramp, r.peak_time, tau_peak - t0, r.overshoot, peak - 1.0);
@@ -301,13 +316,14 @@ static void sine_dwell_signal(void)
     const double A = 1.5, f = MFT_SINE_DWELL_FREQUENCY, D = MFT_SINE_DWELL_DWELL;
     CHECK_NEAR(mft_sine_dwell_duration(f, D), 1.0 / 0.7 + 0.5, EXACT_TOL, 0);
     CHECK_NEAR(mft_sine_dwell_steer(-0.1, A, f, D), 0.0, 0, 0);
-    CHECK_NEAR(mft_sine_dwell_steer(0.25 / f, A, f, D), A, EXACT_TOL, 0);        /* first peak */
-    CHECK_NEAR(mft_sine_dwell_steer(0.5 / f, A, f, D), 0.0, EXACT_TOL, 0);       /* sign change */
-    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f, A, f, D), -A, EXACT_TOL, 0);       /* second peak */
-    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f + 0.3, A, f, D), -A, 0, 0);         /* dwell */
-    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f + D + 1e-9, A, f, D), -A, 1e-6, 0); /* continuous */
+    CHECK_NEAR(mft_sine_dwell_steer(0.25 / f, A, f, D), A, EXACT_TOL, 0);  /* first peak */
+    CHECK_NEAR(mft_sine_dwell_steer(0.5 / f, A, f, D), 0.0, EXACT_TOL, 0); /* sign change */
+    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f, A, f, D), -A, EXACT_TOL, 0); /* second peak */
+    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f + 0.3, A, f, D), -A, 0, 0);   /* dwell */
+    CHECK_NEAR(mft_sine_dwell_steer(0.75 / f + D + 1e-9, A, f, D), -A, SINE_JOINT_TOL,
+               0); /* continuous */
     CHECK_NEAR(mft_sine_dwell_steer(0.875 / f + D, A, f, D), -A * sin(PI / 4), EXACT_TOL, 0);
-    CHECK_NEAR(mft_sine_dwell_steer(1.0 / f + D - 1e-9, A, f, D), 0.0, 1e-6, 0);
+    CHECK_NEAR(mft_sine_dwell_steer(1.0 / f + D - 1e-9, A, f, D), 0.0, SINE_JOINT_TOL, 0);
     CHECK_NEAR(mft_sine_dwell_steer(1.0 / f + D + 0.1, A, f, D), 0.0, 0, 0);
 }
 
@@ -391,7 +407,7 @@ static void sine_dwell_metric(void)
         double peak = sd_yaw_rate(&c, c.t2);
         CHECK_NEAR(r.yaw_rate_peak, peak, PEAK_TOL * fabs(peak), 0);
         CHECK(r.yaw_rate_peak * s < 0); /* the second half-wave's sign */
-        CHECK_NEAR(r.t_peak, c.t2, 1e-4, 0);
+        CHECK_NEAR(r.t_peak, c.t2, PEAK_TIME_TOL, 0);
         double r1 = sd_yaw_rate(&c, cos_exact + 1.0) / peak;
         double r175 = sd_yaw_rate(&c, cos_exact + 1.75) / peak;
         CHECK_NEAR(r.ratio_1s, r1, RATIO_TOL, 0);
@@ -571,7 +587,7 @@ static void braking(void)
     mft_braking_result r;
     mft_error err;
     CHECK_INT(mft_metric_braking(bt, bv, bb, NB, &r, &err), MFT_OK);
-    CHECK_NEAR(r.t_brake, tb, 1e-12, 0);
+    CHECK_NEAR(r.t_brake, tb, EXACT_TOL, 0);
     CHECK_NEAR(r.v0, v0, 0, 0);
     /* to the stop speed: (v0^2 - vs^2)/(2a); v0^2/(2a) within vs^2/(2a) = 6e-6 m */
     CHECK_NEAR(r.stopping_distance, (v0 * v0 - vs * vs) / (2 * a), BRAKE_EXACT_TOL, 0);
@@ -590,7 +606,7 @@ static void braking(void)
     CHECK_INT(mft_metric_braking(bt, bv, NULL, NB, &r, &err), MFT_OK);
     double s_exact = v0 * tr - a * tr * tr / 6 + (v1 * v1 - vs * vs) / (2 * a);
     CHECK_NEAR(r.stopping_distance, s_exact, BRAKE_RAMP_TOL, 0);
-    CHECK_NEAR(r.stopping_time, tr + (v1 - vs) / a, 1e-9, 0);
+    CHECK_NEAR(r.stopping_time, tr + (v1 - vs) / a, BRAKE_EXACT_TOL, 0);
     CHECK_NEAR(r.mfdd, a, BRAKE_EXACT_TOL, 0); /* 0.8 v0 is reached after the build-up */
     printf("     stopping distance %.9f m (exact %.9f), MFDD %.12f m/s2\n", r.stopping_distance,
            s_exact, r.mfdd);
@@ -612,8 +628,10 @@ static void acceleration(void)
         bt[i] = i * 1e-2 * 1.3; /* 13 ms steps: 0 .. 104 s */
         bv[i] = a * fmax(0.0, bt[i] - ts);
     }
-    CHECK_NEAR(mft_metric_time_to_speed(bt, bv, NB, ts, 100 / 3.6), 100 / 3.6 / a, 1e-9, 0);
-    CHECK_NEAR(mft_metric_time_to_speed(bt, bv, NB, ts, 60 / 3.6), 60 / 3.6 / a, 1e-9, 0);
+    CHECK_NEAR(mft_metric_time_to_speed(bt, bv, NB, ts, 100 / 3.6), 100 / 3.6 / a, BRAKE_EXACT_TOL,
+               0);
+    CHECK_NEAR(mft_metric_time_to_speed(bt, bv, NB, ts, 60 / 3.6), 60 / 3.6 / a, BRAKE_EXACT_TOL,
+               0);
     CHECK(isnan(mft_metric_time_to_speed(bt, bv, NB, ts, 1000)));
 }
 

@@ -33,6 +33,10 @@
 /* Low-speed steady turn: path radius V/r within 2 % of L/delta_mean (kinematic steering; at
  * 2.5 m/s the understeer adds ~0.3 %). */
 #define KINEMATIC_REL_TOL 0.02
+/* The mean of the Ackermann pair atan(L / (L / tan(delta) -+ t/2)) (docs/vehicle.md) is delta
+ * to first order in delta: 1e-3 of delta absolute plus 1 % relative for the rest. */
+#define ACKERMANN_MEAN_ABS 1e-3
+#define ACKERMANN_MEAN_REL_TOL 0.01
 /* Steady cornering against mft_steady_solve: 2 % (the brief's; the two solve the same model). */
 #define STEADY_REL_TOL 0.02
 /* Parked on a 10 % slope: movement between 2 s and 30 s (the brief's 1 mm). */
@@ -207,8 +211,8 @@ static void test_kinematic(void)
     CHECK_NEAR(R, R_ref, 0.0, KINEMATIC_REL_TOL);
     /* Ackermann: the inner (left) wheel steers more; the mean stays delta. */
     CHECK(st->corner[MFT_FL].delta > st->corner[MFT_FR].delta);
-    CHECK_NEAR(0.5 * (st->corner[MFT_FL].delta + st->corner[MFT_FR].delta), delta, 1e-3 * delta,
-               0.01);
+    CHECK_NEAR(0.5 * (st->corner[MFT_FL].delta + st->corner[MFT_FR].delta), delta,
+               ACKERMANN_MEAN_ABS * delta, ACKERMANN_MEAN_REL_TOL);
     sim_close(&s);
 }
 
@@ -554,9 +558,46 @@ static void test_timing(void)
     sim_close(&s);
 }
 
+static void park_1ms(void)
+{
+    test_park(1e-3, 0);
+}
+
+static void park_10ms(void)
+{
+    test_park(10e-3, 0);
+}
+
+static void park_1ms_brake(void)
+{
+    test_park(1e-3, 1);
+}
+
+/* The yaw amplitude of the top-speed sine at 10 ms and 0.5 ms steps. */
+static void top_speed(void)
+{
+    double amp10 = test_top_speed(10e-3), amp05 = test_top_speed(0.5e-3);
+    CHECK_NEAR(amp10, amp05, 0.0, DT_YAW_AMPLITUDE_TOP_REL_TOL);
+}
+
+static void steady_left(void)
+{
+    test_steady(1);
+}
+
+static void steady_right(void)
+{
+    test_steady(-1);
+}
+
 int main(int argc, char **argv)
 {
     verbose = argc > 1 && strcmp(argv[1], "-v") == 0;
+    if (verbose) { /* -v first; a plain word after it is the case filter */
+        --argc;
+        ++argv;
+    }
+    CHECK_ARGS(argc, argv);
     dInitODE2(0);
     mft_error err;
     if (!fixture_load_tyre(FIXTURE_TYRE_BOOK, &tyre))
@@ -568,22 +609,21 @@ int main(int argc, char **argv)
         return 1;
     }
     g0 = (st0.fz_fl + st0.fz_fr + st0.fz_rl + st0.fz_rr) / st0.mass;
-    test_bad_def();
-    test_static();
-    test_coast();
-    test_kinematic();
-    test_below_road();
-    test_accel_brake();
-    test_park(1e-3, 0);
-    test_park(10e-3, 0);
-    test_park(1e-3, 1);
-    test_dt();
-    double amp10 = test_top_speed(10e-3), amp05 = test_top_speed(0.5e-3);
-    CHECK_NEAR(amp10, amp05, 0.0, DT_YAW_AMPLITUDE_TOP_REL_TOL);
-    test_steady(1);
-    test_steady(-1);
+    RUN(test_bad_def);
+    RUN(test_static);
+    RUN(test_coast);
+    RUN(test_kinematic);
+    RUN(test_below_road);
+    RUN(test_accel_brake);
+    RUN(park_1ms);
+    RUN(park_10ms);
+    RUN(park_1ms_brake);
+    RUN(test_dt);
+    RUN(top_speed);
+    RUN(steady_left);
+    RUN(steady_right);
     if (verbose)
-        test_timing();
+        RUN(test_timing);
     dCloseODE();
     return check_report("test_veh_ode");
 }

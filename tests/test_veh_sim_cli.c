@@ -23,9 +23,9 @@
 
 #if defined(MFT_SIM_EXE) && defined(MFT_SIM_TMP)
 
-#define TYRE_A MFT_SOURCE_DIR "/tyres/PacejkaBook_Defaults.tir"
-#define TYRE_B MFT_SOURCE_DIR "/tyres/MagicFormula61_Paramerters.tir"
-#define VEHICLE MFT_SOURCE_DIR "/demos/vehicles/passenger.veh"
+#define TYRE_A FIXTURE_TYRE(FIXTURE_TYRE_BOOK)
+#define TYRE_B FIXTURE_TYRE(FIXTURE_TYRE_MF61)
+#define VEHICLE FIXTURE_VEHICLE_PASSENGER
 #define MAX_TEXT (1 << 22)
 
 /* Exit codes documented in mft-sim --help. */
@@ -718,27 +718,29 @@ static void test_same_as_library(void)
     CHECK_MSG(v && v - k < 40, "metrics.json does not give ARB_F = %g", SAME_ARB);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    CHECK_ARGS(argc, argv);
     CHECK(mkdir(MFT_SIM_TMP, 0777) == 0 || access(MFT_SIM_TMP, W_OK) == 0);
     have_gnuplot = system("command -v gnuplot >/dev/null 2>&1") == 0;
     if (!have_gnuplot)
         printf("gnuplot not installed: the PNG checks are skipped\n");
-    test_help();
-    test_errors();
-    test_manoeuvres();
-    test_repeatable();
-    test_same_as_library();
-    test_blowup();
-    test_no_gnuplot();
-    test_steady();
-    test_compare();
+    RUN(test_help);
+    RUN(test_errors);
+    RUN(test_manoeuvres);
+    RUN(test_repeatable);
+    RUN(test_same_as_library);
+    RUN(test_blowup);
+    RUN(test_no_gnuplot);
+    RUN(test_steady);
+    RUN(test_compare);
     return check_report("test_veh_sim_cli");
 }
 
 #else
-int main(void)
+int main(int argc, char **argv)
 {
+    CHECK_ARGS(argc, argv);
     printf("mft-sim not built: nothing to test\n");
     return check_report("test_veh_sim_cli");
 }

@@ -35,6 +35,42 @@ static int verbose;
 #define TOL_RESTART 1e-8
 /* Static-load inversions: Newton on rho to 1e-13 Fz. */
 #define TOL_STATIC 1e-9
+/* A result recomputed from the outputs in another order, relative: a handful of roundings
+ * (sums of four loads, a + b, the drag's square) 1e-14 (~45 ulps); one product 1e-15. */
+#define TOL_ROUND 1e-14
+#define TOL_ULPS 1e-15
+/* The same closed form with divisions and differences (moment balances, lever rule, Kya,
+ * stiffnesses, the mass centre's circle): 1e-12 relative leaves room for their cancellation. */
+#define TOL_RECOMPUTE 1e-12
+/* hypot of the recomputed relative position: 1e-13 relative (a few roundings of a sqrt). */
+#define TOL_GEOMETRY 1e-13
+/* Tyre rate by a central difference of h = 1e-6 m: the tyre is linear, so only rounding,
+ * eps * Fz / h ~ 1e-6 N/m on k ~ 2e5 N/m, is left: 1e-6 relative is ample. */
+#define TOL_CENTRAL_DIFF 1e-6
+/* Mirror of quantities that are near zero (pitch, heave, angles), absolute: a few ulps of
+ * 1 (rad, m), where TOL_MIRROR times the tiny value would be no tolerance at all. */
+#define TOL_MIRROR_ZERO 1e-15
+/* Forces near zero (an undriven wheel's Fx), absolute: the solver's 1e-12 m g residual on
+ * ~1e4 N is 1e-8 N at most; 1e-9 N is what the measured agreement needs. */
+#define TOL_FORCE_ABS 1e-9
+/* Drive torque split, absolute: TOL_FORCE_ABS times a wheel radius and rounding, N.m. */
+#define TOL_TORQUE_ABS 1e-12
+/* Angles recomputed from their sine or atan2 (sprung beta, camber), absolute: ~50 ulps of
+ * 1 rad. */
+#define TOL_ANGLE_ABS 1e-14
+/* Heights recomputed from roll and pitch, absolute, m: ~5e3 ulps of 0.5 m. */
+#define TOL_HEIGHT_ABS 1e-12
+/* Rear camber = static + roll leaves out the pitch * toe product (~1e-3 * 1e-3 rad): 1e-5. */
+#define TOL_ROLL_CAMBER 1e-5
+/* Sum of the tyres' Mx, absolute, N.m: with QSX1..QSX14 = 0 they vanish up to rounding. */
+#define TOL_MX_ABS 1e-9
+/* Lateral load transfer vs m (ay + g phi) h / t: within 1 % (jacking, line travel and the
+ * sprung body's -omega x I omega are left out). */
+#define TOL_LOAD_TRANSFER 0.01
+/* Sideslip from different starts, absolute, rad: near ay = 0 beta may cross zero. */
+#define TOL_RESTART_BETA_ABS 1e-12
+/* CHECK_NEAR(..., 0.0, 0.0) here is exact on purpose: the gravity is copied, the mirrored ay
+ * and the wheel's vertical force are the same number with a sign. */
 
 static const double GRAV = FIXTURE_GRAVITY;
 static const double DEG = 57.29577951308232; /* degrees per radian */
@@ -133,14 +169,14 @@ static void test_static(const mft_vehicle_params *vp, const mft_params ty[2], co
     CHECK_NEAR(g, GRAV, 0.0, 0.0);
     /* Loads carry the weight, and their moment balance puts the mass centre at a. */
     double W = st.fz_fl + st.fz_fr + st.fz_rl + st.fz_rr;
-    CHECK_NEAR(W, m * g, 0.0, 1e-14);
-    CHECK_NEAR((st.fz_fl + st.fz_fr) * st.a, (st.fz_rl + st.fz_rr) * st.b, 0.0, 1e-12);
-    CHECK_NEAR(st.a + st.b, vp->WHEELBASE, 0.0, 1e-14);
+    CHECK_NEAR(W, m * g, 0.0, TOL_ROUND);
+    CHECK_NEAR((st.fz_fl + st.fz_fr) * st.a, (st.fz_rl + st.fz_rr) * st.b, 0.0, TOL_RECOMPUTE);
+    CHECK_NEAR(st.a + st.b, vp->WHEELBASE, 0.0, TOL_ROUND);
     /* Sprung loads by the lever rule about the sprung mass centre. */
     double sprung_f = st.fz_fl - vp->UNSPRUNG_MASS_F * g,
            sprung_r = st.fz_rl - vp->UNSPRUNG_MASS_R * g;
     CHECK_NEAR(sprung_f * vp->CG_TO_FRONT, sprung_r * (vp->WHEELBASE - vp->CG_TO_FRONT), 0.0,
-               1e-12);
+               TOL_RECOMPUTE);
     /* The wheel centre height puts the tyre at its static load in the vertical model (the ODE
      * wheel's: rho = R_omega - depth, depth in the wheel plane = h / cos(gamma)). */
     for (int j = 0; j < 2; ++j) {
@@ -151,12 +187,12 @@ static void test_static(const mft_vehicle_params *vp, const mft_params ty[2], co
         double rho = Romega - h / cos(gam);
         double Fz = mft_vertical_force(&ty[j], rho, 0.0, 0.0, gam, 0.0, 0.0, P, &k);
         CHECK_NEAR(Fz, j ? st.fz_rl : st.fz_fl, 0.0, TOL_STATIC);
-        CHECK_NEAR(k, j ? st.tyre_rate_r : st.tyre_rate_f, 0.0, 1e-9);
+        CHECK_NEAR(k, j ? st.tyre_rate_r : st.tyre_rate_f, 0.0, TOL_STATIC);
         /* Tyre rate by a central difference (linear tyre: exact up to rounding). */
         double hh = 1e-6;
         double Fp = mft_vertical_force(&ty[j], rho + hh, 0.0, 0.0, gam, 0.0, 0.0, P, &kh);
         double Fm = mft_vertical_force(&ty[j], rho - hh, 0.0, 0.0, gam, 0.0, 0.0, P, &kh);
-        CHECK_NEAR((Fp - Fm) / (2 * hh), k, 0.0, 1e-6);
+        CHECK_NEAR((Fp - Fm) / (2 * hh), k, 0.0, TOL_CENTRAL_DIFF);
         /* Cornering stiffness: 2 Kya of a direct evaluation. */
         mft_mode mode = mft_mode_default();
         mode.side = MFT_SIDE_LEFT;
@@ -164,18 +200,19 @@ static void test_static(const mft_vehicle_params *vp, const mft_params ty[2], co
         mft_output o;
         mft_eval(&ty[j], &in, mode, &o, NULL);
         CHECK_NEAR(j ? st.cornering_stiffness_r : st.cornering_stiffness_f, 2 * fabs(o.Kya), 0.0,
-                   1e-12);
+                   TOL_RECOMPUTE);
     }
     /* Roll stiffness: the springs along lines leaning by theta deflect (t/2)/cos(theta) per
      * radian of roll (docs/steady.md), in series with the tyres. */
     double c = cos(atan(2 * vp->ROLL_CENTRE_HEIGHT_F / vp->TRACK_F));
     CHECK_NEAR(st.roll_stiffness_susp_f,
-               (vp->SPRING_F * vp->TRACK_F * vp->TRACK_F / 2 + vp->ARB_F) / (c * c), 0.0, 1e-12);
+               (vp->SPRING_F * vp->TRACK_F * vp->TRACK_F / 2 + vp->ARB_F) / (c * c), 0.0,
+               TOL_RECOMPUTE);
     /* Bicycle model: K = m_f/C_f - m_r/C_r with the axle masses. */
     CHECK_NEAR(st.understeer_gradient,
                2 * st.fz_fl / g / st.cornering_stiffness_f -
                    2 * st.fz_rl / g / st.cornering_stiffness_r,
-               0.0, 1e-12);
+               0.0, TOL_RECOMPUTE);
     if (verbose) {
         printf("%s static: m %.1f kg, a %.4f b %.4f, h_cg %.4f, loads F %.1f R %.1f N, h_wc F %.5f "
                "R %.5f m\n",
@@ -261,7 +298,7 @@ static void test_kinematic(const mft_vehicle_params *vp0, const mft_params ty0[2
         mft_error err;
         CHECK_MSG(mft_steady_solve(&vp, ty, R, sqrt(ay[i] * R), 1, NULL, &p[i], &err) == MFT_OK,
                   "%s", err.message);
-        CHECK_NEAR(p[i].steer, p[i].delta_mean * vp.STEERING_RATIO, 0.0, 1e-15);
+        CHECK_NEAR(p[i].steer, p[i].delta_mean * vp.STEERING_RATIO, 0.0, TOL_ULPS);
     }
     double d0 = p[0].delta_mean - (p[1].delta_mean - p[0].delta_mean) / (ay[1] - ay[0]) * ay[0];
     double b0 = p[0].beta - (p[1].beta - p[0].beta) / (ay[1] - ay[0]) * ay[0];
@@ -290,16 +327,16 @@ static void test_mirror(const mft_vehicle_params *vp, const mft_params ty[2])
     CHECK_NEAR(r.roll, -l.roll, 0.0, TOL_MIRROR);
     CHECK_NEAR(r.ay, -l.ay, 0.0, 0.0);
     CHECK_NEAR(r.drive_torque, l.drive_torque, 0.0, TOL_MIRROR);
-    CHECK_NEAR(r.pitch, l.pitch, 1e-15, TOL_MIRROR);
-    CHECK_NEAR(r.heave, l.heave, 1e-15, TOL_MIRROR);
+    CHECK_NEAR(r.pitch, l.pitch, TOL_MIRROR_ZERO, TOL_MIRROR);
+    CHECK_NEAR(r.heave, l.heave, TOL_MIRROR_ZERO, TOL_MIRROR);
     for (int c = 0; c < MFT_CORNERS; ++c) {
         int m = c ^ 1; /* FL <-> FR, RL <-> RR */
         CHECK_NEAR(r.wheel[m].Fz, l.wheel[c].Fz, 0.0, TOL_MIRROR);
-        CHECK_NEAR(r.wheel[m].Fy, -l.wheel[c].Fy, 1e-9, TOL_MIRROR);
-        CHECK_NEAR(r.wheel[m].Fx, l.wheel[c].Fx, 1e-9, TOL_MIRROR);
-        CHECK_NEAR(r.wheel[m].alpha, -l.wheel[c].alpha, 1e-15, TOL_MIRROR);
-        CHECK_NEAR(r.wheel[m].gamma, -l.wheel[c].gamma, 1e-15, TOL_MIRROR);
-        CHECK_NEAR(r.wheel[m].delta, -l.wheel[c].delta, 1e-15, TOL_MIRROR);
+        CHECK_NEAR(r.wheel[m].Fy, -l.wheel[c].Fy, TOL_FORCE_ABS, TOL_MIRROR);
+        CHECK_NEAR(r.wheel[m].Fx, l.wheel[c].Fx, TOL_FORCE_ABS, TOL_MIRROR);
+        CHECK_NEAR(r.wheel[m].alpha, -l.wheel[c].alpha, TOL_MIRROR_ZERO, TOL_MIRROR);
+        CHECK_NEAR(r.wheel[m].gamma, -l.wheel[c].gamma, TOL_MIRROR_ZERO, TOL_MIRROR);
+        CHECK_NEAR(r.wheel[m].delta, -l.wheel[c].delta, TOL_MIRROR_ZERO, TOL_MIRROR);
     }
     if (verbose)
         printf("mirror, R %.0f m ay %.1f: steer %.6f / %.6f, beta %.6f / %.6f, roll %.6f / %.6f\n",
@@ -346,16 +383,16 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
     }
     /* The sprung mass centre's own circle (same centre, same yaw rate): v = r x radius. */
     double relS[2] = {S[0] - C[0], S[1] - C[1]};
-    CHECK_NEAR(p.sprung_R, hypot(relS[0], relS[1]), 0.0, 1e-13);
-    CHECK_NEAR(p.sprung_V, fabs(turn * V / R) * p.sprung_R, 0.0, 1e-12);
-    CHECK_NEAR(p.sprung_beta, atan2(turn * relS[0], -turn * relS[1]), 1e-14, 0.0);
+    CHECK_NEAR(p.sprung_R, hypot(relS[0], relS[1]), 0.0, TOL_GEOMETRY);
+    CHECK_NEAR(p.sprung_V, fabs(turn * V / R) * p.sprung_R, 0.0, TOL_RECOMPUTE);
+    CHECK_NEAR(p.sprung_beta, atan2(turn * relS[0], -turn * relS[1]), TOL_ANGLE_ABS, 0.0);
     if (verbose)
         printf("%s sprung mass centre: R %.4f m (%+.4f), V %.4f m/s, beta %.5f rad (total mass "
                "centre %.5f)\n",
                name, p.sprung_R, p.sprung_R - R, p.sprung_V, p.sprung_beta, p.beta);
     /* The sprung mass centre sits CG_HEIGHT above the reference point along the body's z. */
-    CHECK_NEAR(S[2] + p.cg_height, p.heave + vp->CG_HEIGHT * cos(p.roll) * cos(p.pitch), 1e-12,
-               0.0);
+    CHECK_NEAR(S[2] + p.cg_height, p.heave + vp->CG_HEIGHT * cos(p.roll) * cos(p.pitch),
+               TOL_HEIGHT_ABS, 0.0);
     for (int c = 0; c < MFT_CORNERS; ++c) {
         const mft_steady_wheel *w = &p.wheel[c];
         double mom[3];
@@ -366,7 +403,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
         }
         /* The tyre force in vehicle axes is the ISO-W force turned by the wheel's heading. */
         double Fxy = hypot(w->force[0], w->force[1]);
-        CHECK_NEAR(Fxy, hypot(w->Fx, w->Fy), 1e-9, 1e-12);
+        CHECK_NEAR(Fxy, hypot(w->Fx, w->Fy), TOL_FORCE_ABS, TOL_RECOMPUTE);
         CHECK_NEAR(w->force[2], w->Fz, 0.0, 0.0);
     }
     /* Aerodynamics from the outputs: drag against the velocity of the sprung mass centre, at
@@ -386,7 +423,7 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
         F[k] += Fd[k];
         M[k] += mom[k];
     }
-    CHECK_NEAR(p.drag, 0.5 * vp->AIR_DENSITY * vp->CDA * vn * vn, 0.0, 1e-14);
+    CHECK_NEAR(p.drag, 0.5 * vp->AIR_DENSITY * vp->CDA * vn * vn, 0.0, TOL_ROUND);
     const double xa[2] = {vp->CG_TO_FRONT, vp->CG_TO_FRONT - vp->WHEELBASE};
     const double ex_body[3] = {ct, 0.0, -stt};
     for (int j = 0; j < 2; ++j) {
@@ -411,9 +448,9 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
     CHECK_NEAR(M[0] / (m * g * L), 0.0, TOL_BALANCE, 0.0);
     CHECK_NEAR(M[1] / (m * g * L), 0.0, TOL_BALANCE, 0.0);
     /* Open differential: equal torque on the wheels of an axle, split DRIVE_SPLIT_F. */
-    CHECK_NEAR(p.wheel[MFT_FL].drive_torque, p.wheel[MFT_FR].drive_torque, 0.0, 1e-15);
+    CHECK_NEAR(p.wheel[MFT_FL].drive_torque, p.wheel[MFT_FR].drive_torque, 0.0, TOL_ULPS);
     CHECK_NEAR(p.wheel[MFT_FL].drive_torque + p.wheel[MFT_FR].drive_torque,
-               vp->DRIVE_SPLIT_F * p.drive_torque, 1e-12, 1e-14);
+               vp->DRIVE_SPLIT_F * p.drive_torque, TOL_TORQUE_ABS, TOL_ROUND);
     /* Roll camber: the inclination is the static (ISO-W) one plus the roll (docs/vehicle.md)
      * for an unsteered wheel (rear: toe only, gamma = g0 + phi to ~pitch*toe). A steered wheel
      * turns by dd = delta - delta0 about its cambered up axis (as the ODE vehicle builds it):
@@ -426,9 +463,9 @@ static void test_balance(const mft_vehicle_params *vp, const mft_params ty[2], d
         double bx = -sin(dd), by = cos(dd) * cos(g0), bz = cos(dd) * sin(g0);
         double sx = cos(d0) * bx - sin(d0) * by, sy = sin(d0) * bx + cos(d0) * by;
         double sz = -stt * sx + ct * (sp * sy + cp * bz);
-        CHECK_NEAR(p.wheel[c].gamma, asin(sz), 1e-14, 0.0);
+        CHECK_NEAR(p.wheel[c].gamma, asin(sz), TOL_ANGLE_ABS, 0.0);
         if (j == 1)
-            CHECK_NEAR(p.wheel[c].gamma, g0 + p.roll, 1e-5, 0.0);
+            CHECK_NEAR(p.wheel[c].gamma, g0 + p.roll, TOL_ROLL_CAMBER, 0.0);
     }
     /* Lateral load transfer (its exact balance is M[0] above), against the plain m ay h_cg. */
     double sMx = 0.0, dFz = 0.0;
@@ -487,10 +524,10 @@ static void test_load_transfer_classic(const mft_vehicle_params *vp0, const mft_
      * acts h_cg phi off the contacts' centre, adding m g h_cg phi / t. */
     double corrected = m * (p.ay + st.gravity * p.roll) * st.cg_height / vp.TRACK_F;
     (void)W;
-    CHECK_NEAR(Mx, 0.0, 1e-9, 0.0);
+    CHECK_NEAR(Mx, 0.0, TOL_MX_ABS, 0.0);
     /* Within 1 %: the rest is the jacking (heave), the line travel's lateral part and the
      * sprung body's -omega x I omega. */
-    CHECK_NEAR(dF, corrected, 0.0, 0.01);
+    CHECK_NEAR(dF, corrected, 0.0, TOL_LOAD_TRANSFER);
     CHECK(fabs(dF / classic - 1.0) < 0.15);
     if (verbose)
         printf(
@@ -501,6 +538,14 @@ static void test_load_transfer_classic(const mft_vehicle_params *vp0, const mft_
 }
 
 /* ---- grip limit, sweep, restarts, timing ------------------------------------------------- */
+/* The last point of the sweep at R: the limit, without checks (road_friction run alone). */
+static double test_limit_quiet(const mft_vehicle_params *vp, const mft_params ty[2], double R)
+{
+    mft_steady_point pts[200];
+    int n = mft_steady_sweep(vp, ty, R, 1, 0.25, pts, 200, NULL);
+    return n > 0 ? pts[n - 1].ay : 0.0;
+}
+
 static double test_limit(const mft_vehicle_params *vp, const mft_params ty[2], double R,
                          const char *name)
 {
@@ -540,7 +585,7 @@ static double test_limit(const mft_vehicle_params *vp, const mft_params ty[2], d
     CHECK_NEAR(q.steer, pts[k].steer, 0.0, TOL_RESTART);
     CHECK_NEAR(q2.steer, pts[k].steer, 0.0, TOL_RESTART);
     CHECK_NEAR(q.roll, pts[k].roll, 0.0, TOL_RESTART);
-    CHECK_NEAR(q2.beta, pts[k].beta, 1e-12, TOL_RESTART);
+    CHECK_NEAR(q2.beta, pts[k].beta, TOL_RESTART_BETA_ABS, TOL_RESTART);
     if (verbose) {
         printf("%s limit on R %.0f m: ay_max %.3f m/s2 = %.3f g at %.2f m/s; steer %.1f deg, beta "
                "%.2f deg, roll %.2f deg; sweep %d points in %.0f us (%.0f us/point)\n",
@@ -580,50 +625,128 @@ static void test_errors(const mft_vehicle_params *vp, const mft_params ty[2])
         printf("far beyond the limit: %s\n", err.message);
 }
 
-int main(int argc, char **argv)
-{
-    verbose = argc > 1 && strcmp(argv[1], "-v") == 0;
-    mft_vehicle_params car, fsae;
-    mft_vehicle_params_default(&car);
-    fsae_params(&fsae);
-    mft_params tcar[2], tfsae[2];
-    load_tyre(FIXTURE_TYRE_BOOK, tcar);
-    load_tyre(FIXTURE_TYRE_FSAE, tfsae);
+/* The two cars and their tyres, set up once in main. */
+static mft_vehicle_params car, fsae;
+static mft_params tcar[2], tfsae[2];
+static double ay_car; /* the passenger car's limit at R 40 m, from limit_passenger */
 
+static void static_passenger(void)
+{
     test_static(&car, tcar, "passenger");
+}
+
+static void static_fsae(void)
+{
     test_static(&fsae, tfsae, "FSAE");
+}
+
+static void linear(void)
+{
     test_linear(&car, tcar);
+}
+
+static void kinematic(void)
+{
     test_kinematic(&car, tcar);
+}
+
+static void mirror_passenger(void)
+{
     test_mirror(&car, tcar);
+}
+
+static void mirror_fsae(void)
+{
     test_mirror(&fsae, tfsae);
+}
+
+static void balance_passenger_left(void)
+{
     test_balance(&car, tcar, 40.0, 6.0, 1, "passenger");
+}
+
+static void balance_passenger_right(void)
+{
     test_balance(&car, tcar, 40.0, 6.0, -1, "passenger");
+}
+
+static void balance_fsae(void)
+{
     test_balance(&fsae, tfsae, 15.0, 12.0, 1, "FSAE");
+}
+
+static void load_transfer_classic(void)
+{
     test_load_transfer_classic(&car, tcar);
-    double ay_car = test_limit(&car, tcar, 40.0, "passenger");
+}
+
+static void limit_passenger(void)
+{
+    ay_car = test_limit(&car, tcar, 40.0, "passenger");
     /* PacejkaBook_Defaults has PDY1 = 1 at FNOMIN: a 0.8-1.0 g car on it. */
     CHECK(ay_car > 0.8 * GRAV && ay_car < 1.0 * GRAV);
+}
+
+static void limit_fsae(void)
+{
     double ay_fsae = test_limit(&fsae, tfsae, 15.0, "FSAE");
     /* FSAE_Defaults has PDY1 = 3; the car is limited by lifting its inner wheels or by grip:
      * plausible is above 1.3 g and below 3 g. */
     CHECK(ay_fsae > 1.3 * GRAV && ay_fsae < 3.0 * GRAV);
+}
+
+static void errors(void)
+{
     test_errors(&car, tcar);
-    /* Road friction: mu_road scales LMUX, LMUY as in the ODE vehicle. The limit drops to a
-     * bit more than half (measured 0.58): at half the ay the load transfer is half, and the
-     * load-sensitive tyres use their grip better. */
-    {
-        mft_steady_options o = mft_steady_options_default();
-        o.mu_road = 0.5;
-        mft_steady_point pts[100];
-        mft_error err;
-        int n = mft_steady_sweep_opts(&car, tcar, 40.0, 1, 0.25, &o, pts, 100, &err);
-        CHECK(n > 2);
-        if (n > 2) {
-            double ratio = pts[n - 1].ay / ay_car;
-            CHECK(ratio > 0.5 && ratio < 0.65);
-            if (verbose)
-                printf("mu_road 0.5: limit %.3f m/s2, %.3f of mu 1\n", pts[n - 1].ay, ratio);
-        }
+}
+
+/* Road friction: mu_road scales LMUX, LMUY as in the ODE vehicle. The limit drops to a bit
+ * more than half (measured 0.58): at half the ay the load transfer is half, and the
+ * load-sensitive tyres use their grip better. */
+static void road_friction(void)
+{
+    if (ay_car == 0.0) /* run on its own: the limit at mu 1 first, without counting it */
+        ay_car = test_limit_quiet(&car, tcar, 40.0);
+    mft_steady_options o = mft_steady_options_default();
+    o.mu_road = 0.5;
+    mft_steady_point pts[100];
+    mft_error err;
+    int n = mft_steady_sweep_opts(&car, tcar, 40.0, 1, 0.25, &o, pts, 100, &err);
+    CHECK(n > 2);
+    if (n > 2) {
+        double ratio = pts[n - 1].ay / ay_car;
+        CHECK(ratio > 0.5 && ratio < 0.65);
+        if (verbose)
+            printf("mu_road 0.5: limit %.3f m/s2, %.3f of mu 1\n", pts[n - 1].ay, ratio);
     }
+}
+
+int main(int argc, char **argv)
+{
+    verbose = argc > 1 && strcmp(argv[1], "-v") == 0;
+    if (verbose) { /* -v first; a plain word after it is the case filter */
+        --argc;
+        ++argv;
+    }
+    CHECK_ARGS(argc, argv);
+    mft_vehicle_params_default(&car);
+    fsae_params(&fsae);
+    load_tyre(FIXTURE_TYRE_BOOK, tcar);
+    load_tyre(FIXTURE_TYRE_FSAE, tfsae);
+
+    RUN(static_passenger);
+    RUN(static_fsae);
+    RUN(linear);
+    RUN(kinematic);
+    RUN(mirror_passenger);
+    RUN(mirror_fsae);
+    RUN(balance_passenger_left);
+    RUN(balance_passenger_right);
+    RUN(balance_fsae);
+    RUN(load_transfer_classic);
+    RUN(limit_passenger);
+    RUN(limit_fsae);
+    RUN(errors);
+    RUN(road_friction);
     return check_report("test_veh_steady");
 }

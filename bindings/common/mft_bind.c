@@ -1,73 +1,51 @@
 /* mft_bind.c: helpers of the Octave/MATLAB and Python bindings (mft_bind.h). Only the public
  * API is used, so the same file builds into the MEX gateway against any copy of the core. */
 #include <math.h>
-#include <stdio.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "mft_bind.h"
 
+/* The struct of each MFT_BIND_* code. */
+static const size_t bind_sizes[MFT_BIND_COUNT] = {
+    [MFT_BIND_PARAMS] = sizeof(mft_params),
+    [MFT_BIND_INPUT] = sizeof(mft_input),
+    [MFT_BIND_OUTPUT] = sizeof(mft_output),
+    [MFT_BIND_MODE] = sizeof(mft_mode),
+    [MFT_BIND_ERROR] = sizeof(mft_error),
+    [MFT_BIND_CHECK_ISSUE] = sizeof(mft_check_issue),
+    [MFT_BIND_TRANSIENT] = sizeof(mft_transient),
+    [MFT_BIND_TRANSIENT_INPUT] = sizeof(mft_transient_input),
+};
+
 size_t mft_bind_sizeof(int which)
 {
-    switch (which) {
-    case MFT_BIND_PARAMS:
-        return sizeof(mft_params);
-    case MFT_BIND_INPUT:
-        return sizeof(mft_input);
-    case MFT_BIND_OUTPUT:
-        return sizeof(mft_output);
-    case MFT_BIND_MODE:
-        return sizeof(mft_mode);
-    case MFT_BIND_ERROR:
-        return sizeof(mft_error);
-    case MFT_BIND_CHECK_ISSUE:
-        return sizeof(mft_check_issue);
-    case MFT_BIND_TRANSIENT:
-        return sizeof(mft_transient);
-    case MFT_BIND_TRANSIENT_INPUT:
-        return sizeof(mft_transient_input);
-    default:
-        return 0;
-    }
+    return which >= 0 && which < MFT_BIND_COUNT ? bind_sizes[which] : 0;
 }
+
+/* The doubles of the flat state, in the order of mft_bind.h (one list for pack and unpack). */
+static const size_t state_fields[MFT_BIND_STATE_LEN] = {
+    offsetof(mft_transient, kappa),     offsetof(mft_transient, tan_alpha),
+    offsetof(mft_transient, sigmax),    offsetof(mft_transient, sigmay),
+    offsetof(mft_transient, ratio_x),   offsetof(mft_transient, ratio_y),
+    offsetof(mft_transient, fed_kappa), offsetof(mft_transient, fed_tan_alpha),
+    offsetof(mft_transient, direction), offsetof(mft_transient, damping),
+};
 
 void mft_bind_state_pack(const mft_transient *s, double *v)
 {
-    v[0] = s->kappa;
-    v[1] = s->tan_alpha;
-    v[2] = s->sigmax;
-    v[3] = s->sigmay;
-    v[4] = s->ratio_x;
-    v[5] = s->ratio_y;
-    v[6] = s->fed_kappa;
-    v[7] = s->fed_tan_alpha;
-    v[8] = s->direction;
-    v[9] = s->damping;
+    for (int i = 0; i < MFT_BIND_STATE_LEN; ++i)
+        memcpy(&v[i], (const char *)s + state_fields[i], sizeof v[i]);
 }
 
 void mft_bind_state_unpack(mft_transient *s, const double *v)
 {
-    s->kappa = v[0];
-    s->tan_alpha = v[1];
-    s->sigmax = v[2];
-    s->sigmay = v[3];
-    s->ratio_x = v[4];
-    s->ratio_y = v[5];
-    s->fed_kappa = v[6];
-    s->fed_tan_alpha = v[7];
-    s->direction = v[8];
-    s->damping = v[9];
+    for (int i = 0; i < MFT_BIND_STATE_LEN; ++i)
+        memcpy((char *)s + state_fields[i], &v[i], sizeof v[i]);
 }
 
-/* No core setter is public (mft_set_error is internal): fill the caller's struct here. */
-static void set_error(mft_error *err, mft_status code, size_t sample, const char *what)
-{
-    if (!err)
-        return;
-    err->code = code;
-    err->line = (int)sample;
-    snprintf(err->file, sizeof err->file, "%s", "cpi sample");
-    snprintf(err->message, sizeof err->message, "%s", what);
-}
+/* Where an error of mft_bind_cpi is: its row (1-based) of the input samples. */
+#define CPI_PLACE "cpi sample"
 
 mft_status mft_bind_cpi(const mft_params *p, mft_mode mode, mft_transient *s, size_t n,
                         const double *t, const double *u, ptrdiff_t row_stride,
@@ -78,13 +56,15 @@ mft_status mft_bind_cpi(const mft_params *p, mft_mode mode, mft_transient *s, si
         for (int j = 0; j < MFT_CPI_COLUMNS; ++j) {
             in[j] = u[(ptrdiff_t)k * row_stride + j * col_stride];
             if (!isfinite(in[j])) {
-                set_error(err, MFT_ERR_INPUT, k + 1, "input is not a finite number");
+                mft_error_set(err, MFT_ERR_INPUT, CPI_PLACE, (int)(k + 1),
+                              "input is not a finite number");
                 return MFT_ERR_INPUT;
             }
         }
         double dt = k == 0 ? 0.0 : t[k] - t[k - 1];
         if (!isfinite(t[k]) || !(dt >= 0.0)) {
-            set_error(err, MFT_ERR_INPUT, k + 1, "time is not finite or goes backwards");
+            mft_error_set(err, MFT_ERR_INPUT, CPI_PLACE, (int)(k + 1),
+                          "time is not finite or goes backwards");
             return MFT_ERR_INPUT;
         }
         double Fz = in[MFT_CPI_FZ], Vx = in[MFT_CPI_VX], omega = in[MFT_CPI_OMEGA];

@@ -209,14 +209,10 @@ typedef struct reader {
 static mft_status fail(reader *rd, mft_status code, const char *fmt, ...) MFT_PRINTF(3, 4);
 static mft_status fail(reader *rd, mft_status code, const char *fmt, ...)
 {
-    if (rd->err) {
-        char msg[sizeof rd->err->message];
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, sizeof msg, fmt, ap);
-        va_end(ap);
-        mft_set_error(rd->err, code, rd->name, rd->line, "%s", msg);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    mft_error_setv(rd->err, code, rd->name, rd->line, fmt, ap);
+    va_end(ap);
     return code;
 }
 
@@ -235,20 +231,35 @@ static mft_status deliver(reader *rd, mft_propfile_kind kind, span key, span val
 
 static const span no_span = {"", 0};
 
-/* Length of the piece of t quoted in a message. */
-static int quote_len(span t)
+/* A header line ([section] or {table}): the position of its closing bracket (MFT_ERR_SYNTAX
+ * when there is none) and what follows it, which may only be a comment (see ends_clean). */
+static mft_status parse_header(reader *rd, span l, const char *what, char bracket, size_t *close,
+                               span *rest)
 {
-    return (int)(t.n > MFT_PROPFILE_QUOTE_MAX ? MFT_PROPFILE_QUOTE_MAX : t.n);
+    size_t c = 1;
+    while (c < l.n && l.s[c] != bracket)
+        ++c;
+    if (c == l.n)
+        return fail(rd, MFT_ERR_SYNTAX, "%s header '%.*s%s' has no closing '%c'", what,
+                    MFT_SPAN_QUOTE(l), bracket);
+    *close = c;
+    *rest = mft_span_trim((span){l.s + c + 1, l.n - c - 1});
+    return MFT_OK;
+}
+
+/* 1 when t (trimmed) is empty or a comment. */
+static int ends_clean(span t)
+{
+    return t.n == 0 || t.s[0] == '$' || t.s[0] == '!';
 }
 
 static mft_status parse_section(reader *rd, span l)
 {
-    size_t close = 1;
-    while (close < l.n && l.s[close] != ']')
-        ++close;
-    if (close == l.n)
-        return fail(rd, MFT_ERR_SYNTAX, "section header '%.*s%s' has no closing ']'",
-                    MFT_SPAN_QUOTE(l));
+    size_t close = 0;
+    span rest = no_span;
+    mft_status st = parse_header(rd, l, "section", ']', &close, &rest);
+    if (st != MFT_OK)
+        return st;
     span name = mft_span_trim((span){l.s + 1, close - 1});
     if (name.n == 0)
         return fail(rd, MFT_ERR_SYNTAX, "empty section name '[]'");
@@ -256,10 +267,9 @@ static mft_status parse_section(reader *rd, span l)
         if (name.s[i] == '[')
             return fail(rd, MFT_ERR_SYNTAX, "'[' inside the section name '%.*s%s'",
                         MFT_SPAN_QUOTE(name));
-    span rest = mft_span_trim((span){l.s + close + 1, l.n - close - 1});
-    if (rest.n && rest.s[0] != '$' && rest.s[0] != '!')
+    if (!ends_clean(rest))
         return fail(rd, MFT_ERR_SYNTAX, "text '%.*s%s' after the section header [%.*s]",
-                    MFT_SPAN_QUOTE(rest), quote_len(name), name.s);
+                    MFT_SPAN_QUOTE(rest), MFT_SPAN_QUOTE_LEN(name), name.s);
     rd->section = name;
     return deliver(rd, MFT_PROP_SECTION, no_span, no_span, 0);
 }
@@ -294,12 +304,12 @@ static mft_status parse_assignment(reader *rd, span l, size_t eq)
             ++close;
         if (close == rest.n)
             return fail(rd, MFT_ERR_SYNTAX, "%.*s: unterminated quote (no closing %c)",
-                        quote_len(key), key.s, q);
+                        MFT_SPAN_QUOTE_LEN(key), key.s, q);
         value = mft_span_trim((span){rest.s + 1, close - 1});
         span after = mft_span_trim((span){rest.s + close + 1, rest.n - close - 1});
-        if (after.n && after.s[0] != '$' && after.s[0] != '!')
+        if (!ends_clean(after))
             return fail(rd, MFT_ERR_SYNTAX, "%.*s: text '%.*s%s' after the closing quote",
-                        quote_len(key), key.s, MFT_SPAN_QUOTE(after));
+                        MFT_SPAN_QUOTE_LEN(key), key.s, MFT_SPAN_QUOTE(after));
         quoted = 1;
     } else {
         size_t end = 0;
@@ -311,7 +321,7 @@ static mft_status parse_assignment(reader *rd, span l, size_t eq)
                 return fail(rd, MFT_ERR_SYNTAX,
                             "%.*s: stray quote in the value '%.*s%s' (a text value must be quoted "
                             "as a whole)",
-                            quote_len(key), key.s, MFT_SPAN_QUOTE(value));
+                            MFT_SPAN_QUOTE_LEN(key), key.s, MFT_SPAN_QUOTE(value));
     }
     return deliver(rd, MFT_PROP_KEY, key, value, quoted);
 }
@@ -346,14 +356,12 @@ static mft_status parse_line(reader *rd, span l)
     if (c == '[')
         return parse_section(rd, l);
     if (c == '{') {
-        size_t close = 1;
-        while (close < l.n && l.s[close] != '}')
-            ++close;
-        if (close == l.n)
-            return fail(rd, MFT_ERR_SYNTAX, "table header '%.*s%s' has no closing '}'",
-                        MFT_SPAN_QUOTE(l));
-        span rest = mft_span_trim((span){l.s + close + 1, l.n - close - 1});
-        if (rest.n && rest.s[0] != '$' && rest.s[0] != '!')
+        size_t close = 0;
+        span rest = no_span;
+        mft_status st = parse_header(rd, l, "table", '}', &close, &rest);
+        if (st != MFT_OK)
+            return st;
+        if (!ends_clean(rest))
             return fail(rd, MFT_ERR_SYNTAX, "text '%.*s%s' after the table header",
                         MFT_SPAN_QUOTE(rest));
         return deliver(rd, MFT_PROP_TABLE, no_span, (span){l.s, close + 1}, 0);
@@ -508,7 +516,272 @@ mft_status mft_propfile_read(const char *path, size_t max_bytes, const char *wha
     return MFT_OK;
 }
 
+mft_status mft_propfile_load(const char *path, size_t max_bytes, const char *what,
+                             mft_propfile_text_fn parse, const mft_tir_options *opts, void *user,
+                             mft_error *err)
+{
+    char *text = NULL;
+    size_t len = 0;
+    mft_status st = mft_propfile_read(path, max_bytes, what, &text, &len, err);
+    if (st == MFT_OK)
+        st = parse(text, len, path, opts, user, err);
+    mft_propfile_free(text);
+    return st;
+}
+
 void mft_propfile_free(char *text)
 {
     free(text);
+}
+
+/* ---- keyed readers and writers --------------------------------------------------------------- */
+
+int mft_span_copy(span t, char *out, size_t size)
+{
+    int fits = t.n < size;
+    size_t n = fits ? t.n : size - 1;
+    memcpy(out, t.s, n);
+    out[n] = '\0';
+    return fits;
+}
+
+size_t mft_bounded_len(const char *s, size_t max)
+{
+    size_t n = 0;
+    while (n < max && s[n])
+        ++n;
+    return n;
+}
+
+void mft_keyed_init(mft_keyed_reader *r, const char *name, const mft_tir_options *opts,
+                    mft_error *err, const char *strict)
+{
+    memset(r, 0, sizeof *r);
+    r->name = name;
+    r->warn = opts ? opts->warn : NULL;
+    r->warn_user = opts ? opts->warn_user : NULL;
+    r->err = err;
+    r->strict = strict;
+    r->section = no_span; /* keys before the first header: no section */
+    mft_units_init(&r->units);
+}
+
+void mft_keyed_item(mft_keyed_reader *r, const mft_propfile_item *item)
+{
+    r->line = item->line;
+    if (item->kind == MFT_PROP_SECTION) {
+        r->section = item->section;
+        r->in_units = mft_span_ieq(item->section, "UNITS");
+    }
+}
+
+static void keyed_warnv(const mft_keyed_reader *r, int line, const char *fmt, va_list ap)
+    MFT_PRINTF(3, 0);
+static void keyed_warnv(const mft_keyed_reader *r, int line, const char *fmt, va_list ap)
+{
+    if (!r->warn)
+        return;
+    /* Longer than an mft_error message: a warning quotes a value and names a default too. */
+    char msg[384];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    r->warn(r->warn_user, r->name, line, msg);
+}
+
+void mft_keyed_warn(const mft_keyed_reader *r, int line, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    keyed_warnv(r, line, fmt, ap);
+    va_end(ap);
+}
+
+mft_status mft_keyed_fail(const mft_keyed_reader *r, mft_status code, int line, const char *fmt,
+                          ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    mft_error_setv(r->err, code, r->name, line, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+mft_status mft_keyed_seen(mft_keyed_reader *r, int *seen_line, const char *key)
+{
+    if (*seen_line && r->strict) /* which of two values was meant is not the reader's to guess */
+        return mft_keyed_fail(r, MFT_ERR_VALUE, r->line,
+                              "%s given twice (lines %d and %d): %s must be unambiguous", key,
+                              *seen_line, r->line, r->strict);
+    if (*seen_line)
+        mft_keyed_warn(r, r->line, "%s given twice (lines %d and %d): the value of line %d is used",
+                       key, *seen_line, r->line, r->line);
+    *seen_line = r->line;
+    return MFT_OK;
+}
+
+int mft_table_sections(const char *(*section)(int row), int nrows, const char **out)
+{
+    int n = 0;
+    for (int row = 0; row < nrows; ++row) {
+        const char *sec = section(row);
+        int k = 0;
+        while (k < n && strcmp(out[k], sec) != 0)
+            ++k;
+        if (k == n)
+            out[n++] = sec;
+    }
+    return n;
+}
+
+void mft_keyed_unit_used(mft_keyed_reader *r, const char *key)
+{
+    if (!r->first_unit_line) {
+        r->first_unit_line = r->line;
+        r->first_unit_key = key;
+    }
+}
+
+mft_status mft_keyed_unit(mft_keyed_reader *r, int dim, span key, span value, int *seen_line)
+{
+    /* A unit after a value it would convert: which values it was meant for is not clear. */
+    if (r->first_unit_line)
+        return mft_keyed_fail(r, MFT_ERR_UNIT, r->line,
+                              "%s in [UNITS] comes after a value it would apply to (%s at line "
+                              "%d): [UNITS] must come before the values",
+                              mft_units_key(dim), r->first_unit_key, r->first_unit_line);
+    /* A strict reader refuses the second occurrence first; a lenient one only warns about a
+     * value it takes, so after the unit is known. */
+    mft_status st = r->strict ? mft_keyed_seen(r, seen_line, mft_units_key(dim)) : MFT_OK;
+    if (st != MFT_OK)
+        return st;
+    mft_units trial = r->units;
+    if (!mft_units_set(&trial, dim, value))
+        return mft_keyed_fail(r, MFT_ERR_UNIT, r->line,
+                              "unknown unit of %.*s: '%.*s%s' (known: %s)", (int)key.n, key.s,
+                              MFT_SPAN_QUOTE(value), mft_units_known(dim));
+    if (!r->strict)
+        mft_keyed_seen(r, seen_line, mft_units_key(dim));
+    r->units = trial;
+    return MFT_OK;
+}
+
+mft_status mft_keyed_text(mft_keyed_reader *r, char *field, size_t size, const char *key, span v)
+{
+    size_t n = v.n;
+    if (n > size - 1 && r->strict)
+        return mft_keyed_fail(r, MFT_ERR_VALUE, r->line,
+                              "%s: a text of %zu bytes is longer than the %zu kept", key, v.n,
+                              size - 1);
+    if (n > size - 1) {
+        n = size - 1;
+        while (n > 0 && ((unsigned char)v.s[n] & 0xC0) == 0x80) /* a UTF-8 continuation byte */
+            --n;
+        while (n > 0 && is_blank(v.s[n - 1])) /* stored texts are trimmed, cut ones too */
+            --n;
+        mft_keyed_warn(r, r->line, "%s: text of %zu bytes cut to %zu (longest kept: %zu)", key, v.n,
+                       n, size - 1);
+    }
+    memcpy(field, v.s, n);
+    field[n] = '\0';
+    return MFT_OK;
+}
+
+int mft_keyed_number_message(mft_number_status ns, int quoted, const char *key, span v, char *out,
+                             size_t size)
+{
+    if (quoted)
+        snprintf(out, size, "%s = '%.*s%s' is text, a number is expected", key, MFT_SPAN_QUOTE(v));
+    else if (ns == MFT_NUMBER_EMPTY)
+        snprintf(out, size, "%s has no value (a number is expected)", key);
+    else if (ns == MFT_NUMBER_LONG)
+        snprintf(out, size, "%s: a value of %zu characters is too long for a number (limit %d)",
+                 key, v.n, MFT_PROPFILE_NUMBER_MAX);
+    else if (ns == MFT_NUMBER_SYNTAX)
+        snprintf(out, size, "%s = %.*s%s is not a number", key, MFT_SPAN_QUOTE(v));
+    else
+        return 0;
+    return 1;
+}
+
+void mft_emit(mft_emitter *em, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int room = em->len < em->size;
+    int n = vsnprintf(room ? em->buf + em->len : NULL, room ? em->size - em->len : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0)
+        em->len += (size_t)n;
+}
+
+void mft_emit_banner(mft_emitter *em, const char *what, const char *says)
+{
+    mft_emit(em, "$ %s written by mftyre %d.%d.%d: %s\n", what, MFT_VERSION_MAJOR,
+             MFT_VERSION_MINOR, MFT_VERSION_PATCH, says);
+}
+
+mft_status mft_emit_text(mft_emitter *em, int key_width, const char *key, const char *s, size_t n,
+                         mft_error *err)
+{
+    int has_single = memchr(s, '\'', n) != NULL, has_double = memchr(s, '"', n) != NULL;
+    if ((has_single && has_double) || memchr(s, '\n', n) || memchr(s, '\r', n)) {
+        mft_error_set(err, MFT_ERR_VALUE, "", 0,
+                      "%s: text with both quote characters or a line break cannot be written", key);
+        return MFT_ERR_VALUE;
+    }
+    char q = has_single ? '"' : '\'';
+    mft_emit(em, "%-*s = %c%.*s%c", key_width, key, q, (int)n, s, q);
+    return MFT_OK;
+}
+
+mft_status mft_emit_number(mft_emitter *em, int key_width, const char *key, double v,
+                           int value_width, mft_error *err)
+{
+    if (!isfinite(v)) {
+        mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s = %g is not finite and cannot be written", key,
+                      v);
+        return MFT_ERR_VALUE;
+    }
+    char num[64];
+    mft_propfile_format_double(v, num, sizeof num);
+    mft_emit(em, "%-*s = %-*s", key_width, key, value_width, num);
+    return MFT_OK;
+}
+
+mft_status mft_emit_file(const char *path, mft_emit_fn fn, const void *data, mft_error *err)
+{
+    mft_emitter em = {NULL, 0, 0};
+    mft_status st = fn(data, &em, err);
+    if (st != MFT_OK) {
+        if (err)
+            snprintf(err->file, sizeof err->file, "%s", path);
+        return st;
+    }
+    size_t len = em.len;
+    char *buf = malloc(len + 1);
+    if (!buf) {
+        mft_error_set(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", len + 1);
+        return MFT_ERR_NOMEM;
+    }
+    em = (mft_emitter){buf, len + 1, 0};
+    st = fn(data, &em, err);
+    if (st == MFT_OK) {
+        FILE *f = fopen(path, "wb");
+        if (!f) {
+            mft_error_set(err, MFT_ERR_IO, path, 0, "cannot create: %s", strerror(errno));
+            st = MFT_ERR_IO;
+        } else {
+            int bad = fwrite(buf, 1, len, f) != len || ferror(f);
+            int write_errno = errno;
+            if (fclose(f) != 0 && !bad) {
+                bad = 1;
+                write_errno = errno;
+            }
+            if (bad) {
+                mft_error_set(err, MFT_ERR_IO, path, 0, "cannot write: %s", strerror(write_errno));
+                st = MFT_ERR_IO;
+            }
+        }
+    }
+    free(buf);
+    return st;
 }

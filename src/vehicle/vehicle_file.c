@@ -3,7 +3,8 @@
  * describes the format for people.
  *
  * The file has the format of a .tir and is read by the same property-file reader
- * (mftyre/propfile.h: lines, sections, comments, quotes, numbers) with the same units
+ * (mftyre/propfile.h: lines, sections, comments, quotes, numbers; its keyed reader, strict, and
+ * its emitter are shared with the .tir reader and writer) with the same units
  * (units.c: [UNITS] LENGTH, FORCE, ANGLE, MASS, TIME, PRESSURE). Unlike a .tir, which must accept
  * what other tools write, a vehicle file is ours and strict (DEVELOPERS: "Unknown keys and
  * out-of-range values are errors with file:line; every absent key has a documented default or
@@ -19,12 +20,10 @@
  * Every key not in the file keeps its default (the passenger car of demos/vehicles).
  */
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "mftyre/propfile.h"
@@ -36,8 +35,10 @@
 #define VEH_KEY_MAX 64
 /* Name used in messages when mft_vehicle_parse gets none. */
 #define VEH_MEMORY_NAME "<memory>"
-/* Column of the writer's '=' (as in TNO's files). */
+/* Column of the writer's '=' (as in TNO's files), and width of its numbers (the longest
+ * "%.17g" has 24 characters; most have fewer, and the comments line up after 22). */
 #define VEH_KEY_WIDTH 20
+#define VEH_VALUE_WIDTH 22
 /* Longest path mft_vehicle_load_tyres builds: directory, '/', tyre path. */
 #define VEH_PATH_MAX (2 * MFT_VEH_STR_MAX + 2)
 
@@ -73,25 +74,22 @@ static const char *str_cptr(const mft_vehicle_params *vp, int sid)
 static const int unit_str_id[MFT_DIM_COUNT] = {MFT_VS_LENGTH, MFT_VS_FORCE, MFT_VS_ANGLE,
                                                MFT_VS_MASS,   MFT_VS_TIME,  MFT_VS_PRESSURE};
 
-static size_t bounded_len(const char *s, size_t max)
-{
-    size_t n = 0;
-    while (n < max && s[n])
-        ++n;
-    return n;
-}
-
-static int quote_len(span t)
-{
-    return (int)(t.n > MFT_PROPFILE_QUOTE_MAX ? MFT_PROPFILE_QUOTE_MAX : t.n);
-}
-
 static span span_of(const char *s)
 {
     return (span){s, strlen(s)};
 }
 
 /* ---- sections -------------------------------------------------------------------------------- */
+
+/* The rows of vehicle.def, and the section of a row: the text keys first, then the numeric
+ * ones. */
+#define VEH_ROWS (MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT)
+static const char *row_section(int row)
+{
+    return row < MFT_VEHICLE_STR_COUNT
+               ? str_info[row].section
+               : mft_vehicle_param_info_get(row - MFT_VEHICLE_STR_COUNT)->section;
+}
 
 static int is_known_section(span name)
 {
@@ -107,21 +105,12 @@ static int is_known_section(span name)
 /* The section names of vehicle.def in table order, "[A], [B], ...", for messages. */
 static void section_list(char *out, size_t size)
 {
-    const char *done[MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT];
-    int ndone = 0;
+    const char *secs[VEH_ROWS];
+    int nsec = mft_table_sections(row_section, VEH_ROWS, secs);
     size_t k = 0;
     out[0] = '\0';
-    for (int row = 0; row < MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT; ++row) {
-        const char *sec = row < MFT_VEHICLE_STR_COUNT
-                              ? str_info[row].section
-                              : mft_vehicle_param_info_get(row - MFT_VEHICLE_STR_COUNT)->section;
-        int seen = 0;
-        for (int j = 0; j < ndone && !seen; ++j)
-            seen = strcmp(done[j], sec) == 0;
-        if (seen)
-            continue;
-        done[ndone++] = sec;
-        int n = snprintf(out + k, size - k, "%s[%s]", k ? ", " : "", sec);
+    for (int j = 0; j < nsec; ++j) {
+        int n = snprintf(out + k, size - k, "%s[%s]", k ? ", " : "", secs[j]);
         if (n < 0 || (size_t)n >= size - k)
             return;
         k += (size_t)n;
@@ -239,7 +228,7 @@ static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t s
     }
     for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
         const char *s = str_cptr(vp, i);
-        size_t n = bounded_len(s, MFT_VEH_STR_MAX);
+        size_t n = mft_bounded_len(s, MFT_VEH_STR_MAX);
         if (n == MFT_VEH_STR_MAX) {
             snprintf(msg, size, "%s is not NUL-terminated within %d bytes", str_info[i].name,
                      MFT_VEH_STR_MAX);
@@ -253,7 +242,7 @@ static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t s
             return MFT_ERR_VALUE;
         }
     }
-    if (bounded_len(vp->dir, sizeof vp->dir) == sizeof vp->dir) {
+    if (mft_bounded_len(vp->dir, sizeof vp->dir) == sizeof vp->dir) {
         snprintf(msg, size, "dir is not NUL-terminated within %d bytes", MFT_VEH_STR_MAX);
         *id = -1;
         return MFT_ERR_VALUE;
@@ -293,7 +282,7 @@ static int is_absolute(const char *p)
 static int tyre_path(const mft_vehicle_params *vp, int sid, char *out, size_t size)
 {
     const char *t = str_cptr(vp, sid);
-    size_t dn = bounded_len(vp->dir, sizeof vp->dir);
+    size_t dn = mft_bounded_len(vp->dir, sizeof vp->dir);
     int n;
     if (is_absolute(t) || dn == 0)
         n = snprintf(out, size, "%s", t);
@@ -306,231 +295,144 @@ static int tyre_path(const mft_vehicle_params *vp, int sid, char *out, size_t si
 /* ---- the reader ------------------------------------------------------------------------------ */
 
 typedef struct veh_parser {
-    const char *name;
-    const mft_tir_options *opts;
+    mft_keyed_reader rd; /* file name, warnings, error, line, section, [UNITS]; strict */
     mft_vehicle_params *vp;
-    mft_error *err;
-    int line;
-    span section;
-    int in_units;
-    mft_units units;
-    int first_dim_line, first_dim_id; /* first value with a unit (0 = none yet) */
     int seen[MFT_VEHICLE_PARAM_COUNT];
     int seen_str[MFT_VEHICLE_STR_COUNT];
 } veh_parser;
 
-static void warnf(veh_parser *ps, int line, const char *fmt, ...) MFT_PRINTF(3, 4);
-static void warnf(veh_parser *ps, int line, const char *fmt, ...)
-{
-    if (!ps->opts || !ps->opts->warn)
-        return;
-    char msg[384];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    ps->opts->warn(ps->opts->warn_user, ps->name, line, msg);
-}
-
-static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
-    MFT_PRINTF(4, 5);
-static mft_status fail(veh_parser *ps, mft_status code, int line, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    mft_error_setv(ps->err, code, ps->name, line, fmt, ap);
-    va_end(ap);
-    return code;
-}
-
-/* A key given twice is an error: which of two values was meant is not ours to guess. */
-static mft_status note_seen(veh_parser *ps, int *seen_line, const char *key)
-{
-    if (*seen_line)
-        return fail(ps, MFT_ERR_VALUE, ps->line,
-                    "%s given twice (lines %d and %d): a vehicle file must be unambiguous", key,
-                    *seen_line, ps->line);
-    *seen_line = ps->line;
-    return MFT_OK;
-}
+/* What a strict reader says a key given twice breaks. */
+#define VEH_STRICT "a vehicle file"
 
 /* The key's own section; a warning when it is found in another one. */
 static void check_section(veh_parser *ps, const char *key, const char *section)
 {
-    if (ps->section.n == 0)
-        warnf(ps, ps->line, "%s before any section (it belongs in [%s]): read anyway", key,
-              section);
-    else if (!mft_span_ieq(ps->section, section))
-        warnf(ps, ps->line, "%s belongs in [%s], not in [%.*s]: read anyway", key, section,
-              quote_len(ps->section), ps->section.s);
+    span sec = ps->rd.section;
+    if (sec.n == 0)
+        mft_keyed_warn(&ps->rd, ps->rd.line,
+                       "%s before any section (it belongs in [%s]): read anyway", key, section);
+    else if (!mft_span_ieq(sec, section))
+        mft_keyed_warn(&ps->rd, ps->rd.line, "%s belongs in [%s], not in [%.*s]: read anyway", key,
+                       section, MFT_SPAN_QUOTE_LEN(sec), sec.s);
 }
 
 /* The message for a value that is not a usable number. */
 static void number_message(mft_number_status ns, const char *key, span v, const char *unit,
                            char *out, size_t size)
 {
-    switch (ns) {
-    case MFT_NUMBER_EMPTY:
-        snprintf(out, size, "%s has no value (a number is expected)", key);
-        break;
-    case MFT_NUMBER_LONG:
-        snprintf(out, size, "%s: a value of %zu characters is too long for a number (limit %d)",
-                 key, v.n, MFT_PROPFILE_NUMBER_MAX);
-        break;
-    case MFT_NUMBER_OVERFLOW:
+    if (mft_keyed_number_message(ns, 0, key, v, out, size))
+        return;
+    if (ns == MFT_NUMBER_OVERFLOW)
         snprintf(out, size, "%s = %.*s%s is out of the range of a double (in %s)", key,
                  MFT_SPAN_QUOTE(v), unit);
-        break;
-    case MFT_NUMBER_UNDERFLOW:
+    else /* MFT_NUMBER_UNDERFLOW */
         snprintf(out, size, "%s = %.*s%s underflows to zero (in %s): write 0 if zero is meant", key,
                  MFT_SPAN_QUOTE(v), unit);
-        break;
-    case MFT_NUMBER_SYNTAX:
-    case MFT_NUMBER_OK:
-    default:
-        snprintf(out, size, "%s = %.*s%s is not a number", key, MFT_SPAN_QUOTE(v));
-        break;
-    }
 }
 
 static mft_status set_number(veh_parser *ps, int id, span value, int quoted)
 {
     const mft_vehicle_param_info *info = mft_vehicle_param_info_get(id);
-    mft_status st = note_seen(ps, &ps->seen[id], info->name);
+    mft_status st = mft_keyed_seen(&ps->rd, &ps->seen[id], info->name);
     if (st != MFT_OK)
         return st;
     check_section(ps, info->name, info->section);
-    if (quoted)
-        return fail(ps, MFT_ERR_VALUE, ps->line, "%s = '%.*s%s' is text, a number is expected",
-                    info->name, MFT_SPAN_QUOTE(value));
+    char msg[256];
+    if (mft_keyed_number_message(MFT_NUMBER_OK, quoted, info->name, value, msg, sizeof msg))
+        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
     mft_unit_factor f;
-    if (!mft_units_factor(&ps->units, info->unit, &f))
-        return fail(ps, MFT_ERR_UNIT, ps->line,
-                    "%s: unit '%s' of vehicle.def is not known to the reader", info->name,
-                    info->unit);
+    if (!mft_units_factor(&ps->rd.units, info->unit, &f))
+        return mft_keyed_fail(&ps->rd, MFT_ERR_UNIT, ps->rd.line,
+                              "%s: unit '%s' of vehicle.def is not known to the reader", info->name,
+                              info->unit);
     double v = 0;
     mft_number_status ns = mft_units_convert(&f, value, &v);
-    char msg[256];
     if (ns != MFT_NUMBER_OK) {
         number_message(ns, info->name, value, info->unit, msg, sizeof msg);
-        return fail(ps, MFT_ERR_VALUE, ps->line, "%s", msg);
+        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
     }
     if (out_of_range(id, v, &value, msg, sizeof msg))
-        return fail(ps, MFT_ERR_VALUE, ps->line, "%s", msg);
-    if (strcmp(info->unit, "-") != 0 && !ps->first_dim_line) {
-        ps->first_dim_line = ps->line;
-        ps->first_dim_id = id;
-    }
+        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
+    if (strcmp(info->unit, "-") != 0)
+        mft_keyed_unit_used(&ps->rd, info->name);
     *mft_vehicle_param_ptr(ps->vp, id) = v;
     ps->vp->given[id] = 1;
     return MFT_OK;
 }
 
-/* Stores a text key's value after its own checks (length; FILE_TYPE says "veh"). */
-static mft_status store_text(mft_vehicle_params *vp, int sid, span v, char *msg, size_t size)
+/* Stores a text key's value after its own checks (length; FILE_TYPE says "veh"); errors are
+ * reported through rd (a reader of the file, or of a --set). */
+static mft_status store_text(mft_keyed_reader *rd, mft_vehicle_params *vp, int sid, span v)
 {
     const char *key = str_info[sid].name;
-    if (v.n > MFT_VEH_STR_MAX - 1) {
-        snprintf(msg, size, "%s: a text of %zu bytes is longer than the %d kept", key, v.n,
-                 MFT_VEH_STR_MAX - 1);
-        return MFT_ERR_VALUE;
-    }
-    if (sid == MFT_VS_FILE_TYPE && !mft_span_ieq(v, "veh")) {
-        snprintf(msg, size, "FILE_TYPE = '%.*s%s': not a vehicle file (FILE_TYPE = 'veh')",
-                 MFT_SPAN_QUOTE(v));
-        return MFT_ERR_VALUE;
-    }
-    char *field = str_ptr(vp, sid);
-    memcpy(field, v.s, v.n);
-    field[v.n] = '\0';
-    vp->given_str[sid] = 1;
-    return MFT_OK;
-}
-
-static mft_status set_unit(veh_parser *ps, int dim, span value)
-{
-    int sid = unit_str_id[dim];
-    const char *kname = str_info[sid].name;
-    if (ps->first_dim_line)
-        return fail(ps, MFT_ERR_UNIT, ps->line,
-                    "%s in [UNITS] comes after a value it would apply to (%s at line %d): "
-                    "[UNITS] must come before the values",
-                    kname, mft_vehicle_param_info_get(ps->first_dim_id)->name, ps->first_dim_line);
-    mft_status st = note_seen(ps, &ps->seen_str[sid], kname);
-    if (st != MFT_OK)
-        return st;
-    mft_units trial = ps->units;
-    if (!mft_units_set(&trial, dim, value))
-        return fail(ps, MFT_ERR_UNIT, ps->line, "unknown unit of %s: '%.*s%s' (known: %s)", kname,
-                    MFT_SPAN_QUOTE(value), mft_units_known(dim));
-    char msg[256];
-    st = store_text(ps->vp, sid, value, msg, sizeof msg);
-    if (st != MFT_OK)
-        return fail(ps, st, ps->line, "%s", msg);
-    ps->units = trial;
-    return MFT_OK;
+    if (sid == MFT_VS_FILE_TYPE && v.n <= MFT_VEH_STR_MAX - 1 && !mft_span_ieq(v, "veh"))
+        return mft_keyed_fail(rd, MFT_ERR_VALUE, rd->line,
+                              "FILE_TYPE = '%.*s%s': not a vehicle file (FILE_TYPE = 'veh')",
+                              MFT_SPAN_QUOTE(v));
+    mft_status st = mft_keyed_text(rd, str_ptr(vp, sid), MFT_VEH_STR_MAX, key, v);
+    if (st == MFT_OK)
+        vp->given_str[sid] = 1;
+    return st;
 }
 
 static mft_status on_key(veh_parser *ps, span key, span value, int quoted)
 {
     char kbuf[VEH_KEY_MAX];
-    int key_fits = key.n < sizeof kbuf;
-    size_t kn = key_fits ? key.n : sizeof kbuf - 1;
-    memcpy(kbuf, key.s, kn);
-    kbuf[kn] = '\0';
+    int key_fits = mft_span_copy(key, kbuf, sizeof kbuf);
+    span sec = ps->rd.section;
 
     int dim = mft_units_dim(key);
     if (dim >= 0) {
-        if (!ps->in_units)
-            return fail(ps, MFT_ERR_SYNTAX, ps->line,
-                        "%s is a unit of the file: it belongs in [UNITS]", kbuf);
-        return set_unit(ps, dim, value);
+        if (!ps->rd.in_units)
+            return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                                  "%s is a unit of the file: it belongs in [UNITS]", kbuf);
+        int sid = unit_str_id[dim];
+        mft_status st =
+            mft_keyed_unit(&ps->rd, dim, span_of(mft_units_key(dim)), value, &ps->seen_str[sid]);
+        return st == MFT_OK ? store_text(&ps->rd, ps->vp, sid, value) : st;
     }
     int id = key_fits ? mft_vehicle_param_find(kbuf) : -1;
     if (id >= 0)
         return set_number(ps, id, value, quoted);
     int sid = key_fits ? mft_vehicle_str_find(kbuf) : -1;
     if (sid >= 0) {
-        mft_status st = note_seen(ps, &ps->seen_str[sid], str_info[sid].name);
+        mft_status st = mft_keyed_seen(&ps->rd, &ps->seen_str[sid], str_info[sid].name);
         if (st != MFT_OK)
             return st;
         check_section(ps, str_info[sid].name, str_info[sid].section);
-        char msg[256];
-        st = store_text(ps->vp, sid, value, msg, sizeof msg);
-        return st == MFT_OK ? st : fail(ps, st, ps->line, "%s", msg);
+        return store_text(&ps->rd, ps->vp, sid, value);
     }
-    if (ps->section.n == 0)
-        return fail(ps, MFT_ERR_SYNTAX, ps->line,
-                    "unknown key %s%s (before any section): not a key of a vehicle file", kbuf,
-                    key_fits ? "" : "...");
-    return fail(ps, MFT_ERR_SYNTAX, ps->line, "unknown key %s%s in [%.*s%s]", kbuf,
-                key_fits ? "" : "...", MFT_SPAN_QUOTE(ps->section));
+    if (sec.n == 0)
+        return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                              "unknown key %s%s (before any section): not a key of a vehicle file",
+                              kbuf, key_fits ? "" : "...");
+    return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line, "unknown key %s%s in [%.*s%s]",
+                          kbuf, key_fits ? "" : "...", MFT_SPAN_QUOTE(sec));
 }
 
 static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *err)
 {
     veh_parser *ps = user;
-    (void)err; /* the same as ps->err */
-    ps->line = it->line;
+    (void)err; /* the same as ps->rd.err */
+    ps->rd.line = it->line;
     switch (it->kind) {
     case MFT_PROP_SECTION:
         if (!is_known_section(it->section)) {
             char list[256];
             section_list(list, sizeof list);
-            return fail(ps, MFT_ERR_SYNTAX, ps->line,
-                        "unknown section [%.*s%s] (a vehicle file has %s)",
-                        MFT_SPAN_QUOTE(it->section), list);
+            return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                                  "unknown section [%.*s%s] (a vehicle file has %s)",
+                                  MFT_SPAN_QUOTE(it->section), list);
         }
-        ps->section = it->section;
-        ps->in_units = mft_span_ieq(it->section, "UNITS");
+        mft_keyed_item(&ps->rd, it);
         return MFT_OK;
     case MFT_PROP_KEY:
         return on_key(ps, it->key, it->value, it->quoted);
     case MFT_PROP_TABLE:
     case MFT_PROP_ROW:
     default:
-        return fail(ps, MFT_ERR_SYNTAX, ps->line, "'%.*s%s': a vehicle file has no tables",
-                    MFT_SPAN_QUOTE(it->value));
+        return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                              "'%.*s%s': a vehicle file has no tables", MFT_SPAN_QUOTE(it->value));
     }
 }
 
@@ -554,11 +456,11 @@ static mft_status finish(veh_parser *ps, int check_files)
         int line = id >= MFT_VEHICLE_PARAM_COUNT ? ps->seen_str[id - MFT_VEHICLE_PARAM_COUNT]
                    : id >= 0                     ? ps->seen[id]
                                                  : 0;
-        return fail(ps, st, line, "%s", msg);
+        return mft_keyed_fail(&ps->rd, st, line, "%s", msg);
     }
     relation r;
     if (check_relations(ps->vp, &r))
-        return fail(ps, MFT_ERR_VALUE, relation_line(ps, &r), "%s", r.msg);
+        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, relation_line(ps, &r), "%s", r.msg);
     if (!check_files)
         return MFT_OK;
     const int tyre_ids[2] = {MFT_VS_TYRE_F, MFT_VS_TYRE_R};
@@ -566,12 +468,13 @@ static mft_status finish(veh_parser *ps, int check_files)
         int sid = tyre_ids[k];
         char path[VEH_PATH_MAX];
         if (!tyre_path(ps->vp, sid, path, sizeof path))
-            return fail(ps, MFT_ERR_VALUE, ps->seen_str[sid], "%s: path too long",
-                        str_info[sid].name);
+            return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->seen_str[sid], "%s: path too long",
+                                  str_info[sid].name);
         FILE *f = fopen(path, "rb");
         if (!f)
-            return fail(ps, MFT_ERR_IO, ps->seen_str[sid], "%s%s: cannot open the tyre file '%s'",
-                        str_info[sid].name, ps->seen_str[sid] ? "" : " (default)", path);
+            return mft_keyed_fail(&ps->rd, MFT_ERR_IO, ps->seen_str[sid],
+                                  "%s%s: cannot open the tyre file '%s'", str_info[sid].name,
+                                  ps->seen_str[sid] ? "" : " (default)", path);
         fclose(f);
     }
     return MFT_OK;
@@ -593,18 +496,23 @@ static int set_dir(mft_vehicle_params *vp, const char *name)
     return 1;
 }
 
+/* A missing argument of the readers: vp (when there is one) is left at the defaults. */
+static mft_status bad_argument(mft_vehicle_params *vp, const char *where, const char *what,
+                               mft_error *err)
+{
+    mft_error_set(err, MFT_ERR_ARGUMENT, where, 0, "%s", what);
+    if (vp)
+        mft_vehicle_params_default(vp);
+    return MFT_ERR_ARGUMENT;
+}
+
 static mft_status parse_impl(const char *text, size_t len, const char *name,
                              const mft_tir_options *opts, mft_vehicle_params *vp, mft_error *err,
                              int check_files)
 {
     const char *nm = (name && name[0]) ? name : VEH_MEMORY_NAME;
-    if (!vp || (!text && len)) {
-        mft_error_set(err, MFT_ERR_ARGUMENT, nm, 0, "%s",
-                      !vp ? "no vehicle parameters" : "no text");
-        if (vp)
-            mft_vehicle_params_default(vp);
-        return MFT_ERR_ARGUMENT;
-    }
+    if (!vp || (!text && len))
+        return bad_argument(vp, nm, !vp ? "no vehicle parameters" : "no text", err);
     mft_vehicle_params_default(vp);
     if (name && !set_dir(vp, name)) {
         mft_error_set(err, MFT_ERR_ARGUMENT, nm, 0, "directory name longer than %d bytes",
@@ -613,12 +521,8 @@ static mft_status parse_impl(const char *text, size_t len, const char *name,
     }
     veh_parser ps;
     memset(&ps, 0, sizeof ps);
-    ps.name = nm;
-    ps.opts = opts;
+    mft_keyed_init(&ps.rd, nm, opts, err, VEH_STRICT);
     ps.vp = vp;
-    ps.err = err;
-    ps.section = (span){"", 0};
-    mft_units_init(&ps.units);
     mft_status st = mft_propfile_parse(text, len, nm, on_item, &ps, err);
     if (st == MFT_OK)
         st = finish(&ps, check_files);
@@ -633,24 +537,21 @@ mft_status mft_vehicle_parse(const char *text, size_t len, const char *name,
     return parse_impl(text, len, name, opts, vp, err, 0);
 }
 
+/* The text of a vehicle file that mft_vehicle_load read (user: the set). */
+static mft_status parse_loaded(const char *text, size_t len, const char *name,
+                               const mft_tir_options *opts, void *user, mft_error *err)
+{
+    return parse_impl(text, len, name, opts, user, err, 1);
+}
+
 mft_status mft_vehicle_load(const char *path, const mft_tir_options *opts, mft_vehicle_params *vp,
                             mft_error *err)
 {
-    if (!path || !vp) {
-        mft_error_set(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
-                      !vp ? "no vehicle parameters" : "no file name");
-        if (vp)
-            mft_vehicle_params_default(vp);
-        return MFT_ERR_ARGUMENT;
-    }
+    if (!path || !vp)
+        return bad_argument(vp, path ? path : "", !vp ? "no vehicle parameters" : "no file name",
+                            err);
     mft_vehicle_params_default(vp);
-    char *buf = NULL;
-    size_t len = 0;
-    mft_status st = mft_propfile_read(path, VEH_MAX_FILE_BYTES, "vehicle file", &buf, &len, err);
-    if (st == MFT_OK)
-        st = parse_impl(buf, len, path, opts, vp, err, 1);
-    mft_propfile_free(buf);
-    return st;
+    return mft_propfile_load(path, VEH_MAX_FILE_BYTES, "vehicle file", parse_loaded, opts, vp, err);
 }
 
 /* ---- --set ----------------------------------------------------------------------------------- */
@@ -715,11 +616,11 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         char old[MFT_VEH_STR_MAX];
         unsigned char old_given = vp->given_str[sid];
         memcpy(old, str_ptr(vp, sid), sizeof old);
-        mft_status st = store_text(vp, sid, value, msg, sizeof msg);
+        mft_keyed_reader rd; /* the text's own checks report "--set ...: message" */
+        mft_keyed_init(&rd, where, NULL, err, VEH_STRICT);
+        mft_status st = store_text(&rd, vp, sid, value);
         if (st == MFT_OK && (st = mft_vehicle_check(vp, NULL)) != MFT_OK)
             mft_vehicle_check(vp, err);
-        else if (st != MFT_OK)
-            mft_error_set(err, st, where, 0, "%s", msg);
         if (st != MFT_OK) {
             memcpy(str_ptr(vp, sid), old, sizeof old);
             vp->given_str[sid] = old_given;
@@ -728,15 +629,11 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         }
         return st;
     }
-    if (quoted) {
-        mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s = '%.*s%s' is text, a number is expected",
-                      kname, MFT_SPAN_QUOTE(value));
-        return MFT_ERR_VALUE;
-    }
     double v = 0;
-    mft_number_status ns = mft_propfile_number(value, 0, &v);
-    if (ns != MFT_NUMBER_OK) {
-        number_message(ns, kname, value, mft_vehicle_param_info_get(id)->unit, msg, sizeof msg);
+    mft_number_status ns = quoted ? MFT_NUMBER_OK : mft_propfile_number(value, 0, &v);
+    if (quoted || ns != MFT_NUMBER_OK) {
+        if (!mft_keyed_number_message(ns, quoted, kname, value, msg, sizeof msg))
+            number_message(ns, kname, value, mft_vehicle_param_info_get(id)->unit, msg, sizeof msg);
         mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", msg);
         return MFT_ERR_VALUE;
     }
@@ -771,7 +668,7 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
     char path[2][VEH_PATH_MAX];
     for (int k = 0; k < 2; ++k) {
         const char *t = str_cptr(vp, ids[k]);
-        if (bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
+        if (mft_bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
             !tyre_path(vp, ids[k], path[k], sizeof path[k])) {
             mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s: %s", str_info[ids[k]].name,
                           t[0] ? "path too long" : "no tyre file given");
@@ -794,84 +691,39 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
 
 /* ---- the writer ------------------------------------------------------------------------------ */
 
-typedef struct emitter {
-    char *buf;
-    size_t size, len;
-} emitter;
-
-static void emit(emitter *em, const char *fmt, ...) MFT_PRINTF(2, 3);
-static void emit(emitter *em, const char *fmt, ...)
+static mft_status format_all(const void *data, mft_emitter *em, mft_error *err)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    int room = em->len < em->size;
-    int n = vsnprintf(room ? em->buf + em->len : NULL, room ? em->size - em->len : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0)
-        em->len += (size_t)n;
-}
-
-static mft_status emit_text(emitter *em, const char *key, const char *s, size_t n, const char *doc,
-                            mft_error *err)
-{
-    int has_single = memchr(s, '\'', n) != NULL, has_double = memchr(s, '"', n) != NULL;
-    if ((has_single && has_double) || memchr(s, '\n', n) || memchr(s, '\r', n)) {
-        mft_error_set(err, MFT_ERR_VALUE, "", 0,
-                      "%s: text with both quote characters or a line break cannot be written", key);
-        return MFT_ERR_VALUE;
-    }
-    char q = has_single ? '"' : '\'';
-    emit(em, "%-*s = %c%.*s%c  $ %s\n", VEH_KEY_WIDTH, key, q, (int)n, s, q, doc);
-    return MFT_OK;
-}
-
-static mft_status format_all(const mft_vehicle_params *vp, emitter *em, mft_error *err)
-{
-    emit(em,
-         "$ Vehicle property file written by mftyre %d.%d.%d: SI units, every key of "
-         "vehicle.def\n",
-         MFT_VERSION_MAJOR, MFT_VERSION_MINOR, MFT_VERSION_PATCH);
-    const char *done[MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT];
-    int ndone = 0;
-    for (int row = 0; row < MFT_VEHICLE_STR_COUNT + MFT_VEHICLE_PARAM_COUNT; ++row) {
-        const char *sec = row < MFT_VEHICLE_STR_COUNT
-                              ? str_info[row].section
-                              : mft_vehicle_param_info_get(row - MFT_VEHICLE_STR_COUNT)->section;
-        int seen = 0;
-        for (int k = 0; k < ndone && !seen; ++k)
-            seen = strcmp(done[k], sec) == 0;
-        if (seen)
-            continue;
-        done[ndone++] = sec;
-        emit(em, "[%s]\n", sec);
+    const mft_vehicle_params *vp = data;
+    mft_emit_banner(em, "Vehicle property file", "SI units, every key of vehicle.def");
+    const char *secs[VEH_ROWS];
+    int nsec = mft_table_sections(row_section, VEH_ROWS, secs);
+    for (int j = 0; j < nsec; ++j) {
+        const char *sec = secs[j];
+        mft_emit(em, "[%s]\n", sec);
         for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
             if (strcmp(str_info[i].section, sec) != 0)
                 continue;
             const char *s = str_cptr(vp, i);
-            size_t n = bounded_len(s, MFT_VEH_STR_MAX);
+            size_t n = mft_bounded_len(s, MFT_VEH_STR_MAX);
             for (int d = 0; d < MFT_DIM_COUNT; ++d)
                 if (unit_str_id[d] == i && !mft_units_is_si(d, mft_span_trim((span){s, n}))) {
                     s = mft_units_si_name(d); /* the numbers are SI whatever the file was in */
                     n = strlen(s);
                 }
-            mft_status st = emit_text(em, str_info[i].name, s, n, str_info[i].doc, err);
+            mft_status st = mft_emit_text(em, VEH_KEY_WIDTH, str_info[i].name, s, n, err);
             if (st != MFT_OK)
                 return st;
+            mft_emit(em, "  $ %s\n", str_info[i].doc);
         }
         for (int i = 0; i < MFT_VEHICLE_PARAM_COUNT; ++i) {
             const mft_vehicle_param_info *info = mft_vehicle_param_info_get(i);
             if (strcmp(info->section, sec) != 0)
                 continue;
-            double v = *mft_vehicle_param_cptr(vp, i);
-            if (!isfinite(v)) {
-                mft_error_set(err, MFT_ERR_VALUE, "", 0,
-                              "%s = %g is not finite and cannot be written", info->name, v);
-                return MFT_ERR_VALUE;
-            }
-            char num[64];
-            mft_propfile_format_double(v, num, sizeof num);
-            emit(em, "%-*s = %-22s $ %s: %s\n", VEH_KEY_WIDTH, info->name, num, info->unit,
-                 info->doc);
+            mft_status st = mft_emit_number(em, VEH_KEY_WIDTH, info->name,
+                                            *mft_vehicle_param_cptr(vp, i), VEH_VALUE_WIDTH, err);
+            if (st != MFT_OK)
+                return st;
+            mft_emit(em, " $ %s: %s\n", info->unit, info->doc);
         }
     }
     return MFT_OK;
@@ -879,42 +731,8 @@ static mft_status format_all(const mft_vehicle_params *vp, emitter *em, mft_erro
 
 mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft_error *err)
 {
-    if (!path || !vp) {
-        mft_error_set(err, MFT_ERR_ARGUMENT, path ? path : "", 0, "%s",
-                      !vp ? "no vehicle parameters" : "no file name");
-        return MFT_ERR_ARGUMENT;
-    }
-    emitter em = {NULL, 0, 0};
-    mft_status st = format_all(vp, &em, err);
-    if (st != MFT_OK) {
-        if (err)
-            snprintf(err->file, sizeof err->file, "%s", path);
-        return st;
-    }
-    char *buf = malloc(em.len + 1);
-    if (!buf) {
-        mft_error_set(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", em.len + 1);
-        return MFT_ERR_NOMEM;
-    }
-    size_t len = em.len;
-    em = (emitter){buf, len + 1, 0};
-    format_all(vp, &em, err);
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        mft_error_set(err, MFT_ERR_IO, path, 0, "cannot create: %s", strerror(errno));
-        free(buf);
-        return MFT_ERR_IO;
-    }
-    int bad = fwrite(buf, 1, len, f) != len || ferror(f);
-    int write_errno = errno;
-    if (fclose(f) != 0 && !bad) {
-        bad = 1;
-        write_errno = errno;
-    }
-    free(buf);
-    if (bad) {
-        mft_error_set(err, MFT_ERR_IO, path, 0, "cannot write: %s", strerror(write_errno));
-        return MFT_ERR_IO;
-    }
-    return MFT_OK;
+    if (!path || !vp)
+        return bad_argument(NULL, path ? path : "", !vp ? "no vehicle parameters" : "no file name",
+                            err);
+    return mft_emit_file(path, format_all, vp, err);
 }
