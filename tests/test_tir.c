@@ -94,8 +94,8 @@ static int same_params(const mft_params *a, const mft_params *b, int units_too, 
     for (int i = 0; i < MFT_PARAM_STR_COUNT; ++i) {
         if (!units_too && strcmp(mft_param_str_info_get(i)->section, "UNITS") == 0)
             continue;
-        const char *sa = mft_param_str_ptr((mft_params *)a, i);
-        const char *sb = mft_param_str_ptr((mft_params *)b, i);
+        const char *sa = mft_param_str_cptr(a, i);
+        const char *sb = mft_param_str_cptr(b, i);
         if (strcmp(sa, sb) != 0) {
             fprintf(stderr, "%s: %s differs: '%s' vs '%s'\n", what, mft_param_str_info_get(i)->name,
                     sa, sb);

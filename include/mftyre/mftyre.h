@@ -185,6 +185,8 @@ MFT_API double *mft_param_ptr(mft_params *p, int id);
 MFT_API const double *mft_param_cptr(const mft_params *p, int id);
 /// Address of the field of text key id in p (NULL when out of range).
 MFT_API char *mft_param_str_ptr(mft_params *p, int id);
+/// Read-only address of the field of text key id in p (NULL when out of range).
+MFT_API const char *mft_param_str_cptr(const mft_params *p, int id);
 
 /// Derives model (from FITTYP) and tyreside (from TYRESIDE, case-insensitive) and checks that
 /// every key the model uses is finite. MFT_ERR_MODEL names the FITTYP (PAC2002 files have none,

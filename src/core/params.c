@@ -162,6 +162,13 @@ char *mft_param_str_ptr(mft_params *p, int id)
     return (char *)p + param_str_offset[id];
 }
 
+const char *mft_param_str_cptr(const mft_params *p, int id)
+{
+    if (!p || id < 0 || id >= MFT_PARAM_STR_COUNT)
+        return NULL;
+    return (const char *)p + param_str_offset[id];
+}
+
 int mft_param_used(mft_model model, int turn_slip, int id)
 {
     const mft_param_info *info = mft_param_info_get(id);

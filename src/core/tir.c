@@ -386,7 +386,7 @@ mft_status mft_tir_load(const char *path, const mft_tir_options *opts, mft_param
 static const char *si_unit_name(const mft_params *p, int d, size_t *n)
 {
     /* mft_param_str_ptr wants a mutable set; it is only read here. */
-    const char *s = mft_param_str_ptr((mft_params *)p, unit_str_id[d]);
+    const char *s = mft_param_str_cptr(p, unit_str_id[d]);
     size_t len = mft_bounded_len(s, MFT_STR_MAX);
     if (mft_units_is_si(d, mft_span_trim((span){s, len})) && !memchr(s, '\'', len) &&
         !memchr(s, '"', len)) {
@@ -419,7 +419,7 @@ static mft_status format_all(const void *data, mft_emitter *em, mft_error *err)
             const mft_param_str_info *info = mft_param_str_info_get(i);
             if (strcmp(info->section, sec) != 0)
                 continue;
-            const char *s = mft_param_str_ptr((mft_params *)p, i);
+            const char *s = mft_param_str_cptr(p, i);
             size_t n = mft_bounded_len(s, MFT_STR_MAX);
             for (int d = 0; d < MFT_DIM_COUNT; ++d)
                 if (unit_str_id[d] == i)
