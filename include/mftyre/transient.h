@@ -118,6 +118,11 @@ MFT_API mft_status mft_transient_step_with(mft_transient *s, const mft_params *p
                                            const mft_transient_input *in, const mft_output *model,
                                            mft_input *out, mft_error *err);
 
+/// The relaxation lengths (m) the transient dynamics use for an mft_eval output: its sigmax,
+/// sigmay, else Kxk/Cx, Kya/Cy (an MF 5.2 file with PTX1 = 0), at least MFT_TRANSIENT_SIGMA_MIN.
+MFT_API void mft_transient_relaxation_lengths(const mft_output *model, double *sigmax,
+                                              double *sigmay);
+
 /// MFeval's smooth low-speed weight of the residual moments: 1 - 0.5*(1 + cos(pi*Vx/VXLOW)) for
 /// |Vx| <= VXLOW, else 1 (Pacejka 2012 (9.126)). 0 at standstill. A file with VXLOW <= 0 gets
 /// MFeval's default 1 m/s here and in the transient dynamics.

@@ -823,13 +823,14 @@ static void check_domains(report *r, const grid *g, mft_model model, double Fz0_
 
 /* --- turn slip (modes xx2) --------------------------------------------------------------------
  * The groups the evaluator leaves without turn-slip effect when the file has no data for them
- * (mf.c, turn_slip_data; docs/mfeval-choices.md), and the one division by 1 - eps_gamma. */
+ * (mf_factors.h, mf_turn_slip_*_data; docs/mfeval-choices.md), and the one division by 1 -
+ * eps_gamma. */
 static void check_turn_slip(report *r, const grid *g, double Fz0_prime)
 {
     const mft_params *p = g->p;
-    const int shift = p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0);
-    const int kz = !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0);
-    const int spin = p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && kz;
+    const int shift = mf_turn_slip_shift_data(p);
+    const int kz = mf_turn_slip_kzgr0_data(p);
+    const int spin = mf_turn_slip_spin_data(p);
     if (!shift)
         add_issue(r, MFT_CHECK_WARNING, p->PHYP1 == 0 ? MFT_P_PHYP1 : MFT_P_PHYP2, "turn slip",
                   "%s: no data for the turn-slip shift SHyp (4.80, 4.85-4.88; MFeval: NaN); in "

@@ -54,7 +54,8 @@ typedef struct mf_point {
     double Vcx, P, omega, phi, epsilong;
     int low_speed;
     /* turn slip with the file's data for the lateral shift SHyp and the spin moment of Mz;
-     * without it the factor has no turn-slip effect (turn_slip_data, docs/mfeval-choices.md) */
+     * without it the factor has no turn-slip effect (mf_turn_slip_*_data, docs/mfeval-choices.md)
+     */
     int ts_shift, ts_spin;
     double reduction_smooth;
     /* calculateBasic */
@@ -190,26 +191,14 @@ static void process_inputs(const mft_params *p, const mft_input *in, mft_mode mo
     basic_quantities(p, mode, c, tan_alpha);
 }
 
-/* Which turn-slip groups have data. A file fitted without turn-slip measurements leaves their
- * coefficients 0, and then MFeval's equations are 0/0 (NaN): BHyp (4.88) divides by CHyp DHyp,
- * DDrp (4.94) by sin(pi/2 QDRP1), zeta7 by Drp, which is identically 0 when Kzgr0 (4.99) or
- * Mzp_inf (4.95) is. Such a group has no turn-slip effect: SHy and Mzr are those of the modes
- * without turn slip (zeta0 = zeta4 = 1; zeta0 = zeta7 = zeta8 = 1), the other turn-slip factors
- * (zeta1-3, 5, 6), which have their own data, stay. mft_check_params names the keys. */
-static void turn_slip_data(const mft_params *p, int *shift, int *spin)
-{
-    *shift = p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0); /* CHyp, DHyp (4.85), (4.86) */
-    *spin = p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && /* (4.94) */
-            !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0);       /* (4.99) */
-}
-
 /* Spin phi for turn slip (4.75)-(4.76), after omega is known. Vc' is the speed of the contact
  * centre (as the equation manual has it), kept at least VXLOW (text p. 184). z up: no minus
  * sign on the camber term (MFeval). */
 static void turn_slip_spin(mf_point *c)
 {
     const mft_params *p = c->p;
-    turn_slip_data(p, &c->ts_shift, &c->ts_spin);
+    c->ts_shift = mf_turn_slip_shift_data(p); /* no data: no turn-slip effect (mf_factors.h) */
+    c->ts_spin = mf_turn_slip_spin_data(p);
     c->epsilong = p->PECP1 * (1 + p->PECP2 * c->dfz); /* (4.90) */
     const double Vsy = -c->tan_alpha * fabs(c->Vcx);
     double Vc_prime = sqrt(c->Vcx * c->Vcx + Vsy * Vsy);

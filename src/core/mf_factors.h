@@ -172,6 +172,27 @@ static inline double mf_camber_deflection(const mft_params *p, double Rl, double
            p->Q_CAM3 * rho_zfr * fabs(gamma);
 }
 
+/* Which turn-slip groups of a file have data (docs/mfeval-choices.md 3a). A file fitted without
+ * turn-slip measurements leaves their coefficients 0, and MFeval's equations are then 0/0: BHyp
+ * (4.88) divides by CHyp DHyp, DDrp (4.94) by sin(pi/2 QDRP1), zeta7 by Drp, which is identically
+ * 0 when Kzgr0 (4.99) or Mzp_inf (4.95) is. A group without data has no turn-slip effect. One
+ * copy for the evaluator (mf.c), its lanes (mf_simd_impl.h) and the checks (checks.c). */
+static inline int mf_turn_slip_shift_data(const mft_params *p)
+{
+    return p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0); /* CHyp, DHyp (4.85), (4.86) */
+}
+
+static inline int mf_turn_slip_kzgr0_data(const mft_params *p)
+{
+    return !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0); /* (4.99) */
+}
+
+static inline int mf_turn_slip_spin_data(const mft_params *p)
+{
+    return p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && /* (4.94) */
+           mf_turn_slip_kzgr0_data(p);
+}
+
 /* MFeval's smooth low-speed reduction 1 - 0.5 (1 + cos(pi Vx / VXLOW)) for |Vx| <= VXLOW. */
 static inline double mf_low_speed_smooth(double Vx, double VXLOW)
 {

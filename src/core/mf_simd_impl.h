@@ -296,10 +296,9 @@ static void vctx_init(vctx *k, const mft_params *p, mft_mode mode)
     k->limits = mode.limits;
     k->alpha_star_mode = mode.alpha_star;
     k->turn_slip = mode.turn_slip;
-    /* mf.c turn_slip_data: a group whose coefficients are 0 has no turn-slip effect */
-    k->ts_shift = p->PHYP1 != 0 && (p->PHYP2 != 0 || p->PHYP3 != 0); /* (4.85), (4.86) */
-    k->ts_spin = p->QCRP1 != 0 && p->LMP != 0 && sin(0.5 * M_PI * p->QDRP1) != 0 && /* (4.94) */
-                 !(p->QDZ8 * p->QDZ9 == 0 && p->QDZ10 == 0 && p->QDZ11 == 0);       /* (4.99) */
+    /* a turn-slip group whose coefficients are 0 has no turn-slip effect (mf_factors.h) */
+    k->ts_shift = mf_turn_slip_shift_data(p);
+    k->ts_spin = mf_turn_slip_spin_data(p);
     k->mf52 = p->model == MFT_MODEL_MF52;
     k->mf62 = p->model == MFT_MODEL_MF62;
     k->Fz0_prime = p->LFZO * p->FNOMIN; /* (4.E1) */

@@ -143,6 +143,12 @@ static double relaxation_length(double sigma, double K, double C)
     return sigma > MFT_TRANSIENT_SIGMA_MIN ? sigma : MFT_TRANSIENT_SIGMA_MIN;
 }
 
+void mft_transient_relaxation_lengths(const mft_output *model, double *sigmax, double *sigmay)
+{
+    *sigmax = relaxation_length(model->sigmax, model->Kxk, model->Cx);
+    *sigmay = relaxation_length(model->sigmay, model->Kya, model->Cy);
+}
+
 /* Steady dynamics: the slips straight from the velocities. */
 static void steady_slips(mft_transient *s, const mft_transient_input *in, const mft_output *model,
                          mft_input *out)
@@ -168,8 +174,7 @@ typedef struct relax_use {
 static relax_use relaxation_in_use(const mft_transient *s, const mft_output *model)
 {
     relax_use r;
-    r.sx0 = relaxation_length(model->sigmax, model->Kxk, model->Cx);
-    r.sy0 = relaxation_length(model->sigmay, model->Kya, model->Cy);
+    mft_transient_relaxation_lengths(model, &r.sx0, &r.sy0);
     r.sx = r.sx0;
     r.sy = r.sy0;
     r.Kx = fabs(model->Kxk);

@@ -441,15 +441,6 @@ static dBodyID axle_body(const mft_ode_wheel *w)
     return 0;
 }
 
-/* The core's relaxation length rule (transient.c): the model's sigma, else K/C (an MF 5.2 file
- * with PTX1 = 0), floored. */
-static double relaxation_length(double sigma, double K, double C)
-{
-    if (!(sigma > 0.0) && C > 0.0)
-        sigma = fabs(K) / C;
-    return sigma > MFT_TRANSIENT_SIGMA_MIN ? sigma : MFT_TRANSIENT_SIGMA_MIN;
-}
-
 static double body_mass(dBodyID b)
 {
     dMass m;
@@ -715,10 +706,9 @@ static mft_status carry_deflection(mft_ode_wheel *w, const wheel_step *ws, mft_o
     mft_status status = mft_eval(p, &q, w->mode, at_load, err);
     if (status != MFT_OK)
         return status;
-    double sx0 = relaxation_length(st->out.sigmax, st->out.Kxk, st->out.Cx);
-    double sy0 = relaxation_length(st->out.sigmay, st->out.Kya, st->out.Cy);
-    double sx1 = relaxation_length(at_load->sigmax, at_load->Kxk, at_load->Cx);
-    double sy1 = relaxation_length(at_load->sigmay, at_load->Kya, at_load->Cy);
+    double sx0, sy0, sx1, sy1;
+    mft_transient_relaxation_lengths(&st->out, &sx0, &sy0);
+    mft_transient_relaxation_lengths(at_load, &sx1, &sy1);
     w->tr.kappa *= sx0 / sx1;
     w->tr.fed_kappa *= sx0 / sx1;
     w->tr.tan_alpha *= sy0 / sy1;
