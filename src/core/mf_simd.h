@@ -1,7 +1,7 @@
 /* mf_simd.h: the lane-parallel Magic Formula evaluator (private to the core; docs/simd.md).
  *
- * W operating points at once (W = 4 with AVX2, 8 with AVX-512), every branch of the scalar
- * evaluator (mf.c) as a lane mask. The instruction set is chosen at run time: the best one the
+ * W operating points at once (W = 4 with AVX2, 8 with AVX-512): the evaluator of mf_lanes.h,
+ * which mft_eval runs at W = 1, every data branch a lane mask. The instruction set is chosen at run time: the best one the
  * CPU has and the build compiled, or the one the environment variable MFT_SIMD names
  * ("scalar", "avx2", "avx512"; a level the machine lacks falls back to the next one down).
  * The scalar mft_eval stays the reference: docs/simd.md says how close the lanes agree. */
@@ -14,7 +14,7 @@
 
 /// Instruction-set levels of the evaluator, lowest first.
 typedef enum mf_simd_level {
-    MF_SIMD_SCALAR = 0, /* a loop of mft_eval */
+    MF_SIMD_SCALAR = 0, /* a loop of mft_eval (mf_lanes.h at W = 1) */
     MF_SIMD_AVX2 = 1,   /* 4 lanes (AVX2 + FMA) */
     MF_SIMD_AVX512 = 2, /* 8 lanes (AVX-512 F + DQ) */
     MF_SIMD_LEVEL_COUNT
@@ -55,6 +55,20 @@ void mf_simd_kernel_avx512(const mft_params *p, const mft_input *in, size_t n, m
 /// calls per point of sin, cos, tan, atan, exp, pow, sqrt, cbrt. Returns their sum.
 double mf_simd_floor_avx2(const mft_input *in, size_t n, const int *counts);
 double mf_simd_floor_avx512(const mft_input *in, size_t n, const int *counts);
+
+/// A level not compiled into this build: its kernel and floor exist but are never called
+/// (mf_simd_level_available says no).
+#define MF_SIMD_NOT_COMPILED(isa)                                                                  \
+    void mf_simd_kernel_##isa(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,   \
+                              mft_output *out)                                                     \
+    {                                                                                              \
+        (void)p, (void)in, (void)n, (void)mode, (void)out;                                         \
+    }                                                                                              \
+    double mf_simd_floor_##isa(const mft_input *in, size_t n, const int *counts)                   \
+    {                                                                                              \
+        (void)in, (void)n, (void)counts;                                                           \
+        return 0;                                                                                  \
+    }
 
 /// The same at a level (lowered to an available one; SCALAR: 0, nothing is called).
 double mf_simd_floor(mf_simd_level level, const mft_input *in, size_t n, const int *counts);

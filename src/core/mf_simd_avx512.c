@@ -1,14 +1,14 @@
-/* mf_simd_avx512.c: the lane-parallel evaluator with AVX-512 F + DQ, 8 lanes (mf_simd_impl.h).
- * Compiled with -mavx512f -mavx512dq (CMakeLists.txt, block "simd"); only run where the CPU has
- * them (mf_simd.c checks). -ffp-contract=off still holds: FMA is only used inside SLEEF. */
+/* mf_simd_avx512.c: the evaluator (mf_lanes.h) with AVX-512 F + DQ, 8 lanes. Compiled with
+ * -mavx512f -mavx512dq (CMakeLists.txt, block "simd"); only run where the CPU has them
+ * (mf_simd.c checks). -ffp-contract=off still holds: FMA is only used inside SLEEF. */
 #include "mf_simd.h"
 
 #if defined(MFT_SIMD_X86) && defined(__AVX512F__)
 #include <immintrin.h>
 
-#define MF_SIMD_W 8
-#define MF_SIMD_KERNEL mf_simd_kernel_avx512
-#define MF_SIMD_FLOOR mf_simd_floor_avx512
+#define MF_LANES 8
+#define MF_LANES_KERNEL mf_simd_kernel_avx512
+#define MF_LANES_FLOOR mf_simd_floor_avx512
 #define V_SQRT(x) ((vd)_mm512_sqrt_pd((__m512d)(x)))
 #define V_MOVEMASK(m) ((int)_mm512_movepi64_mask((__m512i)(m))) /* AVX-512 DQ */
 #if defined(MFT_HAVE_SLEEF)
@@ -16,30 +16,12 @@
 #define V_TAN(x) ((vd)Sleef_tand8_u10avx512f((__m512d)(x)))
 #define V_EXP(x) ((vd)Sleef_expd8_u10avx512f((__m512d)(x)))
 #define V_CBRT(x) ((vd)Sleef_cbrtd8_u10avx512f((__m512d)(x)))
-/* pow(x, y) = exp(y log x) for the model's x >= 0 (loads, pressures; log 0 = -inf gives
- * pow's 0 or inf): two 1-ulp calls, ~2x cheaper than SLEEF's pow, a few ulp (|y log x| < 2) */
+/* pow(x, y) = exp(y log x), as mf_simd_avx2.c */
 #define V_LOG(x) ((vd)Sleef_logd8_u10avx512f((__m512d)(x)))
 #define V_POW(x, y) V_EXP((y)*V_LOG(x))
 #endif
-#include "mf_simd_impl.h"
+#include "mf_lanes.h"
 
 #else
-/* not compiled for AVX-512: never called (mf_simd_level_available says no) */
-void mf_simd_kernel_avx512(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
-                           mft_output *out)
-{
-    (void)p;
-    (void)in;
-    (void)n;
-    (void)mode;
-    (void)out;
-}
-
-double mf_simd_floor_avx512(const mft_input *in, size_t n, const int *counts)
-{
-    (void)in;
-    (void)n;
-    (void)counts;
-    return 0;
-}
+MF_SIMD_NOT_COMPILED(avx512)
 #endif
