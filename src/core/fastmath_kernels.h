@@ -41,4 +41,3 @@ static inline FM_T FM_NAME(cos_kernel)(FM_T y, FM_T ylo)
         (FM_COS0 + FM_COS1 * u) + u2 * ((FM_COS2 + FM_COS3 * u) + u2 * (FM_COS4 + FM_COS5 * u));
     return w + (((1.0 - w) - h) + (u2 * p - y * ylo));
 }
-

@@ -37,8 +37,8 @@
 
 #if W == 1
 typedef double vd;
-typedef int64_t vm;       /* a mask: -1 (true) or 0 */
-#define LANE(x, l) (x)    /* lane l of a value (l is 0) */
+typedef int64_t vm;         /* a mask: -1 (true) or 0 */
+#define LANE(x, l) (x)      /* lane l of a value (l is 0) */
 #define VMASK(c) (-(vm)(c)) /* a comparison as a mask */
 #define VM_NONE ((vm)0)
 #elif W == 4 || W == 8

@@ -28,8 +28,7 @@ static inline vd mf_weighting(vd B, double C, vd E, vd x)
     return v_cos(C * mf_atan(B * x, E));
 }
 
-static inline vd mf_mux(const mft_params *p, vd dfz, vd dpi, vd gamma,
-                            double LMUX_star)
+static inline vd mf_mux(const mft_params *p, vd dfz, vd dpi, vd gamma, double LMUX_star)
 {
     return (p->PDX1 + p->PDX2 * dfz) * (1 + p->PPX3 * dpi + p->PPX4 * dpi * dpi) *
            (1 - p->PDX3 * gamma * gamma) * LMUX_star; /* (4.E13) */
@@ -46,8 +45,7 @@ static inline vd mf_Ex(const mft_params *p, vd dfz, vd kappax)
            p->LEX; /* (4.E14) */
 }
 
-static inline vd mf_muy(const mft_params *p, vd dfz, vd dpi, vd gamma_star,
-                            double LMUY_star)
+static inline vd mf_muy(const mft_params *p, vd dfz, vd dpi, vd gamma_star, double LMUY_star)
 {
     return (p->PDY1 + p->PDY2 * dfz) * (1 + p->PPY3 * dpi + p->PPY4 * dpi * dpi) *
            (1 - p->PDY3 * gamma_star * gamma_star) * LMUY_star; /* (4.E23) */
@@ -175,8 +173,7 @@ typedef struct mf_vz {
     vd speed;                    /* Q_V2 |omega| R0 / V0, the centrifugal stiffening */
 } mf_vz;
 
-static inline void mf_vz_init(mf_vz *z, const mft_params *p, vd omega, vd dpi, vd gamma,
-                              vd Romega)
+static inline void mf_vz_init(mf_vz *z, const mft_params *p, vd omega, vd dpi, vd gamma, vd Romega)
 {
     z->p = p;
     z->mf62 = p->model == MFT_MODEL_MF62;
@@ -241,8 +238,7 @@ static inline vd mf_vz_spring(const mf_vz *z, const mf_vz_terms *t, vd Fx, vd Fy
     const vd fy_term = p->Q_FCY == 0 ? vs(0) : t->pw * y;
     const vd corr = 1 + z->speed - mf_sq((p->Q_FCX * Fx) / Fz0) - fy_term * fy_term;
     const vd fcorr = corr * z->pressure;
-    const vd d_fy =
-        p->Q_FCY == 0 ? vs(0) : t->d_pw * y - t->pw * p->Q_FCY * t->d_Sfyg / Fz0;
+    const vd d_fy = p->Q_FCY == 0 ? vs(0) : t->d_pw * y - t->pw * p->Q_FCY * t->d_Sfyg / Fz0;
     const vd d_fcorr = -2 * fy_term * d_fy * z->pressure;
     *dFz = (d_fcorr * t->g + fcorr * t->d_g) * Fz0;
     return fcorr * t->g * Fz0;

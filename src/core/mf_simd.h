@@ -1,9 +1,10 @@
 /* mf_simd.h: the lane-parallel Magic Formula evaluator (private to the core; docs/simd.md).
  *
  * W operating points at once (W = 4 with AVX2, 8 with AVX-512): the evaluator of mf_lanes.h,
- * which mft_eval runs at W = 1, every data branch a lane mask. The instruction set is chosen at run time: the best one the
- * CPU has and the build compiled, or the one the environment variable MFT_SIMD names
- * ("scalar", "avx2", "avx512"; a level the machine lacks falls back to the next one down).
+ * which mft_eval runs at W = 1, every data branch a lane mask. The instruction set is chosen at
+ * run time: the best one the CPU has and the build compiled, or the one the environment
+ * variable MFT_SIMD names ("scalar", "avx2", "avx512"; a level the machine lacks falls back to
+ * the next one down).
  * The scalar mft_eval stays the reference: docs/simd.md says how close the lanes agree. */
 #ifndef MFTYRE_MF_SIMD_H
 #define MFTYRE_MF_SIMD_H

@@ -75,7 +75,7 @@ static double vz_spring(const mf_vz *z, double rho_zfr, double Fx, double Fy, in
     return Fz;
 }
 
-/* ---- the MF 6.2 loaded radius where Newton's method leaves its path --------------------------- */
+/* ---- the MF 6.2 loaded radius where Newton's method leaves its path ------------------------ */
 
 static double fz62(const mf_vz *z, const mf_vertical_point *v, double Rl, double *rho_out)
 {
@@ -116,8 +116,8 @@ static int scan_bracket(const mf_vz *z, const mf_vertical_point *v, double Fz, d
  * in about 1 % of points and sometimes lands on a root above R_omega, where only the camber
  * term deflects the tyre: see docs/mfeval-choices.md.) When even Rl = R_omega gives more load
  * than Fz (light load and camber), the tyre sits at R_omega. */
-void mf_rl62_bracket(const mft_params *p, const mf_vertical_point *v, double guess_rho,
-                     double *rho, double *Rl, double *Cz, unsigned *flags)
+void mf_rl62_bracket(const mft_params *p, const mf_vertical_point *v, double guess_rho, double *rho,
+                     double *Rl, double *Cz, unsigned *flags)
 {
     mf_vz zs, *z = &zs;
     mf_vz_init(z, p, v->omega, v->dpi, v->gamma, v->Romega);

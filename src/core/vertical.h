@@ -33,7 +33,7 @@ typedef struct mf_vertical_point {
 /// MF 6.1 deflection guess_rho (>= 1e-4 R0) left the falling branch of Fz(Rl): a bracket
 /// walked down from the guess (or found by a scan of the whole 0 < Rl <= R_omega), then regula
 /// falsi. *flags gets MFT_LIM_RL_UNCONVERGED when no root is found.
-void mf_rl62_bracket(const mft_params *p, const mf_vertical_point *v, double guess_rho,
-                     double *rho, double *Rl, double *Cz, unsigned *flags);
+void mf_rl62_bracket(const mft_params *p, const mf_vertical_point *v, double guess_rho, double *rho,
+                     double *Rl, double *Cz, unsigned *flags);
 
 #endif
