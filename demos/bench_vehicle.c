@@ -89,7 +89,7 @@ static int car_create(bench_car *c, const mft_vehicle_params *vp, const mft_para
         return 0;
     }
     /* Left turn from the origin heading +x: the centre is R to the left. */
-    c->path.is_circle = 1;
+    c->path.is_circle = true;
     c->path.cx = 0;
     c->path.cy = CIRCLE_RADIUS;
     c->path.radius = CIRCLE_RADIUS;

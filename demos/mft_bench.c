@@ -219,9 +219,12 @@ static int load(const char *dir, const char *name, mft_params *p)
 }
 
 #ifdef MFT_BENCH_WHEEL
+static double wheel_step_ns; /* the wheel-step: line, for wheels4-step's ratio */
 static void report_wheel(const char *name, double ns)
 {
     printf("%s: %.1f ns\n", name, ns);
+    if (strcmp(name, "wheel-step") == 0)
+        wheel_step_ns = ns;
 }
 #endif
 #ifdef MFT_BENCH_VEHICLE
@@ -266,8 +269,9 @@ static double measure_batch(bench_fn fn, bench_ctx *c)
 #include "mftyre/ode.h"
 
 /* wheels4-step: a vehicle's four wheels stepped by one mft_ode_wheels_step, per wheel, against
- * the same four wheels stepped one by one, in one run (four wheels on a plane with different
- * combined-slip points, no dWorldStep: every pass sees the same points). */
+ * the same four wheels stepped one by one and against wheel-step, in one run (four wheels of one
+ * tyre mounted left, right, left, right on a plane with different combined-slip points, no
+ * dWorldStep: every pass sees the same points; one vector evaluation of the four tyres). */
 typedef struct wheels4 {
     mft_ode_wheel *w[4];
     dBodyID b[4];
@@ -316,6 +320,7 @@ static void bench_wheels4(const mft_params *tyre)
         mft_ode_wheel_def def = mft_ode_wheel_def_default();
         def.body = r.b[k];
         def.params = tyre;
+        def.side = k % 2 ? MFT_SIDE_RIGHT : MFT_SIDE_LEFT;
         def.ground_space = space;
         r.w[k] = mft_ode_wheel_create(&def, NULL);
         ok &= r.w[k] != NULL;
@@ -328,8 +333,9 @@ static void bench_wheels4(const mft_params *tyre)
         r.together = 1;
         const double four = measure(pass_wheels4, &c);
         printf("wheels4-step: %.1f ns per wheel (%.2f x the same wheels stepped one by one, "
-               "%.1f ns)\n",
-               four, one > 0 ? four / one : 0.0, one);
+               "%.1f ns; %.2f x wheel-step)\n",
+               four, one > 0 ? four / one : 0.0, one,
+               wheel_step_ns > 0 ? four / wheel_step_ns : 0.0);
     }
     for (int k = 0; k < 4; ++k)
         mft_ode_wheel_destroy(r.w[k]);

@@ -588,7 +588,7 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
     mode.side = side;
-    mode.want_iKya = 1;
+    mode.want_iKya = true;
 
     mft_params params;
     mft_tir_options opts = {print_warning, NULL};

@@ -227,7 +227,7 @@ static void json_str(mft_json *w, const char *key, const char *s)
     mft_json_string(w, s ? s : "");
 }
 
-static void json_bool(mft_json *w, const char *key, int b)
+static void json_bool(mft_json *w, const char *key, bool b)
 {
     mft_json_key(w, key);
     mft_json_bool(w, b);

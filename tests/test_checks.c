@@ -47,7 +47,7 @@ static void base(mft_params *p)
     p->QDZ10 = BASE_QDZ10;
     p->PTY2 = BASE_PTY2;
     p->FITTYP = 61;
-    p->given[MFT_P_FITTYP] = 1;
+    p->given[MFT_P_FITTYP] = true;
     ranges_given(p, 1);
     mft_error err;
     CHECK_INT(mft_params_finalize(p, &err), MFT_OK);
@@ -431,13 +431,13 @@ static void test_defaults_only(void)
     is = expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PPX3, PRESMAX given");
     if (is)
         CHECK(strstr(is->reason, "default") == NULL);
-    p.given[MFT_P_PRESMAX] = 0; /* trusted pressures: PRESMIN..NOMPRES */
+    p.given[MFT_P_PRESMAX] = false; /* trusted pressures: PRESMIN..NOMPRES */
     is = expect_one(&p, "Dx", NULL, MFT_CHECK_WARNING, "PPX3, PRESMAX default");
     if (is)
         CHECK_STR_CONTAINS(is->reason, "[defaults: PRESMAX]");
     /* A defaulted bound that is not involved changes nothing. */
-    p.given[MFT_P_PRESMAX] = 1;
-    p.given[MFT_P_KPUMIN] = p.given[MFT_P_KPUMAX] = 0;
+    p.given[MFT_P_PRESMAX] = true;
+    p.given[MFT_P_KPUMIN] = p.given[MFT_P_KPUMAX] = false;
     expect_one(&p, "Dx", NULL, MFT_CHECK_ERROR, "PPX3, KPU default");
 
     /* Negative friction at the nominal point fails over any range: an error, no note. */
@@ -452,7 +452,7 @@ static void test_defaults_only(void)
      * loads end at Fz0 = 4000 N. */
     base(&p);
     set(&p, "PDX2", -1.0);
-    p.given[MFT_P_FZMAX] = 0;
+    p.given[MFT_P_FZMAX] = false;
     is = expect_one(&p, "Dx", NULL, MFT_CHECK_WARNING, "PDX2, FZMAX default");
     if (is) {
         CHECK_STR_CONTAINS(is->reason, "Fz = 10000 N");
@@ -597,11 +597,11 @@ static void test_default_range_note(void)
     base(&p);
     set(&p, "PEY1", 0.8);
     set(&p, "PEY2", 0.2); /* Ey = 0.8 + 0.2 * 1.5 = 1.1 at FZMAX, any camber */
-    p.given[MFT_P_FZMAX] = 0;
+    p.given[MFT_P_FZMAX] = false;
     const mft_check_issue *is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey default FZMAX");
     if (is)
         CHECK_STR_CONTAINS(is->reason, "[defaults: FZMAX]");
-    p.given[MFT_P_FZMAX] = 1;
+    p.given[MFT_P_FZMAX] = true;
     is = expect_one(&p, "Ey", NULL, MFT_CHECK_WARNING, "Ey given FZMAX");
     if (is)
         CHECK(strstr(is->reason, "default") == NULL);
@@ -1014,7 +1014,7 @@ static void test_passing_never_substitutes(void)
             int id;
             do
                 id = (int)(urand01(&seed) * MFT_PARAM_COUNT);
-            while (!mft_param_used(p.model, 1, id) || id == MFT_P_FITTYP);
+            while (!mft_param_used(p.model, true, id) || id == MFT_P_FITTYP);
             double *v = mft_param_ptr(&p, id);
             const double r = urand01(&seed);
             if (r < 0.5)

@@ -128,7 +128,7 @@ static void check_output_matches(const char *what, const char *tir, const mft_in
     mft_mode mode;
     CHECK(mft_mode_decode(mode_code, &mode, NULL) == MFT_OK);
     mode.side = side;
-    mode.want_iKya = 1;
+    mode.want_iKya = true;
     int mismatches = 0;
     for (int r = 0; r < n; ++r) {
         mft_output o;
@@ -292,7 +292,7 @@ static void test_defaults_reported(void)
     mft_params p;
     mft_error err;
     CHECK(mft_tir_load(tyre, NULL, &p, &err) == MFT_OK);
-    int defaulted = mft_params_report_defaults(&p, 0, NULL, NULL);
+    int defaulted = mft_params_report_defaults(&p, false, NULL, NULL);
     CHECK(defaulted > 0);
     CHECK_INT(run("\"" FIXTURE_TYRE(FIXTURE_TYRE_HOOSIER) "\" \"" MFT_CLI_TMP "/one.csv\"", NULL),
               EXIT_OK);
@@ -396,7 +396,7 @@ static void test_limits_column_and_summary(void)
     mft_input in = {4000, 0.05, 0.05, 0, 0, 16, 0, 0};
     mft_output o;
     mft_mode mode = mft_mode_default();
-    mode.want_iKya = 1;
+    mode.want_iKya = true;
     mft_eval(&p, &in, mode, &o, NULL);
     CHECK_NEAR(v[MFT_OUTPUT_COUNT], (double)o.limits, 0, 0);
     /* the first row's flags say "kappa saturated" */

@@ -366,10 +366,10 @@ static void test_ikya(void)
     mft_params p;
     mft_params_default(&p);
     p.FITTYP = 61;
-    p.given[MFT_P_FITTYP] = 1;
+    p.given[MFT_P_FITTYP] = true;
     CHECK_INT(mft_params_finalize(&p, NULL), MFT_OK);
     mft_mode mode = mft_mode_default();
-    mode.want_iKya = 1;
+    mode.want_iKya = true;
     mft_input in = {4000, 0, 0, 0, 0, 16, 0, 0};
     mft_output o;
     CHECK_INT(mft_eval(&p, &in, mode, &o, NULL), MFT_OK);

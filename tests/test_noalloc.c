@@ -27,7 +27,7 @@ static void eval_and_batch(void)
         for (int m = 0; m < 6; ++m) {
             mft_mode mode;
             mft_mode_decode(codes[m], &mode, NULL);
-            mode.want_iKya = 1;
+            mode.want_iKya = true;
             mode.side = MFT_SIDE_LEFT;
             for (int i = 0; i < 200; ++i) {
                 mft_input in = {500.0 + 40 * i,    -0.5 + 0.005 * i, -0.3 + 0.003 * i,

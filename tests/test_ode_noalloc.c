@@ -11,8 +11,8 @@
 #include "mftyre/ode.h"
 #include "fixtures.h"
 
-static int flat_ground(void *user, double x, double y, double *z, double normal[3],
-                       double *mu_scale)
+static bool flat_ground(void *user, double x, double y, double *z, double normal[3],
+                        double *mu_scale)
 {
     (void)user;
     (void)x;
@@ -21,7 +21,7 @@ static int flat_ground(void *user, double x, double y, double *z, double normal[
     normal[0] = normal[1] = 0;
     normal[2] = 1;
     *mu_scale = 1;
-    return 1;
+    return true;
 }
 
 static mft_params tyre;

@@ -52,9 +52,9 @@ typedef struct rig_case {
     double load;                /* force pushing the hub onto the road, N */
     mft_side side;              /* mounting side */
     mft_dynamics dynamics;
-    int explicit_coupling; /* 1: def.implicit = 0 */
-    double alpha_step;     /* rad: the carrier turns by this at RIG_SWITCH_STEP (the
-                              reference is at alpha + alpha_step) */
+    bool explicit_coupling; /* def.implicit = false */
+    double alpha_step;      /* rad: the carrier turns by this at RIG_SWITCH_STEP (the
+                               reference is at alpha + alpha_step) */
 } rig_case;
 
 /* Slip-angle step: when the carrier turns, and the lateral slip the wheel gives mft_eval. */
@@ -311,7 +311,7 @@ static void test_sweeps(void)
             (rig_case){kappas[i], 0.0, 0.0, 0.0, V, load, MFT_SIDE_ASIS, MFT_DYN_LINEAR, 0, 0.0};
     sweep("kappa sweep (flat, linear transients)", c, n);
     for (int i = 0; i < n; ++i)
-        c[i].explicit_coupling = 1;
+        c[i].explicit_coupling = true;
     sweep("kappa sweep (flat, linear transients, explicit coupling)", c, n);
 
     n = 0;

@@ -240,7 +240,7 @@ static void test_kinematics(void)
         }
         /* Turn-slip modes (xx2): phit = -psidot / max(|V|, VXLOW) (MFeval's psidot = -phit Vc). */
         mft_ode_wheel_def def2 = def;
-        def2.mode.turn_slip = 1;
+        def2.mode.turn_slip = true;
         mft_ode_wheel *w2 = mft_ode_wheel_create(&def2, &err);
         CHECK(w2 != NULL);
         if (w2) {
@@ -251,7 +251,7 @@ static void test_kinematics(void)
             CHECK(s2->input.phit != 0.0);
             mft_output o2;
             mft_mode m2 = mft_mode_default();
-            m2.turn_slip = 1;
+            m2.turn_slip = true;
             CHECK_INT(mft_eval(&tyre, &s2->input, m2, &o2, NULL), MFT_OK);
             CHECK_NEAR(s2->out.Mz, o2.Mz, 0, 0);
             mft_ode_wheel_destroy(w2);
@@ -272,7 +272,7 @@ typedef struct slope {
     double nx, nz, mu; /* plane through the origin with normal (nx, 0, nz) */
 } slope;
 
-static int slope_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+static bool slope_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
 {
     const slope *sl = user;
     (void)y;
@@ -281,10 +281,10 @@ static int slope_ground(void *user, double x, double y, double *z, double normal
     normal[1] = 0;
     normal[2] = sl->nz;
     *mu = sl->mu;
-    return 1;
+    return true;
 }
 
-static int no_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+static bool no_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
 {
     (void)user;
     (void)x;
@@ -292,7 +292,7 @@ static int no_ground(void *user, double x, double y, double *z, double normal[3]
     (void)z;
     (void)normal;
     (void)mu;
-    return 0;
+    return false;
 }
 
 /* Contact state of a wheel at rest-ish over the ground: a helper for the ground types. */
@@ -1256,7 +1256,7 @@ static void test_dt_limit(void)
     flat_scene_free(&sc);
 }
 
-static int flat_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
+static bool flat_ground(void *user, double x, double y, double *z, double normal[3], double *mu)
 {
     (void)user;
     (void)x;
@@ -1265,7 +1265,7 @@ static int flat_ground(void *user, double x, double y, double *z, double normal[
     normal[0] = normal[1] = 0.0;
     normal[2] = 1.0;
     *mu = 1.0;
-    return 1;
+    return true;
 }
 
 /* A wheel centre sunk into the ground. Within a quarter radius of the surface the ray (which

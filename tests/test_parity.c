@@ -234,7 +234,7 @@ static void run_file(run_state *st, const char *dir, const manifest_entry *e)
     CHECK_MSG(s == MFT_OK, "%s: use mode %d", e->file, e->mode);
     if (s != MFT_OK)
         return;
-    mode.want_iKya = 0;
+    mode.want_iKya = false;
     CHECK_MSG(e->ninputs >= 6 && e->ninputs <= MAX_INPUTS, "%s: %d input columns", e->file,
               e->ninputs);
     if (e->ninputs < 6 || e->ninputs > MAX_INPUTS)

@@ -122,7 +122,7 @@ static int compare(mf_simd_level level, const mft_params *p, const mft_input *in
     return bad;
 }
 
-static mft_mode mode_of(int code, mft_side side, int ikya)
+static mft_mode mode_of(int code, mft_side side, bool ikya)
 {
     mft_mode m;
     mft_mode_decode(code, &m, NULL);
@@ -216,13 +216,14 @@ static int run_manifest(const char *dir, mf_simd_level level, int *files)
         for (size_t m = 0; m < sizeof all_modes / sizeof all_modes[0]; ++m) {
             char where[300];
             snprintf(where, sizeof where, "%.200s mode %d", file, all_modes[m]);
-            bad += compare(level, &p, in, n, mode_of(all_modes[m], MFT_SIDE_ASIS, 0), where);
+            bad += compare(level, &p, in, n, mode_of(all_modes[m], MFT_SIDE_ASIS, false), where);
         }
         char where[300];
         snprintf(where, sizeof where, "%.200s mode %d mirrored + iKya", file, code);
         bad += compare(
             level, &p, in, n,
-            mode_of(code, p.tyreside == MFT_SIDE_LEFT ? MFT_SIDE_RIGHT : MFT_SIDE_LEFT, 1), where);
+            mode_of(code, p.tyreside == MFT_SIDE_LEFT ? MFT_SIDE_RIGHT : MFT_SIDE_LEFT, true),
+            where);
     }
     fclose(f);
     return bad;
@@ -351,7 +352,7 @@ static void tails(void)
         for (int n = 0; n <= 3 * mf_simd_lanes(lv[i]) + 1; ++n) {
             char where[64];
             snprintf(where, sizeof where, "tail n=%d", n);
-            compare(lv[i], &p, pts, n, mode_of(111, MFT_SIDE_ASIS, 0), where);
+            compare(lv[i], &p, pts, n, mode_of(111, MFT_SIDE_ASIS, false), where);
         }
 }
 
@@ -451,7 +452,7 @@ static void levels_and_dispatch(void)
     make_random(&p, pts, 100, 1, 5);
     compare(MF_SIMD_AVX512, &p, pts, 100, mode_of(121, MFT_SIDE_ASIS, 0), "avx512 requested");
     /* mft_eval_batch itself (whatever level it dispatches to) */
-    mft_mode m = mode_of(111, MFT_SIDE_ASIS, 0);
+    mft_mode m = mode_of(111, MFT_SIDE_ASIS, false);
     for (int i = 0; i < 100; ++i)
         mft_eval(&p, &pts[i], m, &ref_out[i], NULL);
     CHECK_INT(mft_eval_batch(&p, pts, 100, m, vec_out, NULL), MFT_OK);

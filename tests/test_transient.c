@@ -330,7 +330,7 @@ static void test_stability(void)
                     mft_input in;
                     mft_output o;
                     mft_mode m = mft_mode_default();
-                    m.turn_slip = (k & 1);
+                    m.turn_slip = (k & 1) != 0;
                     mft_error e1;
                     if (mft_transient_step(&s, &p61, m, &ti, &in, &e1) != MFT_OK ||
                         mft_eval(&p61, &in, m, &o, &e1) != MFT_OK) {

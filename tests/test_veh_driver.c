@@ -139,7 +139,7 @@ static mft_path_follower bike_follower(void)
 static void circle_at(int turn)
 {
     const double R = 40, V = 20;
-    mft_path path = {.is_circle = 1, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
+    mft_path path = {.is_circle = true, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
     /* Start 1 m outside the circle, heading along its tangent, steering straight. */
     bike b = {0, -turn * 1.0, 0, 0, 0};
     mft_path_follower pf = bike_follower();
@@ -229,7 +229,7 @@ static void circle_right(void)
 static void offsets_and_tables(void)
 {
     mft_path c = {0};
-    c.is_circle = 1;
+    c.is_circle = true;
     c.radius = 10;
     c.turn = 1;
     CHECK_NEAR(mft_path_offset(&c, 9, 0), 1, OFFSET_ABS_TOL, 0);   /* inside a left circle: left */

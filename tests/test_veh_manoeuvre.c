@@ -616,7 +616,7 @@ static void blow_up(void)
     mft_status status = mft_manoeuvre_run(&m, &s, &r, &err);
     printf("    %s (%ld samples)\n", status == MFT_OK ? "no blow-up" : err.message, c.samples);
     CHECK(status != MFT_OK);
-    CHECK_INT(r.aborted, 1);
+    CHECK(r.aborted);
     CHECK_STR_CONTAINS(err.message, "braking: stopped at t = ");
     CHECK(c.samples >= 1 && c.samples == r.steps); /* one per step at dt = the interval */
     CHECK_NEAR(c.last_t, r.sim_time, SAME_VALUE_ABS_TOL, 0);

@@ -413,9 +413,9 @@ static void sine_dwell_metric(void)
         CHECK_NEAR(r.ratio_1s, r1, RATIO_TOL, 0);
         CHECK_NEAR(r.ratio_175s, r175, RATIO_TOL, 0);
         CHECK_NEAR(r.lateral_disp, c.c_disp * pow(MFT_SINE_DWELL_DISP_TIME, 3), DISP_TOL, 0);
-        CHECK_INT(r.pass_stability, k != 1);
-        CHECK_INT(r.pass_responsiveness, k != 2);
-        CHECK_INT(r.pass, k == 0 || k == 3);
+        CHECK(r.pass_stability == (k != 1));
+        CHECK(r.pass_responsiveness == (k != 2));
+        CHECK(r.pass == (k == 0 || k == 3));
         printf("     case %d: ratio 1 s %.5f (exact %.5f), 1.75 s %.5f (exact %.5f), disp %.5f\n",
                k, r.ratio_1s, r1, r.ratio_175s, r175, r.lateral_disp);
     }
@@ -487,7 +487,7 @@ static void lane_layouts(void)
 #define NP 4001 /* a straight pass from x = -50 to 150 m every 5 cm */
 static double px[NP], py[NP], pyaw[NP];
 
-static int straight_hits(const mft_cone *cones, int nc, double y0, int *hit)
+static int straight_hits(const mft_cone *cones, int nc, double y0, bool *hit)
 {
     for (int i = 0; i < NP; ++i) {
         px[i] = -50 + 0.05 * i;
@@ -502,14 +502,14 @@ static void cones_hit(void)
     mft_lane_layout a;
     mft_iso3888_layout(1, W_CAR, 1, &a, NULL);
     mft_cone cones[64];
-    int hit[64];
+    bool hit[64];
     int nc = mft_iso3888_cones(&a, 3.0, cones, 64);
     /* lane 1 is 1.1 W + 0.25 wide: straight down its middle touches nothing, 0.3 m to the left
      * the car's side (at 1.2 m) passes the left cones (1.115 m): all 6 of section 1 */
     CHECK_INT(straight_hits(cones, nc, 0.0, hit), 0);
     CHECK_INT(straight_hits(cones, nc, 0.3, hit), 6);
     for (int i = 0; i < 6; ++i)
-        CHECK_INT(hit[i], 1); /* the first cones are section 1's left boundary */
+        CHECK(hit[i]); /* the first cones are section 1's left boundary */
     /* 0.3 m to the right: section 1's and section 5's right cones (shared boundary) */
     CHECK_INT(straight_hits(cones, nc, -0.3, hit), 12);
     /* down lane 3's middle: nothing (it is wider than lane 1 and far from lanes 1 and 5) */
@@ -518,12 +518,12 @@ static void cones_hit(void)
     /* the footprint turns with the heading: a car at the origin heading +y (yaw 90 deg) */
     mft_cone c2[3] = {{0.0, 2.2}, {1.0, 0.0}, {0.8, -2.0}};
     double x0 = 0, y0 = 0, yaw0 = PI / 2;
-    int h2[3];
+    bool h2[3];
     CHECK_INT(mft_metric_cones_hit(c2, 3, &x0, &y0, &yaw0, 1, L_CAR, W_CAR, h2), 2);
-    CHECK(h2[0] == 1 && h2[1] == 0 && h2[2] == 1);
+    CHECK(h2[0] && !h2[1] && h2[2]);
     yaw0 = 0; /* heading +x: only the cone 1 m ahead */
     CHECK_INT(mft_metric_cones_hit(c2, 3, &x0, &y0, &yaw0, 1, L_CAR, W_CAR, h2), 1);
-    CHECK(h2[0] == 0 && h2[1] == 1 && h2[2] == 0);
+    CHECK(!h2[0] && h2[1] && !h2[2]);
 }
 
 static void centre_path(void)

@@ -484,7 +484,7 @@ typedef struct road {
     double z;
 } road;
 
-static int road_fn(void *user, double x, double y, double *z, double normal[3], double *mu)
+static bool road_fn(void *user, double x, double y, double *z, double normal[3], double *mu)
 {
     (void)x;
     (void)y;
@@ -492,7 +492,7 @@ static int road_fn(void *user, double x, double y, double *z, double normal[3], 
     normal[0] = normal[1] = 0.0;
     normal[2] = 1.0;
     *mu = 1.0;
-    return 1;
+    return true;
 }
 
 static void test_below_road(void)

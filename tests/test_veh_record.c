@@ -252,7 +252,7 @@ static void json_doc(mft_json *j)
     mft_json_key(j, "list");
     mft_json_begin_array(j);
     mft_json_int(j, 42);
-    mft_json_bool(j, 1);
+    mft_json_bool(j, true);
     mft_json_null(j);
     mft_json_begin_object(j);
     mft_json_end_object(j);

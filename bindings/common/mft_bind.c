@@ -1,6 +1,7 @@
 /* mft_bind.c: helpers of the Octave/MATLAB and Python bindings (mft_bind.h). Only the public
  * API is used, so the same file builds into the MEX gateway against any copy of the core. */
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -16,11 +17,28 @@ static const size_t bind_sizes[MFT_BIND_COUNT] = {
     [MFT_BIND_CHECK_ISSUE] = sizeof(mft_check_issue),
     [MFT_BIND_TRANSIENT] = sizeof(mft_transient),
     [MFT_BIND_TRANSIENT_INPUT] = sizeof(mft_transient_input),
+    [MFT_BIND_BOOL] = sizeof(bool),
 };
 
 size_t mft_bind_sizeof(int which)
 {
     return which >= 0 && which < MFT_BIND_COUNT ? bind_sizes[which] : 0;
+}
+
+/* The field of each MFT_BIND_MODE_* / MFT_BIND_PARAMS_* code. */
+static const size_t bind_offsets[MFT_BIND_FIELD_COUNT] = {
+    [MFT_BIND_MODE_LIMITS] = offsetof(mft_mode, limits),
+    [MFT_BIND_MODE_ALPHA_STAR] = offsetof(mft_mode, alpha_star),
+    [MFT_BIND_MODE_TURN_SLIP] = offsetof(mft_mode, turn_slip),
+    [MFT_BIND_MODE_SIDE] = offsetof(mft_mode, side),
+    [MFT_BIND_MODE_WANT_IKYA] = offsetof(mft_mode, want_iKya),
+    [MFT_BIND_PARAMS_GIVEN] = offsetof(mft_params, given),
+    [MFT_BIND_PARAMS_GIVEN_STR] = offsetof(mft_params, given_str),
+};
+
+size_t mft_bind_offsetof(int which)
+{
+    return which >= 0 && which < MFT_BIND_FIELD_COUNT ? bind_offsets[which] : (size_t)-1;
 }
 
 /* The doubles of the flat state, in the order of mft_bind.h (one list for pack and unpack). */

@@ -26,12 +26,30 @@ enum {
     MFT_BIND_CHECK_ISSUE,
     MFT_BIND_TRANSIENT,
     MFT_BIND_TRANSIENT_INPUT,
+    MFT_BIND_BOOL, /* bool: the flags of mft_mode and mft_params */
     MFT_BIND_COUNT
 };
 
 /// sizeof of the struct `which` (MFT_BIND_*), 0 when out of range: lets a foreign-function
 /// binding (Python ctypes) allocate an mft_params and check its own struct layouts.
 MFT_API size_t mft_bind_sizeof(int which);
+
+/// Which field mft_bind_offsetof measures: the fields a binding lays out or addresses itself
+/// (mft_mode is passed by value; the given flags of mft_params are written by offset).
+enum {
+    MFT_BIND_MODE_LIMITS = 0,
+    MFT_BIND_MODE_ALPHA_STAR,
+    MFT_BIND_MODE_TURN_SLIP,
+    MFT_BIND_MODE_SIDE,
+    MFT_BIND_MODE_WANT_IKYA,
+    MFT_BIND_PARAMS_GIVEN,
+    MFT_BIND_PARAMS_GIVEN_STR,
+    MFT_BIND_FIELD_COUNT
+};
+
+/// offsetof of the field `which` (MFT_BIND_MODE_* ...) in its struct, (size_t)-1 when out of
+/// range; mft_bind_sizeof(MFT_BIND_BOOL) is sizeof(bool), the size of each flag.
+MFT_API size_t mft_bind_offsetof(int which);
 
 /// Number of doubles in the flat form of an mft_transient (all fields but `dynamics`).
 #define MFT_BIND_STATE_LEN 10

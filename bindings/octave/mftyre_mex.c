@@ -84,7 +84,7 @@ static char *get_string(const mxArray *a, const char *what)
     return s;
 }
 
-static int is_real_double(const mxArray *a)
+static bool is_real_double(const mxArray *a)
 {
     return mxIsDouble(a) && !mxIsComplex(a) && !mxIsSparse(a);
 }
@@ -117,7 +117,7 @@ static void params_from_struct(const mxArray *s, mft_params *p)
             if (!isfinite(x))
                 mexErrMsgIdAndTxt("mftyre:tir:value", "%s: %g is not a finite number", name, x);
             *mft_param_ptr(p, id) = x;
-            p->given[id] = 1;
+            p->given[id] = true;
             continue;
         }
         id = mft_param_str_find(name);
@@ -129,7 +129,7 @@ static void params_from_struct(const mxArray *s, mft_params *p)
                 mexErrMsgIdAndTxt("mftyre:tir:value", "%s: text longer than %d characters", name,
                                   MFT_STR_MAX - 1);
             strcpy(mft_param_str_ptr(p, id), t);
-            p->given_str[id] = 1;
+            p->given_str[id] = true;
             mxFree(t);
             continue;
         }
@@ -231,7 +231,7 @@ static void cmd_mfeval(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[
                                   (int)(k + 1), (int)(j + 1), u[k + j * n]);
     mft_params *p = get_params(prhs[0]);
     mft_mode mode = get_mode(nrhs > 2 ? prhs[2] : NULL);
-    mode.want_iKya = nrhs > 3 && !mxIsEmpty(prhs[3]) ? get_scalar(prhs[3], "iKya") != 0 : 1;
+    mode.want_iKya = nrhs > 3 && !mxIsEmpty(prhs[3]) ? get_scalar(prhs[3], "iKya") != 0 : true;
     mode.side = get_side(nrhs > 4 ? prhs[4] : NULL);
 
     plhs[0] = mxCreateDoubleMatrix(n, MFT_OUTPUT_COUNT, mxREAL);

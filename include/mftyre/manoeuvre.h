@@ -91,9 +91,9 @@ MFT_API mft_sim_setup mft_sim_setup_default(void);
 typedef struct mft_manoeuvre_result {
     double metric[MFT_MAN_METRIC_MAX]; /* in the order of its MFT_MAN_METRIC rows; NaN = n/a */
     int n_metric;
-    double sim_time;  /* simulated seconds */
-    long steps;       /* vehicle steps taken */
-    int aborted;      /* 1 when the run stopped early (blow-up): err says when and why */
+    double sim_time; /* simulated seconds */
+    long steps;      /* vehicle steps taken */
+    bool aborted;    /* the run stopped early (blow-up): err says when and why */
 } mft_manoeuvre_result;
 
 /// Runs the manoeuvre. MFT_OK, or an error with its reason (a blow-up: non-finite state or a

@@ -13,6 +13,7 @@
 #define MFTYRE_MFTYRE_H
 
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "mftyre/export.h"
@@ -145,10 +146,10 @@ typedef struct mft_params {
 #define MFT_PARAM_STR(section, name, def, doc) char name[MFT_STR_MAX];
 #include "mftyre/params.def"
 #undef MFT_PARAM_STR
-    unsigned char given[MFT_PARAM_COUNT];         /* 1 where the file gave the key */
-    unsigned char given_str[MFT_PARAM_STR_COUNT]; /* likewise for text keys */
-    mft_model model;                              /* from FITTYP (mft_params_finalize) */
-    mft_side tyreside;                            /* from TYRESIDE, LEFT when absent */
+    bool given[MFT_PARAM_COUNT];         /* true where the file gave the key */
+    bool given_str[MFT_PARAM_STR_COUNT]; /* likewise for text keys */
+    mft_model model;                     /* from FITTYP (mft_params_finalize) */
+    mft_side tyreside;                   /* from TYRESIDE, LEFT when absent */
 } mft_params;
 
 /// Static description of one key of the table.
@@ -194,13 +195,13 @@ MFT_API const char *mft_param_str_cptr(const mft_params *p, int id);
 /// changing p->FITTYP or TYRESIDE by hand. err may be NULL.
 MFT_API mft_status mft_params_finalize(mft_params *p, mft_error *err);
 
-/// 1 when `model` evaluated with turn slip (turn_slip != 0) or without reads key id.
-MFT_API int mft_param_used(mft_model model, int turn_slip, int id);
+/// true when `model` evaluated with turn slip (turn_slip) or without reads key id.
+MFT_API bool mft_param_used(mft_model model, bool turn_slip, int id);
 
 /// Calls warn (file "", line 0) once for every key that p's model reads (with turn slip when
 /// turn_slip) but the file did not give: "KEY not given, using MFeval's default V unit".
 /// Returns how many there were. warn may be NULL (then it only counts).
-MFT_API int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_warn_fn warn,
+MFT_API int mft_params_report_defaults(const mft_params *p, bool turn_slip, mft_warn_fn warn,
                                        void *user);
 
 /* ---------------------------------------------------------------------------------------------
@@ -263,18 +264,18 @@ typedef struct mft_input {
 
 /// MFeval's use mode, decoded. Build with mft_mode_decode(111, ...) or mft_mode_default().
 typedef struct mft_mode {
-    int limits;     /* 1xx: saturate inputs to the file's ranges, low-speed model */
-    int alpha_star; /* x2x: alpha* = tan(alpha) sign(Vx), gamma* = sin(gamma) */
-    int turn_slip;  /* xx2: turn slip and spin */
-    mft_side side;  /* side the tyre is mounted on; ASIS = as the file (no mirroring) */
-    int want_iKya;  /* fill iKya with dFy/dalpha (two more force evaluations) */
+    bool limits;     /* 1xx: saturate inputs to the file's ranges, low-speed model */
+    bool alpha_star; /* x2x: alpha* = tan(alpha) sign(Vx), gamma* = sin(gamma) */
+    bool turn_slip;  /* xx2: turn slip and spin */
+    mft_side side;   /* side the tyre is mounted on; ASIS = as the file (no mirroring) */
+    bool want_iKya;  /* fill iKya with dFy/dalpha (two more force evaluations) */
 } mft_mode;
 
 /// Mode 111 (limit checks, no alpha star, no turn slip), side ASIS, no iKya.
 MFT_API mft_mode mft_mode_default(void);
 /// Decodes MFeval's three-digit use mode (111 121 211 221 112 122 212 222). Other numbers
 /// give MFT_ERR_MODE with a message naming the digit that is wrong; err may be NULL.
-/// Sets every field of *mode (side ASIS, want_iKya 0): set those afterwards.
+/// Sets every field of *mode (side ASIS, want_iKya false): set those afterwards.
 MFT_API mft_status mft_mode_decode(int code, mft_mode *mode, mft_error *err);
 /// The three-digit number of a mode.
 MFT_API int mft_mode_code(mft_mode mode);

@@ -35,6 +35,8 @@
 #ifndef MFTYRE_ODE_H
 #define MFTYRE_ODE_H
 
+#include <stdbool.h>
+
 #include <ode/ode.h>
 
 #include "mftyre/mftyre.h"
@@ -49,9 +51,9 @@ typedef struct mft_ode_wheel mft_ode_wheel;
 
 /// User ground: fills the road height z (m) at world (x, y), the unit road normal (world,
 /// pointing up, away from the road) and the friction scale (1 = the tyre file's grip; it
-/// multiplies LMUX and LMUY, like def.mu_road). Returns 0 where there is no ground (a hole).
-typedef int (*mft_ground_fn)(void *user, double x, double y, double *z, double normal[3],
-                             double *mu_scale);
+/// multiplies LMUX and LMUY, like def.mu_road). Returns false where there is no ground (a hole).
+typedef bool (*mft_ground_fn)(void *user, double x, double y, double *z, double normal[3],
+                              double *mu_scale);
 
 /// Everything needed to create a wheel. Start from mft_ode_wheel_def_default().
 typedef struct mft_ode_wheel_def {
@@ -73,12 +75,12 @@ typedef struct mft_ode_wheel_def {
     unsigned long ray_collide_bits; /* collide bits of the query ray against the space (~0) */
     mft_ground_fn ground_fn;        /* user height callback (world z up) */
     void *ground_user;              /* passed to ground_fn */
-    int finite_rotation;            /* 1 (default): dBodySetFiniteRotationMode(body, 1) with the
-                                       spin axis, for accurate fast spin */
-    int implicit;                   /* 1 (default): couple the longitudinal slip state to the
+    bool finite_rotation;           /* true (default): dBodySetFiniteRotationMode(body, 1) with
+                                       the spin axis, for accurate fast spin */
+    bool implicit;                  /* true (default): couple the longitudinal slip state to the
                                        wheel's spin inertia (linearly implicit, docs/wheel.md) so
-                                       that steps up to 10 ms stay stable; 0: explicit coupling
-                                       (stable below ~4 ms for a car wheel) */
+                                       that steps up to 10 ms stay stable; false: explicit
+                                       coupling (stable below ~4 ms for a car wheel) */
     dBodyID carrier;                /* optional: the body the wheel spins on (upright, axle). When
                                        set, spin = angular velocity relative to it about the axis
                                        and the wheel plane turns with it; when 0, the part of the
@@ -89,7 +91,7 @@ typedef struct mft_ode_wheel_def {
 
 /// What the wheel computed in its last step (for logging), all in SI and world axes unless said.
 typedef struct mft_ode_wheel_state {
-    int in_contact;             /* 1 when the tyre touches the ground */
+    bool in_contact;            /* the tyre touches the ground */
     double centre[3];           /* wheel centre (body position), m */
     double contact[3];          /* contact point C on the road, m */
     double ex[3], ey[3], ez[3]; /* ISO-W contact frame: heading, left, road normal */
@@ -114,11 +116,11 @@ typedef struct mft_ode_wheel_state {
     double torque_patch[3];  /* moment applied at C (Mx ex + My ey + Mz ez), world, N.m */
     double torque_centre[3]; /* equivalent moment about the wheel centre, world, N.m:
                                 torque_patch + (C - centre) x force */
-    int spin_held;  /* 1 when the spin was taken as held (fixed joint, or set_spin_hold's brake
-                       holding: no spin on the axle, tyre torque within the bound) */
-    int below_road; /* 1 when the wheel centre is more than a quarter radius inside a solid ground
-                       (box, sphere, capsule, below a plane or the callback's road): that ground
-                       gives no force (docs/wheel.md, Per step, 1.) */
+    bool spin_held;          /* the spin was taken as held (fixed joint, or set_spin_hold's brake
+                                holding: no spin on the axle, tyre torque within the bound) */
+    bool below_road;         /* the wheel centre is more than a quarter radius inside a solid ground
+                                (box, sphere, capsule, below a plane or the callback's road): that ground
+                                gives no force (docs/wheel.md, Per step, 1.) */
 } mft_ode_wheel_state;
 
 /// Defaults: axis +y, mode 111, side ASIS, linear transients, default damping, mu_road 1,
@@ -186,10 +188,16 @@ MFT_API mft_status mft_ode_wheel_set_spin_hold(mft_ode_wheel *w, double torque_b
 /// Clears the transient state (e.g. after teleporting the body).
 MFT_API void mft_ode_wheel_reset(mft_ode_wheel *w);
 
-/// Steps n wheels (e.g. a vehicle's four) in one call: the same results, wheel by wheel, as
-/// mft_ode_wheel_step on each in array order (src/ode/wheels.c). Every wheel is stepped even
-/// when one fails; the first failing status is returned and err (may be NULL) describes it.
-/// status (may be NULL) gets each wheel's. MFT_ERR_ARGUMENT for n > 0 with a NULL array.
+/// Steps n wheels (e.g. a vehicle's four) in one call: each wheel's update up to the tyre's
+/// input, then one vector evaluation (mft_eval_batch) per group of wheels with equal tyres
+/// (equal parameter sets and friction scale, equal modes; left and right mounting sides share
+/// one), then the wrenches, applied in array order. The same results, wheel by wheel, as
+/// mft_ode_wheel_step on each in array order: within 1e-12 of each output's scale (the lanes'
+/// agreement with mft_eval, docs/simd.md), to the bit with MFT_SIMD=scalar. Every wheel is
+/// stepped even when one fails (a failed wheel applies nothing); the first failing status in
+/// array order is returned and err (may be NULL) describes that wheel's failure. status (may be
+/// NULL) gets each wheel's. MFT_ERR_ARGUMENT for n > 0 with a NULL array (a NULL entry fails
+/// that wheel only). No allocation; not thread-safe for wheels another thread steps.
 MFT_API mft_status mft_ode_wheels_step(mft_ode_wheel *const *wheels, int n, double dt,
                                        mft_status *status, mft_error *err);
 

@@ -23,6 +23,7 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/transient.h"
 
+#include <stdbool.h>
 #include <stdio.h> /* FILE: the CSV and JSON writers of section 5 */
 
 #ifdef __cplusplus
@@ -64,8 +65,8 @@ typedef struct mft_vehicle_params {
 #define MFT_VEH_STR(section, name, def, doc) char name[MFT_VEH_STR_MAX];
 #include "mftyre/vehicle.def"
 #undef MFT_VEH_STR
-    unsigned char given[MFT_VEHICLE_PARAM_COUNT];
-    unsigned char given_str[MFT_VEHICLE_STR_COUNT];
+    bool given[MFT_VEHICLE_PARAM_COUNT]; /* true where the file (or --set) gave the key */
+    bool given_str[MFT_VEHICLE_STR_COUNT];
     char dir[MFT_VEH_STR_MAX]; /* directory of the vehicle file ("" = current): tyre paths are
                                   relative to it */
 } mft_vehicle_params;
@@ -258,7 +259,7 @@ MFT_API mft_status mft_vehicle_static_compute(const mft_vehicle_params *vp,
  * ------------------------------------------------------------------------------------------- */
 
 typedef struct mft_steady_wheel {
-    double delta; /* road-wheel steer angle (with toe and Ackermann), rad */
+    double delta;                   /* road-wheel steer angle (with toe and Ackermann), rad */
     double Fz, kappa, alpha, gamma; /* ISO-W, as given to mft_eval (alpha, gamma as mounted) */
     double Fx, Fy, Mz;              /* tyre forces in the wheel's ISO-W frame */
     double omega;                   /* spin speed, rad/s */
@@ -274,29 +275,29 @@ typedef struct mft_steady_wheel {
 } mft_steady_wheel;
 
 typedef struct mft_steady_point {
-    double R;           /* path radius of the mass centre, m (> 0) */
-    double V;           /* speed of the mass centre, m/s */
-    int turn;           /* +1 left, -1 right */
-    double ay;          /* lateral acceleration V^2/R, signed with the turn, m/s2 */
-    double yaw_rate;    /* V/R signed, rad/s */
-    double steer;       /* steering-wheel angle, rad */
-    double delta_mean;  /* mean front road-wheel angle (steer / STEERING_RATIO), rad */
-    double beta;        /* body sideslip at the mass centre, rad */
-    double roll;        /* body roll angle, rad */
-    double drive_torque;/* total drive torque at the wheels, N.m */
+    double R;            /* path radius of the mass centre, m (> 0) */
+    double V;            /* speed of the mass centre, m/s */
+    int turn;            /* +1 left, -1 right */
+    double ay;           /* lateral acceleration V^2/R, signed with the turn, m/s2 */
+    double yaw_rate;     /* V/R signed, rad/s */
+    double steer;        /* steering-wheel angle, rad */
+    double delta_mean;   /* mean front road-wheel angle (steer / STEERING_RATIO), rad */
+    double beta;         /* body sideslip at the mass centre, rad */
+    double roll;         /* body roll angle, rad */
+    double drive_torque; /* total drive torque at the wheels, N.m */
     mft_steady_wheel wheel[MFT_CORNERS];
     int iterations;
-    double residual;    /* largest scaled residual at the solution */
-    double pitch;       /* body pitch angle (> 0 nose down, rotation about +y), rad */
-    double heave;       /* rise of the body reference point (ground under the sprung mass centre
-                           at static ride) above its static height, m */
-    double cg_height;   /* mass centre of the whole vehicle above the ground, m */
-    double cg[3];       /* mass centre relative to the body reference point's static place
-                           (ground under the sprung mass centre), vehicle axes, m */
-    double drag;        /* aerodynamic drag, N */
-    double downforce[2];/* aerodynamic downforce front, rear axle, N */
-    double gyro[3];     /* inertial moment of the spinning wheels and the yawing body (-dH/dt),
-                           vehicle axes, N.m */
+    double residual;     /* largest scaled residual at the solution */
+    double pitch;        /* body pitch angle (> 0 nose down, rotation about +y), rad */
+    double heave;        /* rise of the body reference point (ground under the sprung mass centre
+                            at static ride) above its static height, m */
+    double cg_height;    /* mass centre of the whole vehicle above the ground, m */
+    double cg[3];        /* mass centre relative to the body reference point's static place
+                            (ground under the sprung mass centre), vehicle axes, m */
+    double drag;         /* aerodynamic drag, N */
+    double downforce[2]; /* aerodynamic downforce front, rear axle, N */
+    double gyro[3];      /* inertial moment of the spinning wheels and the yawing body (-dH/dt),
+                            vehicle axes, N.m */
     /* The same motion seen at the sprung mass centre (the ODE chassis body, whose velocity
      * mft_vehicle_state reports): it is off the total mass centre by the unsprung masses. */
     double sprung_R;    /* path radius of the sprung mass centre, m */
@@ -341,10 +342,9 @@ MFT_API int mft_steady_sweep(const mft_vehicle_params *vp, const mft_params tyre
                              int turn, double ay_step, mft_steady_point *points, int max,
                              mft_error *err);
 /// Same with options (NULL = defaults). err may be NULL.
-MFT_API int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params tyres[2],
-                                  double R, int turn, double ay_step,
-                                  const mft_steady_options *opt, mft_steady_point *points,
-                                  int max, mft_error *err);
+MFT_API int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params tyres[2], double R,
+                                  int turn, double ay_step, const mft_steady_options *opt,
+                                  mft_steady_point *points, int max, mft_error *err);
 
 /* =============================================================================================
  * The vehicle's inputs and state (plain data, no ODE: recorders and metrics use them)
@@ -352,10 +352,10 @@ MFT_API int mft_steady_sweep_opts(const mft_vehicle_params *vp, const mft_params
 
 /// Driver inputs. Each is followed within the step (steering rate limited by STEER_RATE_MAX).
 typedef struct mft_vehicle_controls {
-    double steer;     /* steering-wheel angle, rad (> 0 left) */
-    double throttle;  /* 0..1: share of the drive torque/power limit */
-    double brake;     /* 0..1: share of BRAKE_TORQUE_MAX */
-    double park;      /* 0..1: share of PARK_BRAKE_TORQUE on the rear wheels */
+    double steer;    /* steering-wheel angle, rad (> 0 left) */
+    double throttle; /* 0..1: share of the drive torque/power limit */
+    double brake;    /* 0..1: share of BRAKE_TORQUE_MAX */
+    double park;     /* 0..1: share of PARK_BRAKE_TORQUE on the rear wheels */
 } mft_vehicle_controls;
 
 /// One corner's state after a step.
@@ -367,7 +367,7 @@ typedef struct mft_vehicle_corner {
     double travel;              /* suspension travel from static ride, m (> 0 bump) */
     double drive_torque;        /* applied, N.m */
     double brake_torque;        /* available (bound), N.m */
-    int in_contact;
+    bool in_contact;
 } mft_vehicle_corner;
 
 /// The vehicle's state after a step (world axes unless said; accelerations in the intermediate
@@ -403,10 +403,10 @@ typedef struct mft_vehicle_def {
     dSpaceID ground_space;
     mft_ground_fn ground_fn;
     void *ground_user;
-    double position[3]; /* ground point under the sprung mass centre at start, m (default 0) */
-    double yaw;         /* heading at start, rad (default 0: along world +x) */
-    double speed;       /* initial forward speed, m/s; wheels spin to match (default 0) */
-    mft_mode mode;      /* tyre use mode (default 111) */
+    double position[3];    /* ground point under the sprung mass centre at start, m (default 0) */
+    double yaw;            /* heading at start, rad (default 0: along world +x) */
+    double speed;          /* initial forward speed, m/s; wheels spin to match (default 0) */
+    mft_mode mode;         /* tyre use mode (default 111) */
     mft_dynamics dynamics; /* tyre slip dynamics (default MFT_DYN_LINEAR) */
     double mu_road;        /* road friction scale (default 1) */
     int cookie_;           /* set by mft_vehicle_def_default; do not touch */
@@ -475,7 +475,7 @@ MFT_API void mft_speed_pi_split(const mft_speed_pi *pi, double u, double *thrott
 /// A path: a polyline of points (x, y world) or a circle. Plain data; the points are the
 /// caller's (not copied).
 typedef struct mft_path {
-    int is_circle;
+    bool is_circle;
     double cx, cy, radius; /* circle centre and radius, m */
     int turn;              /* circle: +1 counter-clockwise (left turn), -1 clockwise */
     const double *xy;      /* polyline: 2*n doubles (x0, y0, x1, y1, ...), n >= 2; beyond its
@@ -499,12 +499,12 @@ typedef struct mft_path_follower {
     double gain;            /* on the pure-pursuit curvature, default 1 */
     double ff_curvature;    /* weight of the polyline curvature feed-forward, default 1 */
     double ff_preview_time; /* s ahead at which the path's curvature is fed forward, default 0.1 */
-    double understeer;     /* road-wheel angle per lateral acceleration fed forward, rad/(m/s2),
-                              default 0 (e.g. mft_vehicle_static.understeer_gradient_mz) */
-    double ki;             /* road-wheel angle per metre-second of offset (offset > 0 left of the
-                              path steers right), rad/(m.s), default 0 (skidpad: 0.01) */
-    double integral_max;   /* bound of |ki * integral|, rad, default 0.05 */
-    double wheelbase;      /* m, default 2.7 (set from the vehicle) */
+    double understeer;      /* road-wheel angle per lateral acceleration fed forward, rad/(m/s2),
+                               default 0 (e.g. mft_vehicle_static.understeer_gradient_mz) */
+    double ki;              /* road-wheel angle per metre-second of offset (offset > 0 left of the
+                               path steers right), rad/(m.s), default 0 (skidpad: 0.01) */
+    double integral_max;    /* bound of |ki * integral|, rad, default 0.05 */
+    double wheelbase;       /* m, default 2.7 (set from the vehicle) */
     double cg_to_rear;     /* mass centre to the rear axle, m, default 1.6 (mft_vehicle_static.b) */
     double steering_ratio; /* steering-wheel over road-wheel angle, default 16 */
     double steer_ff;       /* steering-wheel angle added, rad (caller's feed-forward), default 0 */
@@ -621,9 +621,9 @@ typedef struct mft_sine_dwell_result {
     double ratio_175s;    /* at t_cos + 1.75 s, - */
     double lateral_disp;  /* CG displacement at t_bos + 1.07 s, perpendicular to the heading at
                              t_bos, positive toward the first steer, m */
-    int pass_stability;   /* ratio_1s <= 0.35 and ratio_175s <= 0.20 */
-    int pass_responsiveness; /* lateral_disp >= disp_min */
-    int pass;                /* both */
+    bool pass_stability;  /* ratio_1s <= 0.35 and ratio_175s <= 0.20 */
+    bool pass_responsiveness; /* lateral_disp >= disp_min */
+    bool pass;                /* both */
 } mft_sine_dwell_result;
 /// From the recorded steering-wheel angle, yaw rate and CG path (x, y world, yaw heading).
 /// disp_min: MFT_SINE_DWELL_DISP_MIN (or _HEAVY); <= 0 means MFT_SINE_DWELL_DISP_MIN.
@@ -668,10 +668,10 @@ MFT_API int mft_iso3888_centre_path(const mft_lane_layout *lay, double step, dou
 
 /// Counts the cones hit: a cone is hit when the vehicle's footprint, a rectangle length x width
 /// centred at (x, y) with the heading yaw, covers its centre at any sample (sample densely:
-/// a few cm of travel per sample). hit[i] (may be NULL) gets 1 for a cone hit, else 0.
+/// a few cm of travel per sample). hit[i] (may be NULL) gets true for a cone hit, else false.
 MFT_API int mft_metric_cones_hit(const mft_cone *cones, int n_cones, const double *x,
                                  const double *y, const double *yaw, int n, double length,
-                                 double width, int *hit);
+                                 double width, bool *hit);
 
 /* ---- braking and acceleration ---------------------------------------------------------------- */
 
@@ -790,7 +790,7 @@ typedef struct mft_json {
     int depth;
     int count[MFT_JSON_DEPTH_MAX + 1]; /* values written at each level */
     char kind[MFT_JSON_DEPTH_MAX + 1]; /* '{' or '[' per level ('\0' at the top) */
-    int have_key;                      /* a key was written and waits for its value */
+    bool have_key;                     /* a key was written and waits for its value */
     int misuse;                        /* first misuse seen, 0 = none */
 } mft_json;
 MFT_API void mft_json_init(mft_json *j, FILE *f, int indent);
@@ -801,7 +801,7 @@ MFT_API void mft_json_end_array(mft_json *j);
 MFT_API void mft_json_key(mft_json *j, const char *key);
 MFT_API void mft_json_number(mft_json *j, double v);
 MFT_API void mft_json_int(mft_json *j, long long v);
-MFT_API void mft_json_bool(mft_json *j, int b);
+MFT_API void mft_json_bool(mft_json *j, bool b);
 MFT_API void mft_json_null(mft_json *j);
 MFT_API void mft_json_string(mft_json *j, const char *s);
 /// key + value in one call.

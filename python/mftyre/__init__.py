@@ -101,13 +101,14 @@ def _mode(mode, side=None, ikya=False):
         msg = "side must be 'left', 'right' or None, not %r" % (side,)
         raise MftError(MFT_ERR_ARGUMENT, message=msg)
     m.side = _SIDES[key]
-    m.want_iKya = 1 if ikya else 0
+    m.want_iKya = bool(ikya)
     return m
 
 
-# mft_params (mftyre.h): the numeric fields (doubles), the texts (MFT_STR_MAX chars each), then
-# given[] and given_str[] (one byte per key), then model and tyreside (ints).
-_GIVEN_OFFSET = 8 * _n.PARAM_COUNT + _n.STR_MAX * _n.PARAM_STR_COUNT
+# mft_params (mftyre.h): given[] and given_str[], one bool per key, at the offsets the library
+# reports (_native checks them at import).
+_GIVEN_OFFSET = _n.GIVEN_OFFSET
+_GIVEN_STR_OFFSET = _n.GIVEN_STR_OFFSET
 
 
 class Tyre:
@@ -149,7 +150,7 @@ class Tyre:
                 msg = "%s: text longer than %d" % (key, _n.STR_MAX - 1)
                 raise MftError(MFT_ERR_ARGUMENT, message=msg)
             ctypes.memmove(_n.param_str_ptr(self._ptr, i), b + b"\0", len(b) + 1)
-            off = _GIVEN_OFFSET + _n.PARAM_COUNT + i
+            off = _GIVEN_STR_OFFSET + i
         else:
             v = float(value)
             if not math.isfinite(v):
@@ -157,13 +158,14 @@ class Tyre:
                 raise MftError(MFT_ERR_ARGUMENT, message=msg)
             _n.param_ptr(self._ptr, i)[0] = v
             off = _GIVEN_OFFSET + i
-        self._buf[off] = 1  # the given flag (layout checked at import)
+        self._buf[off] = 1  # the given flag, a C bool: true is 1 (layout checked at import)
 
     def is_given(self, key):
-        """1 when the file (or a dict, or __setitem__) gave key, 0 when it has MFeval's default."""
+        """True when the file (or a dict, or __setitem__) gave key, False when it has MFeval's
+        default."""
         i, is_str = self._id(key)
-        off = _GIVEN_OFFSET + (_n.PARAM_COUNT if is_str else 0) + i
-        return self._buf[off][0]
+        off = (_GIVEN_STR_OFFSET if is_str else _GIVEN_OFFSET) + i
+        return self._buf[off][0] != 0
 
     def keys(self):
         """Every key of the table: numeric keys, then text keys (params.def order)."""
@@ -197,7 +199,7 @@ class Tyre:
 
     @staticmethod
     def _model_offset():
-        off = _GIVEN_OFFSET + _n.PARAM_COUNT + _n.PARAM_STR_COUNT
+        off = _GIVEN_STR_OFFSET + _n.PARAM_STR_COUNT * ctypes.sizeof(ctypes.c_bool)
         return (off + 3) // 4 * 4
 
     def __repr__(self):
@@ -213,6 +215,8 @@ def _check_layout():
     s0 = _n.param_str_ptr(t._ptr, 0)
     if last - base != 8 * (_n.PARAM_COUNT - 1) or s0 - base != 8 * _n.PARAM_COUNT:
         raise ImportError("mftyre: mft_params layout differs from mftyre.h")
+    if _GIVEN_OFFSET != 8 * _n.PARAM_COUNT + _n.STR_MAX * _n.PARAM_STR_COUNT:
+        raise ImportError("mftyre: mft_params.given does not follow the text fields")
     if Tyre._model_offset() + 8 > _n.PARAMS_SIZE:
         raise ImportError("mftyre: mft_params is smaller than its fields")
 

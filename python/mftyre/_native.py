@@ -3,7 +3,9 @@
 The library is found, in this order, at $MFTYRE_LIBRARY, beside this file (a copy put there by
 the build tree's python/ directory or an installed wheel), or by the system's loader
 (ctypes.util.find_library). Every struct mirrored here is checked against the library's own
-sizeof (mft_bind_sizeof) at import, so a layout change fails loudly instead of corrupting memory.
+sizeof (mft_bind_sizeof) at import, and the fields laid out or addressed by hand (mft_mode, passed
+by value; the given flags of mft_params) against its offsetof (mft_bind_offsetof), so a layout
+change fails loudly instead of corrupting memory.
 
 ctypes.CDLL releases the GIL around every foreign call, so batch evaluations in several Python
 threads run in parallel (a const mft_params is shared read-only, as mftyre.h allows).
@@ -59,9 +61,19 @@ class Output(ctypes.Structure):
 
 
 class Mode(ctypes.Structure):
+    # mft_mode: the flags are C bool (c_bool is _Bool), the side an enum (int).
     _fields_ = [
-        (n, ctypes.c_int) for n in ("limits", "alpha_star", "turn_slip", "side", "want_iKya")
+        ("limits", ctypes.c_bool),
+        ("alpha_star", ctypes.c_bool),
+        ("turn_slip", ctypes.c_bool),
+        ("side", ctypes.c_int),
+        ("want_iKya", ctypes.c_bool),
     ]
+
+
+# The fields of mft_bind_offsetof's codes (mft_bind.h), in its order; the last two are the
+# given[] and given_str[] arrays of mft_params, one bool per key.
+MODE_FIELDS = ("limits", "alpha_star", "turn_slip", "side", "want_iKya")
 
 
 class CheckIssue(ctypes.Structure):
@@ -198,6 +210,7 @@ transient_step = _sig(
     _E,
 )
 bind_sizeof = _sig("mft_bind_sizeof", ctypes.c_size_t, ctypes.c_int)
+bind_offsetof = _sig("mft_bind_offsetof", ctypes.c_size_t, ctypes.c_int)
 bind_cpi = _sig(
     "mft_bind_cpi",
     ctypes.c_int,
@@ -214,12 +227,23 @@ bind_cpi = _sig(
 )
 
 PARAMS_SIZE = bind_sizeof(0)
-for _i, _t in enumerate((None, Input, Output, Mode, Error, CheckIssue, Transient, TransientInput)):
+_BIND_TYPES = (None, Input, Output, Mode, Error, CheckIssue, Transient, TransientInput, ctypes.c_bool)
+for _i, _t in enumerate(_BIND_TYPES):
     if _t is not None and ctypes.sizeof(_t) != bind_sizeof(_i):
         raise ImportError(
-            "mftyre: struct %s is %d bytes here, %d in the library: rebuild the package"
+            "mftyre: %s is %d bytes here, %d in the library: rebuild the package"
             % (_t.__name__, ctypes.sizeof(_t), bind_sizeof(_i))
         )
+for _i, _f in enumerate(MODE_FIELDS):
+    if getattr(Mode, _f).offset != bind_offsetof(_i):
+        raise ImportError(
+            "mftyre: mft_mode.%s is at byte %d here, %d in the library: rebuild the package"
+            % (_f, getattr(Mode, _f).offset, bind_offsetof(_i))
+        )
+# mft_params (mftyre.h): the numeric fields (doubles), the texts (STR_MAX chars each), then
+# given[] and given_str[] (one bool per key); Tyre writes the flags at these offsets.
+GIVEN_OFFSET = bind_offsetof(len(MODE_FIELDS))
+GIVEN_STR_OFFSET = bind_offsetof(len(MODE_FIELDS) + 1)
 if ctypes.sizeof(Output) != (OUTPUT_COUNT + 1) * 8:
     raise ImportError("mftyre: mft_output is not 31 doubles wide; the batch view needs it")
 for _i in range(OUTPUT_COUNT):
@@ -237,3 +261,5 @@ def _count(get):
 
 PARAM_COUNT = _count(param_info_get)
 PARAM_STR_COUNT = _count(param_str_info_get)
+if GIVEN_STR_OFFSET != GIVEN_OFFSET + PARAM_COUNT * ctypes.sizeof(ctypes.c_bool):
+    raise ImportError("mftyre: mft_params.given_str does not follow given[]: rebuild the package")

@@ -38,6 +38,11 @@ RL_COLS = (OUT_RL, OUT_RHO, OUT_CZ, OUT_2A, OUT_2B)
 # First-order lag check (CPI, linear dynamics): the exact exponential update of transient.c
 # reproduces exp(-Vx t / sigma) to rounding; 1e-12 relative leaves room for the atan/tan trip.
 TOL_LAG = 1e-12
+# iKya against a central difference of Fy with step IKYA_FD_STEP (rad): the difference's own
+# truncation error is h^2/6 Fy''', measured 1.1e-6 relative on the MF 6.1 file at alpha = 0.05;
+# IKYA_FD_REL leaves a 10x margin (the library's own step, 1e-6, is far smaller).
+IKYA_FD_STEP = 1e-4
+IKYA_FD_REL = 1e-5
 # GIL: while one thread is inside a batch call, another Python thread must keep running. With
 # the GIL held it would get at most a switch interval (5 ms) of a call lasting >= 100 ms.
 GIL_MIN_SHARE = 0.2
@@ -181,13 +186,13 @@ class TestApi(unittest.TestCase):
 
         report = _native.lib.mft_params_report_defaults
         report.restype = ctypes.c_int
-        report.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p]
-        self.assertEqual(report(t2._ptr, 1, None, None), 0)
+        report.argtypes = [ctypes.c_void_p, ctypes.c_bool, ctypes.c_void_p, ctypes.c_void_p]
+        self.assertEqual(report(t2._ptr, True, None, None), 0)
         bare = mftyre.Tyre.from_dict({"FITTYP": 61})
         self.assertEqual(bare.model, 61)
-        self.assertGreater(report(bare._ptr, 0, None, None), 100)
-        self.assertEqual(bare.is_given("FITTYP"), 1)
-        self.assertEqual(bare.is_given("PCX1"), 0)
+        self.assertGreater(report(bare._ptr, False, None, None), 100)
+        self.assertIs(bare.is_given("FITTYP"), True)
+        self.assertIs(bare.is_given("PCX1"), False)
         pts = [[4000, 0.1, -0.08, 0.02, 0, 20, 2.2e5, 0]]
         a = np.asarray(mftyre.evaluate(self.tyre, pts, 121))
         b = np.asarray(mftyre.evaluate(t2, pts, 121))
@@ -218,6 +223,31 @@ class TestErrors(unittest.TestCase):
         e = cm.exception
         self.assertEqual((e.file, e.line), ("bad.tir", 10), str(e))
         self.assertTrue(str(e).startswith("bad.tir:10: "), str(e))
+
+    def test_mode_flags_are_c_bool_at_the_c_offsets(self):
+        # mft_mode goes to the library by value: each c_bool and the side must sit where the C
+        # struct has them (mft_bind_offsetof), or the evaluator reads the wrong flags.
+        from mftyre import _native
+
+        self.assertEqual(ctypes.sizeof(ctypes.c_bool), _native.bind_sizeof(8))  # MFT_BIND_BOOL
+        for i, f in enumerate(_native.MODE_FIELDS):
+            self.assertEqual(getattr(_native.Mode, f).offset, _native.bind_offsetof(i), f)
+        self.assertEqual(_native.bind_offsetof(len(_native.MODE_FIELDS) + 2), ctypes.c_size_t(-1).value)
+        m = _native.Mode()
+        self.assertEqual(_native.mode_decode(212, ctypes.byref(m), None), 0)
+        self.assertEqual((m.limits, m.alpha_star, m.turn_slip, m.want_iKya), (False, False, True, False))
+        # want_iKya, the last field, crosses by value: iKya is 0 without it, and with it the
+        # slope of Fy in alpha, here by a central difference of two plain evaluations.
+        t = mftyre.load(TYRE61)
+        a0, h = 0.05, IKYA_FD_STEP
+        pts = [[4000, 0, a0, 0, 0, 16], [4000, 0, a0 + h, 0, 0, 16], [4000, 0, a0 - h, 0, 0, 16]]
+        off = mftyre.evaluate(t, pts[0], 111, ikya=False)
+        on = mftyre.evaluate(t, pts[0], 111, ikya=True)
+        fy = np.asarray(mftyre.evaluate(t, pts[1:], 111)["Fy"]).reshape(-1)
+        slope = (fy[0] - fy[1]) / (2 * h)
+        self.assertEqual(float(np.asarray(off["iKya"]).reshape(-1)[0]), 0.0)
+        ikya = float(np.asarray(on["iKya"]).reshape(-1)[0])
+        self.assertLess(abs(ikya - slope), IKYA_FD_REL * abs(slope), (ikya, slope))
 
     def test_bad_mode(self):
         t = mftyre.load(TYRE61)

@@ -1198,7 +1198,7 @@ int mft_check_params(const mft_params *p, mft_check_issue *issues, int max)
     /* Non-finite values of keys the model reads: nothing else can be judged. */
     int nonfinite = 0;
     for (int id = 0; id < MFT_PARAM_COUNT; ++id) {
-        if (!mft_param_used(model, 1, id))
+        if (!mft_param_used(model, true, id))
             continue;
         double v = *mft_param_cptr(p, id);
         if (!isfinite(v)) {

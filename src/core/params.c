@@ -169,20 +169,20 @@ const char *mft_param_str_cptr(const mft_params *p, int id)
     return (const char *)p + param_str_offset[id];
 }
 
-int mft_param_used(mft_model model, int turn_slip, int id)
+bool mft_param_used(mft_model model, bool turn_slip, int id)
 {
     const mft_param_info *info = mft_param_info_get(id);
     if (!info)
-        return 0;
+        return false;
     unsigned bit = model == MFT_MODEL_MF52   ? MFT_USE_MF52
                    : model == MFT_MODEL_MF61 ? MFT_USE_MF61
                    : model == MFT_MODEL_MF62 ? MFT_USE_MF62
                                              : 0;
     if (!(info->use & bit))
-        return 0;
+        return false;
     if ((info->use & MFT_USE_TURNSLIP) && !turn_slip)
-        return 0;
-    return 1;
+        return false;
+    return true;
 }
 
 int mft_parse_side(const char *text, mft_side *side)
@@ -275,7 +275,7 @@ mft_mode mft_mode_default(void)
 {
     mft_mode m;
     memset(&m, 0, sizeof m);
-    m.limits = 1;
+    m.limits = true;
     m.side = MFT_SIDE_ASIS;
     return m;
 }
@@ -321,7 +321,7 @@ int mft_mode_code(mft_mode mode)
     return (mode.limits ? 100 : 200) + (mode.alpha_star ? 20 : 10) + (mode.turn_slip ? 2 : 1);
 }
 
-int mft_params_report_defaults(const mft_params *p, int turn_slip, mft_warn_fn warn, void *user)
+int mft_params_report_defaults(const mft_params *p, bool turn_slip, mft_warn_fn warn, void *user)
 {
     if (!p)
         return 0;

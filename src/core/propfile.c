@@ -30,6 +30,7 @@
 
 #include "mftyre/propfile.h"
 #include "core_internal.h"
+#include "propfile_internal.h"
 
 /* A text with more than one control byte (other than TAB, LF, CR, VT, FF) in this many bytes
  * is taken as binary. Real property files have none. */
@@ -62,12 +63,12 @@ span mft_span_trim(span t)
     return t;
 }
 
-int mft_span_ieq(span a, const char *b)
+bool mft_span_ieq(span a, const char *b)
 {
     size_t i = 0;
     for (; i < a.n && b[i]; ++i)
         if (toupper((unsigned char)a.s[i]) != toupper((unsigned char)b[i]))
-            return 0;
+            return false;
     return i == a.n && b[i] == '\0';
 }
 
@@ -216,7 +217,7 @@ static mft_status fail(reader *rd, mft_status code, const char *fmt, ...)
     return code;
 }
 
-static mft_status deliver(reader *rd, mft_propfile_kind kind, span key, span value, int quoted)
+static mft_status deliver(reader *rd, mft_propfile_kind kind, span key, span value, bool quoted)
 {
     mft_propfile_item it;
     it.kind = kind;
@@ -296,7 +297,7 @@ static mft_status parse_assignment(reader *rd, span l, size_t eq)
     /* The value: a quoted string, or everything up to a comment. */
     span rest = mft_span_trim((span){l.s + eq + 1, l.n - eq - 1});
     span value;
-    int quoted = 0;
+    bool quoted = false;
     if (rest.n && (rest.s[0] == '\'' || rest.s[0] == '"')) {
         char q = rest.s[0];
         size_t close = 1;
@@ -310,7 +311,7 @@ static mft_status parse_assignment(reader *rd, span l, size_t eq)
         if (!ends_clean(after))
             return fail(rd, MFT_ERR_SYNTAX, "%.*s: text '%.*s%s' after the closing quote",
                         MFT_SPAN_QUOTE_LEN(key), key.s, MFT_SPAN_QUOTE(after));
-        quoted = 1;
+        quoted = true;
     } else {
         size_t end = 0;
         while (end < rest.n && rest.s[end] != '$' && rest.s[end] != '!')
@@ -516,9 +517,9 @@ mft_status mft_propfile_read(const char *path, size_t max_bytes, const char *wha
     return MFT_OK;
 }
 
-mft_status mft_propfile_load(const char *path, size_t max_bytes, const char *what,
-                             mft_propfile_text_fn parse, const mft_tir_options *opts, void *user,
-                             mft_error *err)
+mft_status mft__propfile_load(const char *path, size_t max_bytes, const char *what,
+                              mft__propfile_text_fn parse, const mft_tir_options *opts, void *user,
+                              mft_error *err)
 {
     char *text = NULL;
     size_t len = 0;
@@ -536,16 +537,16 @@ void mft_propfile_free(char *text)
 
 /* ---- keyed readers and writers --------------------------------------------------------------- */
 
-int mft_span_copy(span t, char *out, size_t size)
+bool mft__span_copy(span t, char *out, size_t size)
 {
-    int fits = t.n < size;
+    bool fits = t.n < size;
     size_t n = fits ? t.n : size - 1;
     memcpy(out, t.s, n);
     out[n] = '\0';
     return fits;
 }
 
-size_t mft_bounded_len(const char *s, size_t max)
+size_t mft__bounded_len(const char *s, size_t max)
 {
     size_t n = 0;
     while (n < max && s[n])
@@ -553,8 +554,8 @@ size_t mft_bounded_len(const char *s, size_t max)
     return n;
 }
 
-void mft_keyed_init(mft_keyed_reader *r, const char *name, const mft_tir_options *opts,
-                    mft_error *err, const char *strict)
+void mft__keyed_init(mft__keyed_reader *r, const char *name, const mft_tir_options *opts,
+                     mft_error *err, const char *strict)
 {
     memset(r, 0, sizeof *r);
     r->name = name;
@@ -566,7 +567,7 @@ void mft_keyed_init(mft_keyed_reader *r, const char *name, const mft_tir_options
     mft_units_init(&r->units);
 }
 
-void mft_keyed_item(mft_keyed_reader *r, const mft_propfile_item *item)
+void mft__keyed_item(mft__keyed_reader *r, const mft_propfile_item *item)
 {
     r->line = item->line;
     if (item->kind == MFT_PROP_SECTION) {
@@ -575,9 +576,9 @@ void mft_keyed_item(mft_keyed_reader *r, const mft_propfile_item *item)
     }
 }
 
-static void keyed_warnv(const mft_keyed_reader *r, int line, const char *fmt, va_list ap)
+static void keyed_warnv(const mft__keyed_reader *r, int line, const char *fmt, va_list ap)
     MFT_PRINTF(3, 0);
-static void keyed_warnv(const mft_keyed_reader *r, int line, const char *fmt, va_list ap)
+static void keyed_warnv(const mft__keyed_reader *r, int line, const char *fmt, va_list ap)
 {
     if (!r->warn)
         return;
@@ -587,7 +588,7 @@ static void keyed_warnv(const mft_keyed_reader *r, int line, const char *fmt, va
     r->warn(r->warn_user, r->name, line, msg);
 }
 
-void mft_keyed_warn(const mft_keyed_reader *r, int line, const char *fmt, ...)
+void mft__keyed_warn(const mft__keyed_reader *r, int line, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -595,8 +596,8 @@ void mft_keyed_warn(const mft_keyed_reader *r, int line, const char *fmt, ...)
     va_end(ap);
 }
 
-mft_status mft_keyed_fail(const mft_keyed_reader *r, mft_status code, int line, const char *fmt,
-                          ...)
+mft_status mft__keyed_fail(const mft__keyed_reader *r, mft_status code, int line, const char *fmt,
+                           ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -605,20 +606,21 @@ mft_status mft_keyed_fail(const mft_keyed_reader *r, mft_status code, int line, 
     return code;
 }
 
-mft_status mft_keyed_seen(mft_keyed_reader *r, int *seen_line, const char *key)
+mft_status mft__keyed_seen(mft__keyed_reader *r, int *seen_line, const char *key)
 {
     if (*seen_line && r->strict) /* which of two values was meant is not the reader's to guess */
-        return mft_keyed_fail(r, MFT_ERR_VALUE, r->line,
-                              "%s given twice (lines %d and %d): %s must be unambiguous", key,
-                              *seen_line, r->line, r->strict);
+        return mft__keyed_fail(r, MFT_ERR_VALUE, r->line,
+                               "%s given twice (lines %d and %d): %s must be unambiguous", key,
+                               *seen_line, r->line, r->strict);
     if (*seen_line)
-        mft_keyed_warn(r, r->line, "%s given twice (lines %d and %d): the value of line %d is used",
-                       key, *seen_line, r->line, r->line);
+        mft__keyed_warn(r, r->line,
+                        "%s given twice (lines %d and %d): the value of line %d is used", key,
+                        *seen_line, r->line, r->line);
     *seen_line = r->line;
     return MFT_OK;
 }
 
-int mft_table_sections(const char *(*section)(int row), int nrows, const char **out)
+int mft__table_sections(const char *(*section)(int row), int nrows, const char **out)
 {
     int n = 0;
     for (int row = 0; row < nrows; ++row) {
@@ -632,7 +634,7 @@ int mft_table_sections(const char *(*section)(int row), int nrows, const char **
     return n;
 }
 
-void mft_keyed_unit_used(mft_keyed_reader *r, const char *key)
+void mft__keyed_unit_used(mft__keyed_reader *r, const char *key)
 {
     if (!r->first_unit_line) {
         r->first_unit_line = r->line;
@@ -640,53 +642,53 @@ void mft_keyed_unit_used(mft_keyed_reader *r, const char *key)
     }
 }
 
-mft_status mft_keyed_unit(mft_keyed_reader *r, int dim, span key, span value, int *seen_line)
+mft_status mft__keyed_unit(mft__keyed_reader *r, int dim, span key, span value, int *seen_line)
 {
     /* A unit after a value it would convert: which values it was meant for is not clear. */
     if (r->first_unit_line)
-        return mft_keyed_fail(r, MFT_ERR_UNIT, r->line,
-                              "%s in [UNITS] comes after a value it would apply to (%s at line "
-                              "%d): [UNITS] must come before the values",
-                              mft_units_key(dim), r->first_unit_key, r->first_unit_line);
+        return mft__keyed_fail(r, MFT_ERR_UNIT, r->line,
+                               "%s in [UNITS] comes after a value it would apply to (%s at line "
+                               "%d): [UNITS] must come before the values",
+                               mft_units_key(dim), r->first_unit_key, r->first_unit_line);
     /* A strict reader refuses the second occurrence first; a lenient one only warns about a
      * value it takes, so after the unit is known. */
-    mft_status st = r->strict ? mft_keyed_seen(r, seen_line, mft_units_key(dim)) : MFT_OK;
+    mft_status st = r->strict ? mft__keyed_seen(r, seen_line, mft_units_key(dim)) : MFT_OK;
     if (st != MFT_OK)
         return st;
     mft_units trial = r->units;
     if (!mft_units_set(&trial, dim, value))
-        return mft_keyed_fail(r, MFT_ERR_UNIT, r->line,
-                              "unknown unit of %.*s: '%.*s%s' (known: %s)", (int)key.n, key.s,
-                              MFT_SPAN_QUOTE(value), mft_units_known(dim));
+        return mft__keyed_fail(r, MFT_ERR_UNIT, r->line,
+                               "unknown unit of %.*s: '%.*s%s' (known: %s)", (int)key.n, key.s,
+                               MFT_SPAN_QUOTE(value), mft_units_known(dim));
     if (!r->strict)
-        mft_keyed_seen(r, seen_line, mft_units_key(dim));
+        mft__keyed_seen(r, seen_line, mft_units_key(dim));
     r->units = trial;
     return MFT_OK;
 }
 
-mft_status mft_keyed_text(mft_keyed_reader *r, char *field, size_t size, const char *key, span v)
+mft_status mft__keyed_text(mft__keyed_reader *r, char *field, size_t size, const char *key, span v)
 {
     size_t n = v.n;
     if (n > size - 1 && r->strict)
-        return mft_keyed_fail(r, MFT_ERR_VALUE, r->line,
-                              "%s: a text of %zu bytes is longer than the %zu kept", key, v.n,
-                              size - 1);
+        return mft__keyed_fail(r, MFT_ERR_VALUE, r->line,
+                               "%s: a text of %zu bytes is longer than the %zu kept", key, v.n,
+                               size - 1);
     if (n > size - 1) {
         n = size - 1;
         while (n > 0 && ((unsigned char)v.s[n] & 0xC0) == 0x80) /* a UTF-8 continuation byte */
             --n;
         while (n > 0 && is_blank(v.s[n - 1])) /* stored texts are trimmed, cut ones too */
             --n;
-        mft_keyed_warn(r, r->line, "%s: text of %zu bytes cut to %zu (longest kept: %zu)", key, v.n,
-                       n, size - 1);
+        mft__keyed_warn(r, r->line, "%s: text of %zu bytes cut to %zu (longest kept: %zu)", key,
+                        v.n, n, size - 1);
     }
     memcpy(field, v.s, n);
     field[n] = '\0';
     return MFT_OK;
 }
 
-int mft_keyed_number_message(mft_number_status ns, int quoted, const char *key, span v, char *out,
-                             size_t size)
+bool mft__keyed_number_message(mft_number_status ns, bool quoted, const char *key, span v,
+                               char *out, size_t size)
 {
     if (quoted)
         snprintf(out, size, "%s = '%.*s%s' is text, a number is expected", key, MFT_SPAN_QUOTE(v));
@@ -698,11 +700,11 @@ int mft_keyed_number_message(mft_number_status ns, int quoted, const char *key, 
     else if (ns == MFT_NUMBER_SYNTAX)
         snprintf(out, size, "%s = %.*s%s is not a number", key, MFT_SPAN_QUOTE(v));
     else
-        return 0;
-    return 1;
+        return false;
+    return true;
 }
 
-void mft_emit(mft_emitter *em, const char *fmt, ...)
+void mft__emit(mft__emitter *em, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -713,14 +715,14 @@ void mft_emit(mft_emitter *em, const char *fmt, ...)
         em->len += (size_t)n;
 }
 
-void mft_emit_banner(mft_emitter *em, const char *what, const char *says)
+void mft__emit_banner(mft__emitter *em, const char *what, const char *says)
 {
-    mft_emit(em, "$ %s written by mftyre %d.%d.%d: %s\n", what, MFT_VERSION_MAJOR,
-             MFT_VERSION_MINOR, MFT_VERSION_PATCH, says);
+    mft__emit(em, "$ %s written by mftyre %d.%d.%d: %s\n", what, MFT_VERSION_MAJOR,
+              MFT_VERSION_MINOR, MFT_VERSION_PATCH, says);
 }
 
-mft_status mft_emit_text(mft_emitter *em, int key_width, const char *key, const char *s, size_t n,
-                         mft_error *err)
+mft_status mft__emit_text(mft__emitter *em, int key_width, const char *key, const char *s, size_t n,
+                          mft_error *err)
 {
     int has_single = memchr(s, '\'', n) != NULL, has_double = memchr(s, '"', n) != NULL;
     if ((has_single && has_double) || memchr(s, '\n', n) || memchr(s, '\r', n)) {
@@ -729,12 +731,12 @@ mft_status mft_emit_text(mft_emitter *em, int key_width, const char *key, const 
         return MFT_ERR_VALUE;
     }
     char q = has_single ? '"' : '\'';
-    mft_emit(em, "%-*s = %c%.*s%c", key_width, key, q, (int)n, s, q);
+    mft__emit(em, "%-*s = %c%.*s%c", key_width, key, q, (int)n, s, q);
     return MFT_OK;
 }
 
-mft_status mft_emit_number(mft_emitter *em, int key_width, const char *key, double v,
-                           int value_width, mft_error *err)
+mft_status mft__emit_number(mft__emitter *em, int key_width, const char *key, double v,
+                            int value_width, mft_error *err)
 {
     if (!isfinite(v)) {
         mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s = %g is not finite and cannot be written", key,
@@ -743,13 +745,13 @@ mft_status mft_emit_number(mft_emitter *em, int key_width, const char *key, doub
     }
     char num[64];
     mft_propfile_format_double(v, num, sizeof num);
-    mft_emit(em, "%-*s = %-*s", key_width, key, value_width, num);
+    mft__emit(em, "%-*s = %-*s", key_width, key, value_width, num);
     return MFT_OK;
 }
 
-mft_status mft_emit_file(const char *path, mft_emit_fn fn, const void *data, mft_error *err)
+mft_status mft__emit_file(const char *path, mft__emit_fn fn, const void *data, mft_error *err)
 {
-    mft_emitter em = {NULL, 0, 0};
+    mft__emitter em = {NULL, 0, 0};
     mft_status st = fn(data, &em, err);
     if (st != MFT_OK) {
         if (err)
@@ -762,7 +764,7 @@ mft_status mft_emit_file(const char *path, mft_emit_fn fn, const void *data, mft
         mft_error_set(err, MFT_ERR_NOMEM, path, 0, "out of memory (%zu bytes)", len + 1);
         return MFT_ERR_NOMEM;
     }
-    em = (mft_emitter){buf, len + 1, 0};
+    em = (mft__emitter){buf, len + 1, 0};
     st = fn(data, &em, err);
     if (st == MFT_OK) {
         FILE *f = fopen(path, "wb");

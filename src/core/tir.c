@@ -46,6 +46,7 @@
 #include "mftyre/mftyre.h"
 #include "mftyre/propfile.h"
 #include "core_internal.h"
+#include "propfile_internal.h"
 
 /* ---- limits ---------------------------------------------------------------------------------- */
 
@@ -93,7 +94,7 @@ static int is_known_section(span name)
 /* ---- the key mapping ------------------------------------------------------------------------- */
 
 typedef struct tir_parser {
-    mft_keyed_reader rd; /* file name, warnings, error, line, section, [UNITS] */
+    mft__keyed_reader rd; /* file name, warnings, error, line, section, [UNITS] */
     mft_params *p;
     int section_known, section_table, section_row_warned;
     /* per key: line of its last occurrence (0 = not seen) */
@@ -102,62 +103,62 @@ typedef struct tir_parser {
     /* per numeric key: the last occurrence's value when it was refused, and why: a quoted text,
      * or the status of the number as written or (converted = 1) once converted to SI */
     int bad_line[MFT_PARAM_COUNT];
-    unsigned char bad_status[MFT_PARAM_COUNT], bad_quoted[MFT_PARAM_COUNT],
-        bad_converted[MFT_PARAM_COUNT];
+    unsigned char bad_status[MFT_PARAM_COUNT];
+    bool bad_quoted[MFT_PARAM_COUNT], bad_converted[MFT_PARAM_COUNT];
     span bad_value[MFT_PARAM_COUNT];
 } tir_parser;
 
 static mft_status set_unit(tir_parser *ps, int dim, span key, span value)
 {
     int sid = unit_str_id[dim];
-    mft_status st = mft_keyed_unit(&ps->rd, dim, key, value, &ps->seen_str[sid]);
+    mft_status st = mft__keyed_unit(&ps->rd, dim, key, value, &ps->seen_str[sid]);
     if (st != MFT_OK)
         return st;
-    mft_keyed_text(&ps->rd, mft_param_str_ptr(ps->p, sid), MFT_STR_MAX,
-                   mft_param_str_info_get(sid)->name, value);
-    ps->p->given_str[sid] = 1;
+    mft__keyed_text(&ps->rd, mft_param_str_ptr(ps->p, sid), MFT_STR_MAX,
+                    mft_param_str_info_get(sid)->name, value);
+    ps->p->given_str[sid] = true;
     return MFT_OK;
 }
 
-static mft_status set_number(tir_parser *ps, int id, span value, int quoted)
+static mft_status set_number(tir_parser *ps, int id, span value, bool quoted)
 {
     const mft_param_info *info = mft_param_info_get(id);
     const char *kname = id == MFT_P_MASS1 ? "MASS" : info->name;
-    mft_keyed_seen(&ps->rd, &ps->seen[id], kname);
-    mft_unit_factor f = {1, 1, 0, 1};
-    int has_unit = strcmp(info->unit, "-") != 0;
+    mft__keyed_seen(&ps->rd, &ps->seen[id], kname);
+    mft_unit_factor f = {1, 1, 0, true};
+    bool has_unit = strcmp(info->unit, "-") != 0;
     if (has_unit && !mft_units_factor(&ps->rd.units, info->unit, &f))
-        return mft_keyed_fail(&ps->rd, MFT_ERR_UNIT, ps->rd.line,
-                              "%s: unit '%s' of params.def is not known to the reader", kname,
-                              info->unit);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_UNIT, ps->rd.line,
+                               "%s: unit '%s' of params.def is not known to the reader", kname,
+                               info->unit);
     /* The number as written first (its own range), then converted. A non-zero number that
      * underflows to zero (1e-999) is refused like one that overflows: 0 is not what the file
      * says (FNOMIN = 1e-999 would divide every load term by 0). */
     double v = 0;
-    int converted = 0;
+    bool converted = false;
     mft_number_status ns = MFT_NUMBER_OK;
     if (!quoted) {
         ns = mft_propfile_number(value, 0, &v);
         if (ns == MFT_NUMBER_OK) {
             ns = mft_units_convert(&f, value, &v);
-            converted = 1;
+            converted = true;
         }
     }
     double *field = mft_param_ptr(ps->p, id);
     if (quoted || ns != MFT_NUMBER_OK) {
         *field = info->def;
-        ps->p->given[id] = 0;
+        ps->p->given[id] = false;
         ps->bad_line[id] = ps->rd.line;
         ps->bad_status[id] = (unsigned char)ns;
-        ps->bad_quoted[id] = (unsigned char)quoted;
-        ps->bad_converted[id] = (unsigned char)converted;
+        ps->bad_quoted[id] = quoted;
+        ps->bad_converted[id] = converted;
         ps->bad_value[id] = value;
         return MFT_OK;
     }
     if (has_unit)
-        mft_keyed_unit_used(&ps->rd, info->name);
+        mft__keyed_unit_used(&ps->rd, info->name);
     *field = v;
-    ps->p->given[id] = 1;
+    ps->p->given[id] = true;
     ps->bad_line[id] = 0;
     return MFT_OK;
 }
@@ -168,10 +169,10 @@ static mft_status on_section(tir_parser *ps, span name)
     ps->section_known = is_known_section(name);
     ps->section_row_warned = 0;
     if (!ps->section_known)
-        mft_keyed_warn(&ps->rd, ps->rd.line,
-                       "unknown section [%.*s%s]: its keys are ignored unless they are "
-                       "Magic Formula keys",
-                       MFT_SPAN_QUOTE(name));
+        mft__keyed_warn(&ps->rd, ps->rd.line,
+                        "unknown section [%.*s%s]: its keys are ignored unless they are "
+                        "Magic Formula keys",
+                        MFT_SPAN_QUOTE(name));
     return MFT_OK;
 }
 
@@ -182,14 +183,14 @@ static void note_section(tir_parser *ps, const char *key, const char *own)
 {
     span sec = ps->rd.section;
     if (sec.n != 0 && ps->section_known && !ps->section_table && !mft_span_ieq(sec, own))
-        mft_keyed_warn(&ps->rd, ps->rd.line, "%s in [%.*s]: used, but it belongs in [%s]", key,
-                       MFT_SPAN_QUOTE_LEN(sec), sec.s, own);
+        mft__keyed_warn(&ps->rd, ps->rd.line, "%s in [%.*s]: used, but it belongs in [%s]", key,
+                        MFT_SPAN_QUOTE_LEN(sec), sec.s, own);
 }
 
-static mft_status on_assignment(tir_parser *ps, span key, span value, int quoted)
+static mft_status on_assignment(tir_parser *ps, span key, span value, bool quoted)
 {
     char kbuf[TIR_KEY_MAX];
-    int key_fits = mft_span_copy(key, kbuf, sizeof kbuf);
+    bool key_fits = mft__span_copy(key, kbuf, sizeof kbuf);
     span sec = ps->rd.section;
 
     int dim = mft_units_dim(key);
@@ -198,7 +199,7 @@ static mft_status on_assignment(tir_parser *ps, span key, span value, int quoted
     if (mft_span_ieq(key, "MASS")) /* MASS outside [UNITS] is the tyre mass (MASS1) */
         return set_number(ps, MFT_P_MASS1, value, quoted);
     if (dim >= 0) {
-        mft_keyed_warn(&ps->rd, ps->rd.line, "%s outside [UNITS] is ignored", kbuf);
+        mft__keyed_warn(&ps->rd, ps->rd.line, "%s outside [UNITS] is ignored", kbuf);
         return MFT_OK;
     }
     int id = key_fits ? mft_param_find(kbuf) : -1;
@@ -210,17 +211,17 @@ static mft_status on_assignment(tir_parser *ps, span key, span value, int quoted
     if (sid >= 0) {
         const char *kname = mft_param_str_info_get(sid)->name;
         note_section(ps, kbuf, mft_param_str_info_get(sid)->section);
-        mft_keyed_seen(&ps->rd, &ps->seen_str[sid], kname);
-        mft_keyed_text(&ps->rd, mft_param_str_ptr(ps->p, sid), MFT_STR_MAX, kname, value);
-        ps->p->given_str[sid] = 1;
+        mft__keyed_seen(&ps->rd, &ps->seen_str[sid], kname);
+        mft__keyed_text(&ps->rd, mft_param_str_ptr(ps->p, sid), MFT_STR_MAX, kname, value);
+        ps->p->given_str[sid] = true;
         return MFT_OK;
     }
     if (sec.n == 0)
-        mft_keyed_warn(&ps->rd, ps->rd.line, "unknown key %s%s (before any section) ignored", kbuf,
-                       key_fits ? "" : "...");
+        mft__keyed_warn(&ps->rd, ps->rd.line, "unknown key %s%s (before any section) ignored", kbuf,
+                        key_fits ? "" : "...");
     else if (ps->section_known)
-        mft_keyed_warn(&ps->rd, ps->rd.line, "unknown key %s%s in [%.*s] ignored", kbuf,
-                       key_fits ? "" : "...", MFT_SPAN_QUOTE_LEN(sec), sec.s);
+        mft__keyed_warn(&ps->rd, ps->rd.line, "unknown key %s%s in [%.*s] ignored", kbuf,
+                        key_fits ? "" : "...", MFT_SPAN_QUOTE_LEN(sec), sec.s);
     return MFT_OK;
 }
 
@@ -229,7 +230,7 @@ static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *er
 {
     tir_parser *ps = user;
     (void)err; /* the same as ps->rd.err */
-    mft_keyed_item(&ps->rd, it);
+    mft__keyed_item(&ps->rd, it);
     switch (it->kind) {
     case MFT_PROP_SECTION:
         return on_section(ps, it->section);
@@ -241,9 +242,9 @@ static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *er
     case MFT_PROP_ROW:
     default:
         if (!ps->section_table && !ps->section_row_warned) {
-            mft_keyed_warn(&ps->rd, ps->rd.line,
-                           "row of numbers in [%.*s], which is not a table section: ignored",
-                           MFT_SPAN_QUOTE_LEN(ps->rd.section), ps->rd.section.s);
+            mft__keyed_warn(&ps->rd, ps->rd.line,
+                            "row of numbers in [%.*s], which is not a table section: ignored",
+                            MFT_SPAN_QUOTE_LEN(ps->rd.section), ps->rd.section.s);
             ps->section_row_warned = 1;
         }
         return MFT_OK;
@@ -257,9 +258,9 @@ static void bad_message(const tir_parser *ps, int id, char *out, size_t size)
     const char *unit = mft_param_info_get(id)->unit;
     span v = ps->bad_value[id];
     mft_number_status ns = (mft_number_status)ps->bad_status[id];
-    if (mft_keyed_number_message(ns, ps->bad_quoted[id], kname, v, out, size))
+    if (mft__keyed_number_message(ns, ps->bad_quoted[id], kname, v, out, size))
         return;
-    int converted = ps->bad_converted[id];
+    bool converted = ps->bad_converted[id];
     if (ns == MFT_NUMBER_OVERFLOW && converted)
         snprintf(out, size, "%s = %.*s%s is out of the range of a double once converted to %s",
                  kname, MFT_SPAN_QUOTE(v), unit);
@@ -287,13 +288,13 @@ static mft_status finish(tir_parser *ps)
     char msg[256];
     if (ps->bad_line[MFT_P_FITTYP]) {
         bad_message(ps, MFT_P_FITTYP, msg, sizeof msg);
-        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->bad_line[MFT_P_FITTYP], "%s", msg);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->bad_line[MFT_P_FITTYP], "%s", msg);
     }
     /* A side that is neither LEFT nor RIGHT is LEFT (MFeval's default), and says so: the text
      * becomes LEFT, so that what is written back reads the same without the warning. */
     mft_side side;
     if (p->given_str[MFT_S_TYRESIDE] && !mft_parse_side(p->TYRESIDE, &side)) {
-        mft_keyed_warn(
+        mft__keyed_warn(
             &ps->rd, ps->seen_str[MFT_S_TYRESIDE],
             "TYRESIDE = '%s' is neither LEFT nor RIGHT: taken as LEFT (MFeval's default)",
             p->TYRESIDE);
@@ -306,10 +307,10 @@ static mft_status finish(tir_parser *ps)
         int line = st == MFT_ERR_MODEL ? ps->seen[MFT_P_FITTYP] : 0;
         if (st == MFT_ERR_MODEL && !p->given[MFT_P_FITTYP] &&
             p->given_str[MFT_S_PROPERTY_FILE_FORMAT])
-            return mft_keyed_fail(&ps->rd, st, line,
-                                  "%s; the file says PROPERTY_FILE_FORMAT = '%s'", e.message,
-                                  p->PROPERTY_FILE_FORMAT);
-        return mft_keyed_fail(&ps->rd, st, line, "%s", e.message);
+            return mft__keyed_fail(&ps->rd, st, line,
+                                   "%s; the file says PROPERTY_FILE_FORMAT = '%s'", e.message,
+                                   p->PROPERTY_FILE_FORMAT);
+        return mft__keyed_fail(&ps->rd, st, line, "%s", e.message);
     }
     /* Refused numbers in line order: an error for the first one the model uses, warnings for
      * the ones it does not use. */
@@ -323,11 +324,11 @@ static mft_status finish(tir_parser *ps)
             break;
         last = ps->bad_line[best];
         bad_message(ps, best, msg, sizeof msg);
-        if (mft_param_used(p->model, 1, best))
-            return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, last, "%s (%s uses it)", msg,
-                                  model_name(p->model));
-        mft_keyed_warn(&ps->rd, last, "%s; %s does not use it: MFeval's default %.15g is kept", msg,
-                       model_name(p->model), mft_param_info_get(best)->def);
+        if (mft_param_used(p->model, true, best))
+            return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, last, "%s (%s uses it)", msg,
+                                   model_name(p->model));
+        mft__keyed_warn(&ps->rd, last, "%s; %s does not use it: MFeval's default %.15g is kept",
+                        msg, model_name(p->model), mft_param_info_get(best)->def);
     }
     return MFT_OK;
 }
@@ -350,7 +351,7 @@ mft_status mft_tir_parse(const char *text, size_t len, const char *name,
     mft_params_default(p);
     tir_parser ps;
     memset(&ps, 0, sizeof ps);
-    mft_keyed_init(&ps.rd, nm, opts, err, NULL); /* lenient: a .tir is what other tools write */
+    mft__keyed_init(&ps.rd, nm, opts, err, NULL); /* lenient: a .tir is what other tools write */
     ps.p = p;
     mft_status st = mft_propfile_parse(text, len, nm, on_item, &ps, err);
     if (st == MFT_OK)
@@ -373,8 +374,8 @@ mft_status mft_tir_load(const char *path, const mft_tir_options *opts, mft_param
     if (!path || !p)
         return bad_argument(p, path ? path : "", !p ? "no parameter set" : "no file name", err);
     mft_params_default(p);
-    return mft_propfile_load(path, TIR_MAX_FILE_BYTES, "tyre property file", parse_loaded, opts, p,
-                             err);
+    return mft__propfile_load(path, TIR_MAX_FILE_BYTES, "tyre property file", parse_loaded, opts, p,
+                              err);
 }
 
 /* ---- the writer ------------------------------------------------------------------------------ */
@@ -387,7 +388,7 @@ static const char *si_unit_name(const mft_params *p, int d, size_t *n)
 {
     /* mft_param_str_ptr wants a mutable set; it is only read here. */
     const char *s = mft_param_str_cptr(p, unit_str_id[d]);
-    size_t len = mft_bounded_len(s, MFT_STR_MAX);
+    size_t len = mft__bounded_len(s, MFT_STR_MAX);
     if (mft_units_is_si(d, mft_span_trim((span){s, len})) && !memchr(s, '\'', len) &&
         !memchr(s, '"', len)) {
         *n = len;
@@ -404,40 +405,40 @@ static const char *row_section(int row)
                                      : mft_param_info_get(row - MFT_PARAM_STR_COUNT)->section;
 }
 
-static mft_status format_all(const void *data, mft_emitter *em, mft_error *err)
+static mft_status format_all(const void *data, mft__emitter *em, mft_error *err)
 {
     const mft_params *p = data;
-    mft_emit_banner(em, "Tyre property file", "all values in SI units, every key of the table");
+    mft__emit_banner(em, "Tyre property file", "all values in SI units, every key of the table");
     /* Sections in the order the table first names them (text rows come first in params.def). */
     const char *secs[MFT_PARAM_STR_COUNT + MFT_PARAM_COUNT];
-    int nsec = mft_table_sections(row_section, MFT_PARAM_STR_COUNT + MFT_PARAM_COUNT, secs);
+    int nsec = mft__table_sections(row_section, MFT_PARAM_STR_COUNT + MFT_PARAM_COUNT, secs);
     for (int k = 0; k < nsec; ++k) {
         const char *sec = secs[k];
-        mft_emit(em, "$---------------------------------------------------------------%s\n[%s]\n",
-                 sec, sec);
+        mft__emit(em, "$---------------------------------------------------------------%s\n[%s]\n",
+                  sec, sec);
         for (int i = 0; i < MFT_PARAM_STR_COUNT; ++i) {
             const mft_param_str_info *info = mft_param_str_info_get(i);
             if (strcmp(info->section, sec) != 0)
                 continue;
             const char *s = mft_param_str_cptr(p, i);
-            size_t n = mft_bounded_len(s, MFT_STR_MAX);
+            size_t n = mft__bounded_len(s, MFT_STR_MAX);
             for (int d = 0; d < MFT_DIM_COUNT; ++d)
                 if (unit_str_id[d] == i)
                     s = si_unit_name(p, d, &n);
-            mft_status st = mft_emit_text(em, TIR_KEY_WIDTH, info->name, s, n, err);
+            mft_status st = mft__emit_text(em, TIR_KEY_WIDTH, info->name, s, n, err);
             if (st != MFT_OK)
                 return st;
-            mft_emit(em, "\n");
+            mft__emit(em, "\n");
         }
         for (int i = 0; i < MFT_PARAM_COUNT; ++i) {
             const mft_param_info *info = mft_param_info_get(i);
             if (strcmp(info->section, sec) != 0)
                 continue;
             const char *key = i == MFT_P_MASS1 ? "MASS" : info->name;
-            mft_status st = mft_emit_number(em, TIR_KEY_WIDTH, key, *mft_param_cptr(p, i), 0, err);
+            mft_status st = mft__emit_number(em, TIR_KEY_WIDTH, key, *mft_param_cptr(p, i), 0, err);
             if (st != MFT_OK)
                 return st;
-            mft_emit(em, "\n");
+            mft__emit(em, "\n");
         }
     }
     return MFT_OK;
@@ -450,7 +451,7 @@ mft_status mft_tir_format(const mft_params *p, char *buf, size_t size, size_t *l
         mft_set_error(err, MFT_ERR_ARGUMENT, "", 0, "%s", !p ? "no parameter set" : "no buffer");
         return MFT_ERR_ARGUMENT;
     }
-    mft_emitter em = {buf, size, 0};
+    mft__emitter em = {buf, size, 0};
     mft_status st = format_all(p, &em, err);
     if (length)
         *length = em.len;
@@ -468,5 +469,5 @@ mft_status mft_tir_write(const char *path, const mft_params *p, mft_error *err)
 {
     if (!path || !p)
         return bad_argument(NULL, path ? path : "", !p ? "no parameter set" : "no file name", err);
-    return mft_emit_file(path, format_all, p, err);
+    return mft__emit_file(path, format_all, p, err);
 }

@@ -179,9 +179,9 @@ void mft_units_init(mft_units *u)
         u->base[d].mul = 1;
         u->base[d].div = 1;
         u->base[d].p10 = 0;
-        u->base[d].exact10 = 1;
+        u->base[d].exact10 = true;
     }
-    u->pressure_given = 0;
+    u->pressure_given = false;
 }
 
 int mft_units_dim(mft_span key)
@@ -207,11 +207,11 @@ const char *mft_units_known(int dim)
     return dim >= 0 && dim < MFT_DIM_COUNT ? dims[dim].known : "";
 }
 
-int mft_units_set(mft_units *u, int dim, mft_span name)
+bool mft_units_set(mft_units *u, int dim, mft_span name)
 {
     const struct unit_name *un = find_unit(dim, name);
     if (!un)
-        return 0;
+        return false;
     mft_unit_factor *b = &u->base[dim];
     b->mul = un->mul;
     b->div = un->div;
@@ -219,26 +219,26 @@ int mft_units_set(mft_units *u, int dim, mft_span name)
     b->exact10 = pm >= 0 && pd >= 0;
     b->p10 = b->exact10 ? pm - pd : 0;
     if (dim == MFT_DIM_PRESSURE)
-        u->pressure_given = 1;
-    return 1;
+        u->pressure_given = true;
+    return true;
 }
 
-int mft_units_is_si(int dim, mft_span name)
+bool mft_units_is_si(int dim, mft_span name)
 {
     const struct unit_name *un = find_unit(dim, name);
     return un && un->mul == 1 && un->div == 1;
 }
 
-int mft_units_known_si(const char *si_unit)
+bool mft_units_known_si(const char *si_unit)
 {
     return find_si_unit(si_unit) != NULL;
 }
 
-int mft_units_factor(const mft_units *u, const char *si_unit, mft_unit_factor *f)
+bool mft_units_factor(const mft_units *u, const char *si_unit, mft_unit_factor *f)
 {
     const struct si_unit *su = find_si_unit(si_unit);
     if (!su)
-        return 0;
+        return false;
     int e[MFT_DIM_COUNT];
     for (int d = 0; d < MFT_DIM_COUNT; ++d)
         e[d] = su->e[d];
@@ -251,7 +251,7 @@ int mft_units_factor(const mft_units *u, const char *si_unit, mft_unit_factor *f
     f->mul = 1;
     f->div = 1;
     f->p10 = 0;
-    f->exact10 = 1;
+    f->exact10 = true;
     for (int d = 0; d < MFT_DIM_COUNT; ++d) {
         if (!e[d])
             continue;
@@ -267,7 +267,7 @@ int mft_units_factor(const mft_units *u, const char *si_unit, mft_unit_factor *f
         f->exact10 = f->exact10 && b->exact10;
         f->p10 += e[d] * b->p10;
     }
-    return 1;
+    return true;
 }
 
 mft_number_status mft_units_convert(const mft_unit_factor *f, mft_span t, double *out)

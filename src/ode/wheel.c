@@ -8,6 +8,7 @@
 #include "mftyre/ode.h"
 #include "mft_assert.h"
 #include "vec3.h"
+#include "wheel_internal.h"
 
 /* Ray length as a multiple of the unloaded radius: longer than any free radius (centrifugal
  * growth Q_V1 is a few per cent at top speed); hits beyond R_omega are not contact. */
@@ -54,28 +55,21 @@ struct mft_ode_wheel {
     dBodyID carrier;
     double hold_bound; /* N.m, set_spin_hold: friction torque the host holds the spin with */
     double k_vert;     /* N/m, vertical stiffness at FNOMIN (the dt limit) */
-    int wrench_ok;     /* the last update succeeded: apply may add its wrench */
-    double n_prev[3];  /* last road normal: first guess of the next query */
-    int have_sigma;    /* sigmax/sigmay of the last evaluation are valid for this contact */
+    double dt_limit_mass, dt_limit; /* the dt limit at that mass of wheel and axle (a cache) */
+    unsigned long long tyre_hash;   /* of p with LMUX0, LMUY0: mft_ode_wheel_same_tyre_ */
+    int wrench_ok;                  /* the last update succeeded: apply may add its wrench */
+    double n_prev[3];               /* last road normal: first guess of the next query */
+    int have_sigma; /* sigmax/sigmay of the last evaluation are valid for this contact */
     mft_transient tr;
     mft_ode_wheel_state st;
 };
 
 /* ---- ground query -------------------------------------------------------------------------- */
 
-typedef struct hit {
-    int found;
-    double depth; /* distance from the ray origin, m */
-    double pos[3];
-    double normal[3]; /* unit, toward the ray origin */
-    dBodyID ground_body;
-    int inside; /* the ray starts inside a solid ground geom (or below the callback's road) */
-} hit;
-
 typedef struct ray_query {
     dBodyID wheel_body;
     double origin[3];
-    hit best;
+    mft_ground_hit best;
 } ray_query;
 
 /* 1 when p lies inside the solid g. ODE's ray colliders report the exit point of a ray that
@@ -135,7 +129,7 @@ static void near_callback(void *data, dGeomID o1, dGeomID o2)
 
 /* Casts the wheel's ray along d from RAY_START_ABOVE above c; depth is returned from c
  * (negative when the centre is below the surface). */
-static hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
+static mft_ground_hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
 {
     ray_query q;
     memset(&q, 0, sizeof q);
@@ -161,9 +155,10 @@ static hit query_geom(mft_ode_wheel *w, const double c[3], const double d[3])
 
 /* Intersects the ray c + t d with the callback's tangent plane near the contact (two queries:
  * below the centre, then at the first estimate of the contact point). */
-static hit query_fn(mft_ode_wheel *w, const double c[3], const double d[3], double *mu_scale)
+static mft_ground_hit query_fn(mft_ode_wheel *w, const double c[3], const double d[3],
+                               double *mu_scale)
 {
-    hit h;
+    mft_ground_hit h;
     memset(&h, 0, sizeof h);
     double x = c[0] + d[0] * w->p.UNLOADED_RADIUS, y = c[1] + d[1] * w->p.UNLOADED_RADIUS;
     for (int iter = 0; iter < 2; ++iter) {
@@ -207,9 +202,10 @@ static int plane_down(const double s[3], const double n[3], double d[3])
     return 1;
 }
 
-static hit query_ground(mft_ode_wheel *w, const double c[3], const double s[3], double *mu)
+static mft_ground_hit query_ground(mft_ode_wheel *w, const double c[3], const double s[3],
+                                   double *mu)
 {
-    hit h;
+    mft_ground_hit h;
     memset(&h, 0, sizeof h);
     double n[3] = {w->n_prev[0], w->n_prev[1], w->n_prev[2]};
     *mu = 1.0;
@@ -271,6 +267,19 @@ static void set_mu(mft_ode_wheel *w, double mu)
     w->mu_in_use = mu;
     w->p.LMUX = w->LMUX0 * mu;
     w->p.LMUY = w->LMUY0 * mu;
+}
+
+/* FNV-1a of the parameter set's bytes: a quick "different" before mft_ode_wheel_same_tyre_
+ * compares the bytes themselves. */
+#define FNV_OFFSET 14695981039346656037ull
+#define FNV_PRIME 1099511628211ull
+static unsigned long long params_hash(const mft_params *p)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    unsigned long long h = FNV_OFFSET;
+    for (size_t i = 0; i < sizeof *p; ++i)
+        h = (h ^ b[i]) * FNV_PRIME;
+    return h;
 }
 
 /* Local vertical stiffness (N/m) where the vertical model carries FNOMIN at standstill: the
@@ -358,6 +367,7 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
     w->p = *def->params;
     w->LMUX0 = w->p.LMUX;
     w->LMUY0 = w->p.LMUY;
+    w->tyre_hash = params_hash(&w->p); /* before the friction scale enters p */
     w->mode = def->mode;
     w->mode.side = def->side;
     w->pressure = def->pressure;
@@ -372,6 +382,7 @@ mft_ode_wheel *mft_ode_wheel_create(const mft_ode_wheel_def *def, mft_error *err
     w->implicit = def->implicit;
     w->carrier = def->carrier;
     w->k_vert = nominal_stiffness(&w->p);
+    w->dt_limit_mass = NAN; /* nothing kept yet */
     mft_transient_init(&w->tr, def->dynamics);
     w->tr.damping = def->damping;
     /* First guess of the road normal: against gravity, else world +z. */
@@ -448,25 +459,47 @@ static double body_mass(dBodyID b)
     return m.mass;
 }
 
+/* The wheel body's mass and its inertia about the spin axis (one dBodyGetMass per step: the
+ * dt limit and the implicit spin coupling both use it). */
+static void read_mass(const mft_ode_wheel *w, mft_wheel_step *ws)
+{
+    dMass m;
+    dBodyGetMass(w->body, &m);
+    double Is = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
+    ws->mass = m.mass;
+    ws->inertia = Is;
+}
+
 /* Largest stable step of the tyre's vertical mode, s. Fz is explicit in the step (from the
  * position and velocity at its start) and ODE integrates semi-implicitly (velocity first):
  * for m x'' = -k x - c x' that is stable while dt*omega_n < 2 (sqrt(1 + zeta^2) - zeta)
  * (Jury criterion of the step's 2x2 map), omega_n = sqrt(k/m), zeta = c/(2 sqrt(k m)). m is the
  * wheel plus the body its axle joint attaches it to (the carrier, an upright or the chassis of a
  * cart): a joint carries the wheel centre with it. Infinite without stiffness or mass. */
-static double vertical_dt_limit(const mft_ode_wheel *w, double *k_out, double *m_out)
+static double vertical_dt_limit(mft_ode_wheel *w, double wheel_mass, double *k_out, double *m_out)
 {
-    double m = body_mass(w->body);
+    double m = wheel_mass;
     dBodyID axle = axle_body(w);
     if (axle)
         m += body_mass(axle);
     double k = w->k_vert, c = w->p.VERTICAL_DAMPING > 0.0 ? w->p.VERTICAL_DAMPING : 0.0;
     *k_out = k;
     *m_out = m;
-    if (!(k > 0.0) || !(m > 0.0))
-        return INFINITY;
-    double wn = sqrt(k / m), zeta = c / (2.0 * sqrt(k * m));
-    return 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) / wn;
+    /* k and c are the wheel's constants: the limit changes only with the mass (kept from the
+     * last step; the same number as computing it again) */
+    if (m == w->dt_limit_mass)
+        return w->dt_limit;
+    double limit = INFINITY;
+    if (k > 0.0 && m > 0.0) {
+        double wn = sqrt(k / m), zeta = c / (2.0 * sqrt(k * m));
+        limit = 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) / wn;
+    }
+    w->dt_limit_mass = m;
+    w->dt_limit = limit;
+    return limit;
 }
 
 /* An update that failed leaves no wrench to apply (the previous one must not be re-applied). */
@@ -496,31 +529,8 @@ static void airborne(mft_ode_wheel *w)
 
 /* ---- one update, phase by phase (docs/wheel.md, "Per step") -------------------------------- */
 
-/* What the phases of one update hand on to each other. */
-typedef struct wheel_step {
-    double dt;
-    double c[3], s[3];   /* wheel centre and spin axis, world */
-    hit h;               /* ground query */
-    double mu_scale;     /* friction scale of the ground callback */
-    double wb[3];        /* wheel body angular velocity */
-    double w_plane[3];   /* rotation of the wheel plane */
-    double omega_abs;    /* spin about the axis (relative to the carrier when given) */
-    double omega;        /* spin given to the tyre */
-    double Romega;       /* free radius */
-    double ex[3], ey[3]; /* ISO-W frame; ez = h.normal */
-    double gamma;        /* inclination angle */
-    double r[3];         /* contact point - centre */
-    double Vx, Vy;       /* contact-centre velocity in the contact frame */
-    double rho, rho_dot; /* deflection and its rate */
-    double psidot;       /* yaw rate of the wheel plane */
-    double Fz, Re, Vsx;  /* vertical load, effective radius, slip velocity */
-    int held;            /* the spin is held (lock or brake) */
-    mft_input in;        /* what the tyre is evaluated at */
-    mft_output o;        /* the tyre's answer */
-} wheel_step;
-
 /* dt must be finite, >= 0 and within the stability limit of the tyre's vertical mode. */
-static mft_status check_dt(mft_ode_wheel *w, double dt, mft_error *err)
+static mft_status check_dt(mft_ode_wheel *w, double dt, mft_wheel_step *ws, mft_error *err)
 {
     if (!finite_nonneg(dt)) {
         drop_wrench(w);
@@ -528,7 +538,8 @@ static mft_status check_dt(mft_ode_wheel *w, double dt, mft_error *err)
                       "mft_ode_wheel_update: dt = %g s (must be finite and >= 0)", dt);
         return MFT_ERR_ARGUMENT;
     }
-    double k_vert, m_vert, dt_max = vertical_dt_limit(w, &k_vert, &m_vert);
+    read_mass(w, ws);
+    double k_vert, m_vert, dt_max = vertical_dt_limit(w, ws->mass, &k_vert, &m_vert);
     if (dt > dt_max) {
         drop_wrench(w);
         mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0,
@@ -541,7 +552,7 @@ static mft_status check_dt(mft_ode_wheel *w, double dt, mft_error *err)
 }
 
 /* Phase 1: the body's centre and spin axis in world axes. */
-static mft_status read_body(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+static mft_status read_body(mft_ode_wheel *w, mft_wheel_step *ws, mft_error *err)
 {
     const dReal *pos = dBodyGetPosition(w->body);
     dVector3 sw;
@@ -566,7 +577,7 @@ static mft_status read_body(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
 /* Phase 2 (with the ground query): spin about the axis and the rotation of the wheel plane,
  * relative to the carrier when there is one, else the wheel's rotation split along and across
  * the axis; the free radius at that spin. */
-static void spin_and_radius(mft_ode_wheel *w, wheel_step *ws)
+static void spin_and_radius(mft_ode_wheel *w, mft_wheel_step *ws)
 {
     const dReal *wv = dBodyGetAngularVel(w->body);
     for (int k = 0; k < 3; ++k)
@@ -588,7 +599,7 @@ static void spin_and_radius(mft_ode_wheel *w, wheel_step *ws)
 
 /* Phase 3: ISO-W contact frame x = s x n (heading), z = n, y = z x x, and the inclination.
  * 0 when the spin axis is along the road normal (no heading: no contact). */
-static int contact_frame(wheel_step *ws)
+static int contact_frame(mft_wheel_step *ws)
 {
     const double *ez = ws->h.normal;
     cross3(ws->s, ez, ws->ex);
@@ -605,9 +616,9 @@ static int contact_frame(wheel_step *ws)
 /* Phase 4: velocity of the contact centre, the point C moving with the wheel plane (the body's
  * velocity at C minus the part of the spin about the axis), relative to the ground's body if
  * any; deflection and its rate; yaw rate of the wheel plane. */
-static void contact_velocity(const mft_ode_wheel *w, wheel_step *ws)
+static void contact_velocity(const mft_ode_wheel *w, mft_wheel_step *ws)
 {
-    const hit *h = &ws->h;
+    const mft_ground_hit *h = &ws->h;
     const double *ez = h->normal;
     for (int k = 0; k < 3; ++k)
         ws->r[k] = h->pos[k] - ws->c[k];
@@ -640,7 +651,7 @@ static void contact_velocity(const mft_ode_wheel *w, wheel_step *ws)
 /* Phase 5: vertical load from the MF vertical model and the effective rolling radius. Fx/Fz,
  * Fy/Fz of the previous step enter its corrections (Q_FCX, Q_FCY) as ratios, so that the load
  * they scale with is this step's (no lagged loop). */
-static void vertical_load(const mft_ode_wheel *w, wheel_step *ws)
+static void vertical_load(const mft_ode_wheel *w, mft_wheel_step *ws)
 {
     const mft_ode_wheel_state *st = &w->st;
     double rx = 0.0, ry = 0.0;
@@ -655,7 +666,7 @@ static void vertical_load(const mft_ode_wheel *w, wheel_step *ws)
 }
 
 /* Phase 6: is the spin held (a fixed joint, or a brake within its bound)? */
-static void spin_hold(mft_ode_wheel *w, wheel_step *ws)
+static void spin_hold(mft_ode_wheel *w, mft_wheel_step *ws)
 {
     mft_ode_wheel_state *st = &w->st;
     int held = spin_locked(w->body);
@@ -691,7 +702,7 @@ static void spin_hold(mft_ode_wheel *w, wheel_step *ws)
  * relaxation lengths of this step's load, taken from one evaluation here (at speed the previous
  * step's are close enough: the relaxation |Vx|/sigma dominates). *model is set to that
  * evaluation. */
-static mft_status carry_deflection(mft_ode_wheel *w, const wheel_step *ws, mft_output *at_load,
+static mft_status carry_deflection(mft_ode_wheel *w, const mft_wheel_step *ws, mft_output *at_load,
                                    const mft_output **model, mft_error *err)
 {
     const mft_params *p = &w->p;
@@ -719,7 +730,7 @@ static mft_status carry_deflection(mft_ode_wheel *w, const wheel_step *ws, mft_o
 
 /* Phase 7: slips, steady or through the transient state (mftyre/transient.h), with the implicit
  * coupling to the spin inertia of a free wheel. */
-static mft_status slips(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+static mft_status slips(mft_ode_wheel *w, mft_wheel_step *ws, mft_error *err)
 {
     const mft_params *p = &w->p;
     set_mu(w, w->mu_road * ws->mu_scale);
@@ -731,12 +742,7 @@ static mft_status slips(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
          * (a few kg of equivalent mass on the tread spring) is what limits an explicit step;
          * the translations carry the vehicle's mass through the joints and are left explicit.
          * A wheel held by a fixed joint has no spin mode. */
-        dMass m;
-        dBodyGetMass(w->body, &m);
-        double Is = 0.0;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                Is += w->axis[i] * m.I[i * 4 + j] * w->axis[j];
+        const double Is = ws->inertia;
         if (Is > 0.0)
             ti.mobility_x = (ws->h.depth > 0.0 ? ws->h.depth : 0.0) * ws->Re / Is;
     }
@@ -753,15 +759,13 @@ static mft_status slips(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
     return mft_transient_step(&w->tr, p, w->mode, &ti, &ws->in, err);
 }
 
-/* Phase 8: the tyre, mft_eval at the slips, with the low-speed fades of the transient
- * dynamics and the vertical model's load. */
-static mft_status tyre(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
+/* Phase 8: the tyre, mft_eval at the slips (by the caller of mft_ode_wheel_prepare_: alone or
+ * in a batch), then here the low-speed fades of the transient dynamics and the vertical
+ * model's load. */
+static void tyre(mft_ode_wheel *w, mft_wheel_step *ws)
 {
     const mft_params *p = &w->p;
     mft_output *o = &ws->o;
-    mft_status status = mft_eval(p, &ws->in, w->mode, o, err);
-    if (status != MFT_OK)
-        return status;
     w->have_sigma = ws->Fz > 0.0;
     if (w->tr.dynamics != MFT_DYN_STEADY) {
         /* MFeval's low-speed model fades My and the residual torque to 0 at standstill; the
@@ -781,11 +785,10 @@ static mft_status tyre(mft_ode_wheel *w, wheel_step *ws, mft_error *err)
         memset(o, 0, sizeof *o);
         o->Re = ws->Re;
     }
-    return MFT_OK;
 }
 
 /* Phase 9: the state and the wrench: force at C, moments about C and about the centre. */
-static void wrench(mft_ode_wheel *w, const wheel_step *ws)
+static void wrench(mft_ode_wheel *w, const mft_wheel_step *ws)
 {
     mft_ode_wheel_state *st = &w->st;
     const mft_output *o = &ws->o;
@@ -822,52 +825,88 @@ static void wrench(mft_ode_wheel *w, const wheel_step *ws)
         st->torque_centre[k] = st->torque_patch[k] + rxf[k];
 }
 
-mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
+mft_status mft_ode_wheel_prepare_(mft_ode_wheel *w, double dt, mft_wheel_step *ws, mft_error *err)
 {
+    ws->tyre = 0;
     if (!w) {
         mft_error_set(err, MFT_ERR_ARGUMENT, NULL, 0, "mft_ode_wheel_update: NULL wheel");
         return MFT_ERR_ARGUMENT;
     }
-    mft_status status = check_dt(w, dt, err);
+    mft_status status = check_dt(w, dt, ws, err);
     if (status != MFT_OK)
         return status;
     w->wrench_ok = 0;
-    wheel_step ws;
-    ws.dt = dt;
-    status = read_body(w, &ws, err);
+    ws->dt = dt;
+    status = read_body(w, ws, err);
     if (status != MFT_OK)
         return status;
-    ws.mu_scale = 1.0;
-    ws.h = query_ground(w, ws.c, ws.s, &ws.mu_scale);
-    w->st.below_road = ws.h.inside;
-    spin_and_radius(w, &ws);
-    if (!ws.h.found || ws.h.depth >= ws.Romega) {
+    ws->mu_scale = 1.0;
+    ws->h = query_ground(w, ws->c, ws->s, &ws->mu_scale);
+    w->st.below_road = ws->h.inside;
+    spin_and_radius(w, ws);
+    if (!ws->h.found || ws->h.depth >= ws->Romega) {
         airborne(w);
-        w->st.omega = ws.omega_abs;
+        w->st.omega = ws->omega_abs;
         w->wrench_ok = 1;
         return MFT_OK;
     }
     for (int k = 0; k < 3; ++k)
-        w->n_prev[k] = ws.h.normal[k];
-    if (!contact_frame(&ws)) {
+        w->n_prev[k] = ws->h.normal[k];
+    if (!contact_frame(ws)) {
         airborne(w);
         w->wrench_ok = 1;
         return MFT_OK;
     }
-    contact_velocity(w, &ws);
-    vertical_load(w, &ws);
-    spin_hold(w, &ws);
-    status = slips(w, &ws, err);
-    if (status == MFT_OK)
-        status = tyre(w, &ws, err);
+    contact_velocity(w, ws);
+    vertical_load(w, ws);
+    spin_hold(w, ws);
+    status = slips(w, ws, err);
     if (status != MFT_OK) {
         airborne(w);
         drop_wrench(w);
         return status;
     }
-    wrench(w, &ws);
+    ws->tyre = 1;
+    return MFT_OK;
+}
+
+const mft_params *mft_ode_wheel_tyre_(const mft_ode_wheel *w, mft_mode *mode)
+{
+    *mode = w->mode;
+    return &w->p;
+}
+
+int mft_ode_wheel_same_tyre_(const mft_ode_wheel *a, const mft_ode_wheel *b)
+{
+    const mft_mode ma = a->mode, mb = b->mode;
+    /* the friction scale of this step first (it varies), the bytes last (they decide) */
+    return a->p.LMUX == b->p.LMUX && a->p.LMUY == b->p.LMUY && a->tyre_hash == b->tyre_hash &&
+           ma.limits == mb.limits && ma.alpha_star == mb.alpha_star &&
+           ma.turn_slip == mb.turn_slip && ma.want_iKya == mb.want_iKya &&
+           memcmp(&a->p, &b->p, sizeof a->p) == 0;
+}
+
+mft_status mft_ode_wheel_finish_(mft_ode_wheel *w, mft_wheel_step *ws, mft_status eval)
+{
+    if (eval != MFT_OK) {
+        airborne(w);
+        drop_wrench(w);
+        return eval;
+    }
+    tyre(w, ws);
+    wrench(w, ws);
     w->wrench_ok = 1;
     return MFT_OK;
+}
+
+mft_status mft_ode_wheel_update(mft_ode_wheel *w, double dt, mft_error *err)
+{
+    mft_wheel_step ws;
+    mft_status status = mft_ode_wheel_prepare_(w, dt, &ws, err);
+    if (status != MFT_OK || !ws.tyre)
+        return status;
+    status = mft_eval(&w->p, &ws.in, w->mode, &ws.o, err);
+    return mft_ode_wheel_finish_(w, &ws, status);
 }
 
 void mft_ode_wheel_apply(const mft_ode_wheel *w)

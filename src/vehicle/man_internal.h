@@ -39,7 +39,7 @@ void man_metric(man_ctx *c, const char *name, double value);
 mft_status man_open(man_ctx *c, double x, double y, double yaw, double speed);
 void man_close(man_ctx *c);
 /// One vehicle step with controls u; records a sample when due. On a blow-up: err filled with
-/// the manoeuvre time and the vehicle's reason, res->aborted = 1.
+/// the manoeuvre time and the vehicle's reason, res->aborted = true.
 mft_status man_step(man_ctx *c, const mft_vehicle_controls *u);
 const mft_vehicle_state *man_state(const man_ctx *c);
 /// Manoeuvre time of the current vehicle's state, s.

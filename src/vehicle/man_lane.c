@@ -30,7 +30,7 @@ mft_status man_run_lane_change(man_ctx *c)
     int max_pts = (int)((run_in + (x_exit - x_entry) + run_out) / PATH_STEP) + 64;
     double t_max = TIME_FACTOR * (run_in + (x_exit - x_entry) + run_out) / V;
     int cap = (int)(t_max / c->dt) + RECORD_SLACK;
-    size_t bytes = (size_t)n_cones * (sizeof(mft_cone) + sizeof(int)) +
+    size_t bytes = (size_t)n_cones * (sizeof(mft_cone) + sizeof(bool)) +
                    2 * (size_t)max_pts * sizeof(double) + 3 * (size_t)cap * sizeof(double);
     char *mem = malloc(bytes);
     if (!mem) {
@@ -39,7 +39,7 @@ mft_status man_run_lane_change(man_ctx *c)
     }
     double *xy = (double *)mem, *rx = xy + 2 * max_pts, *ry = rx + cap, *ryaw = ry + cap;
     mft_cone *cones = (mft_cone *)(ryaw + cap);
-    int *hit = (int *)(cones + n_cones);
+    bool *hit = (bool *)(cones + n_cones); /* last: bool needs no alignment */
     mft_iso3888_cones(&lay, spacing, cones, n_cones);
     mft_path path = {0};
     path.xy = xy;
@@ -95,7 +95,7 @@ mft_status man_run_lane_change(man_ctx *c)
         for (int i = 0; i < n_cones; ++i) {
             static const char *const names[] = {"x", "y", "hit"};
             static const char *const units[] = {"m", "m", "-"};
-            double row[3] = {cones[i].x, cones[i].y, hit[i]};
+            double row[3] = {cones[i].x, cones[i].y, hit[i] ? 1.0 : 0.0};
             man_table(c, "cones", 3, names, units, row);
         }
         man_metric(c, "cones_hit", nh);

@@ -158,7 +158,7 @@ mft_status man_run_skidpad(man_ctx *c)
         mft_error_set(c->err, MFT_ERR_NOMEM, NULL, 0, "skidpad: out of memory");
         return MFT_ERR_NOMEM;
     }
-    mft_path path = {.is_circle = 1, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
+    mft_path path = {.is_circle = true, .cx = 0, .cy = turn * R, .radius = R, .turn = turn};
 
     mft_path_follower pf = mft_path_follower_default();
     mft_path_follower_set_vehicle(&pf, &c->st);

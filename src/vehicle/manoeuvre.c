@@ -189,8 +189,8 @@ void man_metric(man_ctx *c, const char *name, double value)
 
 /* The test road: flat, z = 0, the tyre file's grip (the setup's mu_road scales it through the
  * vehicle). */
-static int flat_ground(void *user, double x, double y, double *z, double normal[3],
-                       double *mu_scale)
+static bool flat_ground(void *user, double x, double y, double *z, double normal[3],
+                        double *mu_scale)
 {
     (void)user;
     (void)x;
@@ -200,7 +200,7 @@ static int flat_ground(void *user, double x, double y, double *z, double normal[
     normal[1] = 0;
     normal[2] = 1;
     *mu_scale = 1;
-    return 1;
+    return true;
 }
 
 void man_close(man_ctx *c)
@@ -274,7 +274,7 @@ mft_status man_step(man_ctx *c, const mft_vehicle_controls *u)
             c->next_sample += iv;
     }
     if (st != MFT_OK) {
-        c->res->aborted = 1;
+        c->res->aborted = true;
         /* The vehicle's reason may carry its own time (since its creation): the manoeuvre's time
          * comes first. */
         const char *why = e.message;

@@ -304,7 +304,7 @@ mft_status mft_metric_sine_dwell(const double *t, const double *steer, const dou
         disp_min = MFT_SINE_DWELL_DISP_MIN;
     out->t_bos = out->t_cos = out->yaw_rate_peak = out->t_peak = NAN;
     out->ratio_1s = out->ratio_175s = out->lateral_disp = NAN;
-    out->pass_stability = out->pass_responsiveness = out->pass = 0;
+    out->pass_stability = out->pass_responsiveness = out->pass = false;
 
     /* Beginning of steer (S7.11.6): the first time |steer| reaches 5 deg; its sign is the
      * direction of the first half-wave. */
@@ -489,11 +489,11 @@ int mft_iso3888_centre_path(const mft_lane_layout *lay, double step, double x_be
 }
 
 int mft_metric_cones_hit(const mft_cone *cones, int n_cones, const double *x, const double *y,
-                         const double *yaw, int n, double length, double width, int *hit)
+                         const double *yaw, int n, double length, double width, bool *hit)
 {
     int count = 0;
     for (int c = 0; c < n_cones; ++c) {
-        int h = 0;
+        bool h = false;
         for (int i = 0; i < n && !h; ++i) {
             double dx = cones[c].x - x[i], dy = cones[c].y - y[i];
             double cs = cos(yaw[i]), sn = sin(yaw[i]);

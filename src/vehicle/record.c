@@ -146,7 +146,7 @@ static int before_value(mft_json *j)
             misuse(j, 1); /* a value without a key */
             return 0;
         }
-        j->have_key = 0;
+        j->have_key = false;
         return 1;
     }
     if (j->depth == 0 && j->count[0] > 0) {
@@ -258,7 +258,7 @@ void mft_json_key(mft_json *j, const char *key)
     newline_indent(j);
     write_string(j->f, key);
     fputs(j->indent ? ": " : ":", j->f);
-    j->have_key = 1;
+    j->have_key = true;
 }
 
 void mft_json_number(mft_json *j, double v)
@@ -285,7 +285,7 @@ void mft_json_int(mft_json *j, long long v)
         fprintf(j->f, "%lld", v);
 }
 
-void mft_json_bool(mft_json *j, int b)
+void mft_json_bool(mft_json *j, bool b)
 {
     if (before_value(j))
         fputs(b ? "true" : "false", j->f);

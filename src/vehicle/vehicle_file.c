@@ -29,6 +29,8 @@
 #include "mftyre/propfile.h"
 #include "mftyre/vehicle.h"
 
+#include "../core/propfile_internal.h"
+
 /* Largest vehicle file read: a real one has a few kB; this stops a mistaken path. */
 #define VEH_MAX_FILE_BYTES ((size_t)1 << 20)
 /* Longest key name compared with the table (the longest in vehicle.def has 20 characters). */
@@ -106,7 +108,7 @@ static int is_known_section(span name)
 static void section_list(char *out, size_t size)
 {
     const char *secs[VEH_ROWS];
-    int nsec = mft_table_sections(row_section, VEH_ROWS, secs);
+    int nsec = mft__table_sections(row_section, VEH_ROWS, secs);
     size_t k = 0;
     out[0] = '\0';
     for (int j = 0; j < nsec; ++j) {
@@ -228,7 +230,7 @@ static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t s
     }
     for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
         const char *s = str_cptr(vp, i);
-        size_t n = mft_bounded_len(s, MFT_VEH_STR_MAX);
+        size_t n = mft__bounded_len(s, MFT_VEH_STR_MAX);
         if (n == MFT_VEH_STR_MAX) {
             snprintf(msg, size, "%s is not NUL-terminated within %d bytes", str_info[i].name,
                      MFT_VEH_STR_MAX);
@@ -242,7 +244,7 @@ static mft_status check_values(const mft_vehicle_params *vp, char *msg, size_t s
             return MFT_ERR_VALUE;
         }
     }
-    if (mft_bounded_len(vp->dir, sizeof vp->dir) == sizeof vp->dir) {
+    if (mft__bounded_len(vp->dir, sizeof vp->dir) == sizeof vp->dir) {
         snprintf(msg, size, "dir is not NUL-terminated within %d bytes", MFT_VEH_STR_MAX);
         *id = -1;
         return MFT_ERR_VALUE;
@@ -282,7 +284,7 @@ static int is_absolute(const char *p)
 static int tyre_path(const mft_vehicle_params *vp, int sid, char *out, size_t size)
 {
     const char *t = str_cptr(vp, sid);
-    size_t dn = mft_bounded_len(vp->dir, sizeof vp->dir);
+    size_t dn = mft__bounded_len(vp->dir, sizeof vp->dir);
     int n;
     if (is_absolute(t) || dn == 0)
         n = snprintf(out, size, "%s", t);
@@ -295,7 +297,7 @@ static int tyre_path(const mft_vehicle_params *vp, int sid, char *out, size_t si
 /* ---- the reader ------------------------------------------------------------------------------ */
 
 typedef struct veh_parser {
-    mft_keyed_reader rd; /* file name, warnings, error, line, section, [UNITS]; strict */
+    mft__keyed_reader rd; /* file name, warnings, error, line, section, [UNITS]; strict */
     mft_vehicle_params *vp;
     int seen[MFT_VEHICLE_PARAM_COUNT];
     int seen_str[MFT_VEHICLE_STR_COUNT];
@@ -309,18 +311,18 @@ static void check_section(veh_parser *ps, const char *key, const char *section)
 {
     span sec = ps->rd.section;
     if (sec.n == 0)
-        mft_keyed_warn(&ps->rd, ps->rd.line,
-                       "%s before any section (it belongs in [%s]): read anyway", key, section);
+        mft__keyed_warn(&ps->rd, ps->rd.line,
+                        "%s before any section (it belongs in [%s]): read anyway", key, section);
     else if (!mft_span_ieq(sec, section))
-        mft_keyed_warn(&ps->rd, ps->rd.line, "%s belongs in [%s], not in [%.*s]: read anyway", key,
-                       section, MFT_SPAN_QUOTE_LEN(sec), sec.s);
+        mft__keyed_warn(&ps->rd, ps->rd.line, "%s belongs in [%s], not in [%.*s]: read anyway", key,
+                        section, MFT_SPAN_QUOTE_LEN(sec), sec.s);
 }
 
 /* The message for a value that is not a usable number. */
 static void number_message(mft_number_status ns, const char *key, span v, const char *unit,
                            char *out, size_t size)
 {
-    if (mft_keyed_number_message(ns, 0, key, v, out, size))
+    if (mft__keyed_number_message(ns, false, key, v, out, size))
         return;
     if (ns == MFT_NUMBER_OVERFLOW)
         snprintf(out, size, "%s = %.*s%s is out of the range of a double (in %s)", key,
@@ -330,65 +332,65 @@ static void number_message(mft_number_status ns, const char *key, span v, const 
                  MFT_SPAN_QUOTE(v), unit);
 }
 
-static mft_status set_number(veh_parser *ps, int id, span value, int quoted)
+static mft_status set_number(veh_parser *ps, int id, span value, bool quoted)
 {
     const mft_vehicle_param_info *info = mft_vehicle_param_info_get(id);
-    mft_status st = mft_keyed_seen(&ps->rd, &ps->seen[id], info->name);
+    mft_status st = mft__keyed_seen(&ps->rd, &ps->seen[id], info->name);
     if (st != MFT_OK)
         return st;
     check_section(ps, info->name, info->section);
     char msg[256];
-    if (mft_keyed_number_message(MFT_NUMBER_OK, quoted, info->name, value, msg, sizeof msg))
-        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
+    if (mft__keyed_number_message(MFT_NUMBER_OK, quoted, info->name, value, msg, sizeof msg))
+        return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
     mft_unit_factor f;
     if (!mft_units_factor(&ps->rd.units, info->unit, &f))
-        return mft_keyed_fail(&ps->rd, MFT_ERR_UNIT, ps->rd.line,
-                              "%s: unit '%s' of vehicle.def is not known to the reader", info->name,
-                              info->unit);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_UNIT, ps->rd.line,
+                               "%s: unit '%s' of vehicle.def is not known to the reader",
+                               info->name, info->unit);
     double v = 0;
     mft_number_status ns = mft_units_convert(&f, value, &v);
     if (ns != MFT_NUMBER_OK) {
         number_message(ns, info->name, value, info->unit, msg, sizeof msg);
-        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
     }
     if (out_of_range(id, v, &value, msg, sizeof msg))
-        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->rd.line, "%s", msg);
     if (strcmp(info->unit, "-") != 0)
-        mft_keyed_unit_used(&ps->rd, info->name);
+        mft__keyed_unit_used(&ps->rd, info->name);
     *mft_vehicle_param_ptr(ps->vp, id) = v;
-    ps->vp->given[id] = 1;
+    ps->vp->given[id] = true;
     return MFT_OK;
 }
 
 /* Stores a text key's value after its own checks (length; FILE_TYPE says "veh"); errors are
  * reported through rd (a reader of the file, or of a --set). */
-static mft_status store_text(mft_keyed_reader *rd, mft_vehicle_params *vp, int sid, span v)
+static mft_status store_text(mft__keyed_reader *rd, mft_vehicle_params *vp, int sid, span v)
 {
     const char *key = str_info[sid].name;
     if (sid == MFT_VS_FILE_TYPE && v.n <= MFT_VEH_STR_MAX - 1 && !mft_span_ieq(v, "veh"))
-        return mft_keyed_fail(rd, MFT_ERR_VALUE, rd->line,
-                              "FILE_TYPE = '%.*s%s': not a vehicle file (FILE_TYPE = 'veh')",
-                              MFT_SPAN_QUOTE(v));
-    mft_status st = mft_keyed_text(rd, str_ptr(vp, sid), MFT_VEH_STR_MAX, key, v);
+        return mft__keyed_fail(rd, MFT_ERR_VALUE, rd->line,
+                               "FILE_TYPE = '%.*s%s': not a vehicle file (FILE_TYPE = 'veh')",
+                               MFT_SPAN_QUOTE(v));
+    mft_status st = mft__keyed_text(rd, str_ptr(vp, sid), MFT_VEH_STR_MAX, key, v);
     if (st == MFT_OK)
-        vp->given_str[sid] = 1;
+        vp->given_str[sid] = true;
     return st;
 }
 
-static mft_status on_key(veh_parser *ps, span key, span value, int quoted)
+static mft_status on_key(veh_parser *ps, span key, span value, bool quoted)
 {
     char kbuf[VEH_KEY_MAX];
-    int key_fits = mft_span_copy(key, kbuf, sizeof kbuf);
+    bool key_fits = mft__span_copy(key, kbuf, sizeof kbuf);
     span sec = ps->rd.section;
 
     int dim = mft_units_dim(key);
     if (dim >= 0) {
         if (!ps->rd.in_units)
-            return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
-                                  "%s is a unit of the file: it belongs in [UNITS]", kbuf);
+            return mft__keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                                   "%s is a unit of the file: it belongs in [UNITS]", kbuf);
         int sid = unit_str_id[dim];
         mft_status st =
-            mft_keyed_unit(&ps->rd, dim, span_of(mft_units_key(dim)), value, &ps->seen_str[sid]);
+            mft__keyed_unit(&ps->rd, dim, span_of(mft_units_key(dim)), value, &ps->seen_str[sid]);
         return st == MFT_OK ? store_text(&ps->rd, ps->vp, sid, value) : st;
     }
     int id = key_fits ? mft_vehicle_param_find(kbuf) : -1;
@@ -396,18 +398,18 @@ static mft_status on_key(veh_parser *ps, span key, span value, int quoted)
         return set_number(ps, id, value, quoted);
     int sid = key_fits ? mft_vehicle_str_find(kbuf) : -1;
     if (sid >= 0) {
-        mft_status st = mft_keyed_seen(&ps->rd, &ps->seen_str[sid], str_info[sid].name);
+        mft_status st = mft__keyed_seen(&ps->rd, &ps->seen_str[sid], str_info[sid].name);
         if (st != MFT_OK)
             return st;
         check_section(ps, str_info[sid].name, str_info[sid].section);
         return store_text(&ps->rd, ps->vp, sid, value);
     }
     if (sec.n == 0)
-        return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
-                              "unknown key %s%s (before any section): not a key of a vehicle file",
-                              kbuf, key_fits ? "" : "...");
-    return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line, "unknown key %s%s in [%.*s%s]",
-                          kbuf, key_fits ? "" : "...", MFT_SPAN_QUOTE(sec));
+        return mft__keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                               "unknown key %s%s (before any section): not a key of a vehicle file",
+                               kbuf, key_fits ? "" : "...");
+    return mft__keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line, "unknown key %s%s in [%.*s%s]",
+                           kbuf, key_fits ? "" : "...", MFT_SPAN_QUOTE(sec));
 }
 
 static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *err)
@@ -420,19 +422,19 @@ static mft_status on_item(void *user, const mft_propfile_item *it, mft_error *er
         if (!is_known_section(it->section)) {
             char list[256];
             section_list(list, sizeof list);
-            return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
-                                  "unknown section [%.*s%s] (a vehicle file has %s)",
-                                  MFT_SPAN_QUOTE(it->section), list);
+            return mft__keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                                   "unknown section [%.*s%s] (a vehicle file has %s)",
+                                   MFT_SPAN_QUOTE(it->section), list);
         }
-        mft_keyed_item(&ps->rd, it);
+        mft__keyed_item(&ps->rd, it);
         return MFT_OK;
     case MFT_PROP_KEY:
         return on_key(ps, it->key, it->value, it->quoted);
     case MFT_PROP_TABLE:
     case MFT_PROP_ROW:
     default:
-        return mft_keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
-                              "'%.*s%s': a vehicle file has no tables", MFT_SPAN_QUOTE(it->value));
+        return mft__keyed_fail(&ps->rd, MFT_ERR_SYNTAX, ps->rd.line,
+                               "'%.*s%s': a vehicle file has no tables", MFT_SPAN_QUOTE(it->value));
     }
 }
 
@@ -456,11 +458,11 @@ static mft_status finish(veh_parser *ps, int check_files)
         int line = id >= MFT_VEHICLE_PARAM_COUNT ? ps->seen_str[id - MFT_VEHICLE_PARAM_COUNT]
                    : id >= 0                     ? ps->seen[id]
                                                  : 0;
-        return mft_keyed_fail(&ps->rd, st, line, "%s", msg);
+        return mft__keyed_fail(&ps->rd, st, line, "%s", msg);
     }
     relation r;
     if (check_relations(ps->vp, &r))
-        return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, relation_line(ps, &r), "%s", r.msg);
+        return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, relation_line(ps, &r), "%s", r.msg);
     if (!check_files)
         return MFT_OK;
     const int tyre_ids[2] = {MFT_VS_TYRE_F, MFT_VS_TYRE_R};
@@ -468,13 +470,13 @@ static mft_status finish(veh_parser *ps, int check_files)
         int sid = tyre_ids[k];
         char path[VEH_PATH_MAX];
         if (!tyre_path(ps->vp, sid, path, sizeof path))
-            return mft_keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->seen_str[sid], "%s: path too long",
-                                  str_info[sid].name);
+            return mft__keyed_fail(&ps->rd, MFT_ERR_VALUE, ps->seen_str[sid], "%s: path too long",
+                                   str_info[sid].name);
         FILE *f = fopen(path, "rb");
         if (!f)
-            return mft_keyed_fail(&ps->rd, MFT_ERR_IO, ps->seen_str[sid],
-                                  "%s%s: cannot open the tyre file '%s'", str_info[sid].name,
-                                  ps->seen_str[sid] ? "" : " (default)", path);
+            return mft__keyed_fail(&ps->rd, MFT_ERR_IO, ps->seen_str[sid],
+                                   "%s%s: cannot open the tyre file '%s'", str_info[sid].name,
+                                   ps->seen_str[sid] ? "" : " (default)", path);
         fclose(f);
     }
     return MFT_OK;
@@ -521,7 +523,7 @@ static mft_status parse_impl(const char *text, size_t len, const char *name,
     }
     veh_parser ps;
     memset(&ps, 0, sizeof ps);
-    mft_keyed_init(&ps.rd, nm, opts, err, VEH_STRICT);
+    mft__keyed_init(&ps.rd, nm, opts, err, VEH_STRICT);
     ps.vp = vp;
     mft_status st = mft_propfile_parse(text, len, nm, on_item, &ps, err);
     if (st == MFT_OK)
@@ -551,7 +553,8 @@ mft_status mft_vehicle_load(const char *path, const mft_tir_options *opts, mft_v
         return bad_argument(vp, path ? path : "", !vp ? "no vehicle parameters" : "no file name",
                             err);
     mft_vehicle_params_default(vp);
-    return mft_propfile_load(path, VEH_MAX_FILE_BYTES, "vehicle file", parse_loaded, opts, vp, err);
+    return mft__propfile_load(path, VEH_MAX_FILE_BYTES, "vehicle file", parse_loaded, opts, vp,
+                              err);
 }
 
 /* ---- --set ----------------------------------------------------------------------------------- */
@@ -572,11 +575,11 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
     }
     span key = mft_span_trim((span){assignment, (size_t)(eq - assignment)});
     span value = mft_span_trim(span_of(eq + 1));
-    int quoted = 0;
+    bool quoted = false;
     if (value.n >= 2 && (value.s[0] == '\'' || value.s[0] == '"') &&
         value.s[value.n - 1] == value.s[0]) {
         value = mft_span_trim((span){value.s + 1, value.n - 2});
-        quoted = 1;
+        quoted = true;
     }
     span section = {"", 0};
     for (size_t i = key.n; i > 0; --i)
@@ -614,10 +617,10 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
     char msg[256];
     if (sid >= 0) {
         char old[MFT_VEH_STR_MAX];
-        unsigned char old_given = vp->given_str[sid];
+        bool old_given = vp->given_str[sid];
         memcpy(old, str_ptr(vp, sid), sizeof old);
-        mft_keyed_reader rd; /* the text's own checks report "--set ...: message" */
-        mft_keyed_init(&rd, where, NULL, err, VEH_STRICT);
+        mft__keyed_reader rd; /* the text's own checks report "--set ...: message" */
+        mft__keyed_init(&rd, where, NULL, err, VEH_STRICT);
         mft_status st = store_text(&rd, vp, sid, value);
         if (st == MFT_OK && (st = mft_vehicle_check(vp, NULL)) != MFT_OK)
             mft_vehicle_check(vp, err);
@@ -632,7 +635,7 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
     double v = 0;
     mft_number_status ns = quoted ? MFT_NUMBER_OK : mft_propfile_number(value, 0, &v);
     if (quoted || ns != MFT_NUMBER_OK) {
-        if (!mft_keyed_number_message(ns, quoted, kname, value, msg, sizeof msg))
+        if (!mft__keyed_number_message(ns, quoted, kname, value, msg, sizeof msg))
             number_message(ns, kname, value, mft_vehicle_param_info_get(id)->unit, msg, sizeof msg);
         mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", msg);
         return MFT_ERR_VALUE;
@@ -650,7 +653,7 @@ mft_status mft_vehicle_set(mft_vehicle_params *vp, const char *assignment, mft_e
         mft_error_set(err, MFT_ERR_VALUE, where, 0, "%s", r.msg);
         return MFT_ERR_VALUE;
     }
-    vp->given[id] = 1;
+    vp->given[id] = true;
     return MFT_OK;
 }
 
@@ -668,7 +671,7 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
     char path[2][VEH_PATH_MAX];
     for (int k = 0; k < 2; ++k) {
         const char *t = str_cptr(vp, ids[k]);
-        if (mft_bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
+        if (mft__bounded_len(t, MFT_VEH_STR_MAX) == MFT_VEH_STR_MAX || !t[0] ||
             !tyre_path(vp, ids[k], path[k], sizeof path[k])) {
             mft_error_set(err, MFT_ERR_VALUE, "", 0, "%s: %s", str_info[ids[k]].name,
                           t[0] ? "path too long" : "no tyre file given");
@@ -691,39 +694,39 @@ mft_status mft_vehicle_load_tyres(const mft_vehicle_params *vp, const mft_tir_op
 
 /* ---- the writer ------------------------------------------------------------------------------ */
 
-static mft_status format_all(const void *data, mft_emitter *em, mft_error *err)
+static mft_status format_all(const void *data, mft__emitter *em, mft_error *err)
 {
     const mft_vehicle_params *vp = data;
-    mft_emit_banner(em, "Vehicle property file", "SI units, every key of vehicle.def");
+    mft__emit_banner(em, "Vehicle property file", "SI units, every key of vehicle.def");
     const char *secs[VEH_ROWS];
-    int nsec = mft_table_sections(row_section, VEH_ROWS, secs);
+    int nsec = mft__table_sections(row_section, VEH_ROWS, secs);
     for (int j = 0; j < nsec; ++j) {
         const char *sec = secs[j];
-        mft_emit(em, "[%s]\n", sec);
+        mft__emit(em, "[%s]\n", sec);
         for (int i = 0; i < MFT_VEHICLE_STR_COUNT; ++i) {
             if (strcmp(str_info[i].section, sec) != 0)
                 continue;
             const char *s = str_cptr(vp, i);
-            size_t n = mft_bounded_len(s, MFT_VEH_STR_MAX);
+            size_t n = mft__bounded_len(s, MFT_VEH_STR_MAX);
             for (int d = 0; d < MFT_DIM_COUNT; ++d)
                 if (unit_str_id[d] == i && !mft_units_is_si(d, mft_span_trim((span){s, n}))) {
                     s = mft_units_si_name(d); /* the numbers are SI whatever the file was in */
                     n = strlen(s);
                 }
-            mft_status st = mft_emit_text(em, VEH_KEY_WIDTH, str_info[i].name, s, n, err);
+            mft_status st = mft__emit_text(em, VEH_KEY_WIDTH, str_info[i].name, s, n, err);
             if (st != MFT_OK)
                 return st;
-            mft_emit(em, "  $ %s\n", str_info[i].doc);
+            mft__emit(em, "  $ %s\n", str_info[i].doc);
         }
         for (int i = 0; i < MFT_VEHICLE_PARAM_COUNT; ++i) {
             const mft_vehicle_param_info *info = mft_vehicle_param_info_get(i);
             if (strcmp(info->section, sec) != 0)
                 continue;
-            mft_status st = mft_emit_number(em, VEH_KEY_WIDTH, info->name,
-                                            *mft_vehicle_param_cptr(vp, i), VEH_VALUE_WIDTH, err);
+            mft_status st = mft__emit_number(em, VEH_KEY_WIDTH, info->name,
+                                             *mft_vehicle_param_cptr(vp, i), VEH_VALUE_WIDTH, err);
             if (st != MFT_OK)
                 return st;
-            mft_emit(em, " $ %s: %s\n", info->unit, info->doc);
+            mft__emit(em, " $ %s: %s\n", info->unit, info->doc);
         }
     }
     return MFT_OK;
@@ -734,5 +737,5 @@ mft_status mft_vehicle_write(const char *path, const mft_vehicle_params *vp, mft
     if (!path || !vp)
         return bad_argument(NULL, path ? path : "", !vp ? "no vehicle parameters" : "no file name",
                             err);
-    return mft_emit_file(path, format_all, vp, err);
+    return mft__emit_file(path, format_all, vp, err);
 }
