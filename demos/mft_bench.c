@@ -24,7 +24,7 @@
 #include <time.h>
 
 #include "mftyre/mftyre.h"
-/* The core's private arctangent, so that the floor calls what mf.c calls (in-tree tool). */
+/* The core's private arctangent, so that the floor calls what mft_eval calls (in-tree tool). */
 #include "../src/core/fastmath.h"
 /* The lane-parallel evaluator's level and floor (batch-* lines). */
 #include "../src/core/mf_simd.h"
@@ -45,19 +45,20 @@ void mft_bench_vehicle(const char *tyre_dir, void (*report)(const char *name, do
 #define CALIBRATE_NS 10000000.0 /* passes are calibrated on a 10 ms run */
 
 /* Transcendental calls of one mft_eval of MagicFormula61_Paramerters.tir, mode 111, want_iKya
- * 0, on this benchmark's points (the same with omega given or estimated), counted on mf.c of
- * commit cc1225f (atan = its fm_atan) with docs/tools/libm-count.sh (the library compiled
- * -fno-builtin so sqrt is a call too, linked with -Wl,--wrap=sin,... and a counter in each
- * wrapper): every point makes exactly these calls. Re-run the script after mf.c changes. (MF 6.2: 5
- * tan, 10.9 pow, 12 sqrt on average, its loaded-radius solve; MF 5.2: 10 sin, 27 atan, 2 exp, no
- * pow or cbrt; want_iKya triples every count.) */
-#define FLOOR_SIN 7
-#define FLOOR_COS 8
+ * false, on this benchmark's points (the same with omega given or estimated), counted on the
+ * evaluator of commit 7dbf33b (src/core/mf_lanes.h at W = 1, atan = its fm_atan) with
+ * docs/tools/libm-count.sh (the library compiled -fno-builtin so sqrt is a call too, linked
+ * with -Wl,--wrap=sin,... and a counter in each wrapper): every point makes exactly these calls.
+ * Re-run the script after the evaluator changes. (MF 6.2: 5 tan, 10.9 pow, 12 sqrt on average,
+ * its loaded-radius solve; MF 5.2: 10 sin, 27 atan, 2 exp, no pow or cbrt; want_iKya triples
+ * every count.) */
+#define FLOOR_SIN 8
+#define FLOOR_COS 7
 #define FLOOR_TAN 3
 #define FLOOR_ATAN 26
 #define FLOOR_EXP 1
 #define FLOOR_POW 2
-#define FLOOR_SQRT 11
+#define FLOOR_SQRT 10
 #define FLOOR_ACOS 0 /* acos is only called in turn-slip modes */
 #define FLOOR_CBRT 1
 
@@ -168,7 +169,7 @@ static void pass_eval(bench_ctx *c)
     for (int j = 0; j < FLOOR_CBRT; ++j)                                                           \
         acc += r = cbrt(f + j + (LINK));
 
-/* As mf.c calls them: its arctangents are the core's fm_atan (src/core/fastmath.h). */
+/* As mft_eval calls them: its arctangents are the core's fm_atan (src/core/fastmath.h). */
 FLOOR_PASS(pass_floor, fm_atan, 0)
 FLOOR_PASS(pass_floor_chained, fm_atan, 1)
 /* Everything from libm, for comparison. */
@@ -248,6 +249,48 @@ static void pass_batch(bench_ctx *c)
     for (int i = 0; i < BATCH_POINTS; i += 97)
         acc += batch_out[i].Fx + batch_out[i].Mz;
     c->sink += acc;
+}
+
+/* batch-61-soa lines: mft_eval_soa over the same points, every column or only Fx, Fy, Mz */
+static double soa_in[8][BATCH_POINTS], soa_out[MFT_OUTPUT_COUNT][BATCH_POINTS];
+static mft_input_soa soa_inputs;
+static mft_output_soa soa_all, soa_three;
+
+static void soa_setup(void)
+{
+    for (int i = 0; i < BATCH_POINTS; ++i) {
+        const mft_input *x = &batch_in[i];
+        const double v[8] = {x->Fz, x->kappa, x->alpha, x->gamma, x->phit, x->Vx, x->P, x->omega};
+        for (int f = 0; f < 8; ++f)
+            soa_in[f][i] = v[f];
+    }
+    const mft_input_soa in = {soa_in[0], soa_in[1], soa_in[2], soa_in[3],
+                              soa_in[4], soa_in[5], soa_in[6], soa_in[7]};
+    soa_inputs = in;
+    for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+        soa_all.col[j] = soa_out[j];
+    soa_three.col[0] = soa_out[0]; /* Fx */
+    soa_three.col[1] = soa_out[1]; /* Fy */
+    soa_three.col[5] = soa_out[5]; /* Mz */
+}
+
+static void pass_soa(bench_ctx *c, const mft_output_soa *out)
+{
+    mft_eval_soa(c->p, &soa_inputs, BATCH_POINTS, c->mode, out, NULL);
+    double acc = 0;
+    for (int i = 0; i < BATCH_POINTS; i += 97)
+        acc += soa_out[0][i] + soa_out[5][i];
+    c->sink += acc;
+}
+
+static void pass_soa_all(bench_ctx *c)
+{
+    pass_soa(c, &soa_all);
+}
+
+static void pass_soa_three(bench_ctx *c)
+{
+    pass_soa(c, &soa_three);
 }
 
 static void pass_batch_floor(bench_ctx *c)
@@ -411,6 +454,13 @@ int main(int argc, char **argv)
         const double b61 = measure_batch(pass_batch, &c);
         printf("batch-61: %.1f ns/eval (%d points per call; full-61 %.1f: x%.2f)\n", b61,
                BATCH_POINTS, full61, b61 > 0 ? full61 / b61 : 0.0);
+        soa_setup();
+        const double s61 = measure_batch(pass_soa_all, &c);
+        printf("batch-61-soa: %.1f ns/eval (mft_eval_soa, every column; %.2f x batch-61)\n", s61,
+               b61 > 0 ? s61 / b61 : 0.0);
+        const double s3 = measure_batch(pass_soa_three, &c);
+        printf("batch-61-soa-3: %.1f ns/eval (mft_eval_soa, Fx Fy Mz only; %.2f x batch-61)\n", s3,
+               b61 > 0 ? s3 / b61 : 0.0);
         c.p = &p62;
         const double b62 = measure_batch(pass_batch, &c);
         printf("batch-62: %.1f ns/eval (%.2f x batch-61)\n", b62, b61 > 0 ? b62 / b61 : 0.0);
@@ -426,9 +476,9 @@ int main(int argc, char **argv)
         }
     }
 
-    c.mode.want_iKya = 1;
+    c.mode.want_iKya = true;
     printf("eval-111-ikya: %.1f ns/eval (eval-111-no-ikya = full-61)\n", measure(pass_eval, &c));
-    c.mode.want_iKya = 0;
+    c.mode.want_iKya = false;
 
 #ifdef MFT_BENCH_WHEEL
     mft_bench_wheel(report_wheel);

@@ -29,7 +29,7 @@
 /* MF 6.2 loaded radius, and what is computed from it (rho, Cz): the same scalar solve per
  * lane, fed with Fx, Fy that differ in the last bits; its stop rule RL62_FZ_TOL = 1e-9 N
  * (vertical.c) over the stiffness ~2e5 N/m bounds the Rl difference by ~5e-15 m: 1e-12 holds. */
-/* iKya is a central difference of Fy with step IKYA_STEP (mf.c): a difference of Fy of
+/* iKya is a central difference of Fy with step IKYA_STEP (mf_lanes.h): a difference of Fy of
  * TOL_REL x its scale between the paths becomes TOL_REL x scale(Fy) / IKYA_STEP in iKya. */
 #define IKYA_STEP 1e-6
 #define MAX_POINTS 4096
@@ -462,6 +462,96 @@ static void levels_and_dispatch(void)
     CHECK(same);
 }
 
+/* ---- structure of arrays ------------------------------------------------------------------ */
+
+/* mft_eval_soa at `level` against mft_eval_batch at the same level: the same kernel, so the
+ * same bits, statuses and flags, also for the padded tail and the non-finite points; only the
+ * wanted columns are written; NULL phit / P / omega mean 0. Returns the failures. */
+static int soa_against_batch(mf_simd_level level, const mft_params *p, const mft_input *in, int n,
+                             mft_mode mode, int every_other_column, const char *where)
+{
+    static double x[8][MAX_POINTS], y[MFT_OUTPUT_COUNT][MAX_POINTS];
+    static unsigned lim[MAX_POINTS];
+    static mft_status st[MAX_POINTS];
+    int null_optional = 1;
+    for (int i = 0; i < n; ++i) {
+        const double v[8] = {in[i].Fz,   in[i].kappa, in[i].alpha, in[i].gamma,
+                             in[i].phit, in[i].Vx,    in[i].P,     in[i].omega};
+        for (int f = 0; f < 8; ++f)
+            x[f][i] = v[f];
+        null_optional &= in[i].phit == 0 && in[i].P == 0 && in[i].omega == 0;
+    }
+    const mft_input_soa si = {x[0],
+                              x[1],
+                              x[2],
+                              x[3],
+                              null_optional ? NULL : x[4],
+                              x[5],
+                              null_optional ? NULL : x[6],
+                              null_optional ? NULL : x[7]};
+    mft_output_soa so = {.limits = lim};
+    for (int j = 0; j < MFT_OUTPUT_COUNT; ++j) {
+        so.col[j] = (every_other_column && j % 2) ? NULL : y[j];
+        for (int i = 0; i < n; ++i)
+            y[j][i] = 12345.0; /* a column not wanted keeps this */
+    }
+    const mft_status first = mf_simd_eval_soa(level, p, &si, (size_t)n, mode, &so, st);
+    const mft_status ref_first = mf_simd_eval_batch(level, p, in, (size_t)n, mode, vec_out, vec_st);
+    CHECK_INT(first, ref_first);
+    int bad = 0;
+    for (int i = 0; i < n; ++i) {
+        int ok = st[i] == vec_st[i] && lim[i] == vec_out[i].limits;
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j) {
+            const double want = so.col[j] ? mft_output_get(&vec_out[i], j) : 12345.0;
+            ok &= memcmp(&y[j][i], &want, sizeof want) == 0;
+        }
+        if (!ok && bad++ < 5)
+            fprintf(stderr, "%s [%s] point %d: soa differs from the batch\n", where,
+                    mf_simd_level_name(level), i);
+    }
+    CHECK_MSG(bad == 0, "%s [%s]: %d points differ", where, mf_simd_level_name(level), bad);
+    return bad;
+}
+
+static void structure_of_arrays(void)
+{
+    mf_simd_level lv[MF_SIMD_LEVEL_COUNT];
+    int nl = levels(lv);
+    lv[nl++] = MF_SIMD_SCALAR;
+    const int sizes[] = {0, 1, 5, 203};
+    for (size_t t = 0; t < sizeof tyre_files / sizeof tyre_files[0]; ++t) {
+        mft_params p;
+        CHECK_MSG(load_tyre(tyre_files[t], &p), "%s loads", tyre_files[t]);
+        for (int l = 0; l < nl; ++l)
+            for (size_t k = 0; k < sizeof all_modes / sizeof all_modes[0]; ++k)
+                for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; ++s) {
+                    const int n = sizes[s], code = all_modes[k];
+                    make_random(&p, pts, n, (int)(k & 1), 17 + t * 131 + k * 7 + s);
+                    if (s == 3) {
+                        pts[7].Fz = NAN;             /* a non-finite point inside a block */
+                        pts[n - 1].alpha = INFINITY; /* and in the tail */
+                    }
+                    if (s == 2)
+                        for (int i = 0; i < n; ++i) /* the optional inputs left out (NULL) */
+                            pts[i].phit = pts[i].P = pts[i].omega = 0;
+                    char where[160];
+                    snprintf(where, sizeof where, "%s mode %d n %d", tyre_files[t], code, n);
+                    soa_against_batch(lv[l], &p, pts, n,
+                                      mode_of(code, k % 3 ? MFT_SIDE_LEFT : MFT_SIDE_RIGHT, k == 4),
+                                      (int)(s & 1), where);
+                }
+    }
+    /* a missing required input is refused; n = 0 needs nothing */
+    mft_params p;
+    CHECK(load_tyre("MagicFormula61_Paramerters.tir", &p));
+    const double one = 1;
+    const mft_input_soa no_fz = {NULL, &one, &one, &one, NULL, &one, NULL, NULL};
+    mft_output_soa out = {.limits = NULL};
+    CHECK_INT(mft_eval_soa(&p, &no_fz, 1, mode_of(111, MFT_SIDE_ASIS, false), &out, NULL),
+              MFT_ERR_ARGUMENT);
+    CHECK_INT(mft_eval_soa(&p, NULL, 0, mode_of(111, MFT_SIDE_ASIS, false), NULL, NULL), MFT_OK);
+}
+
 int main(int argc, char **argv)
 {
     CHECK_ARGS(argc, argv);
@@ -471,6 +561,7 @@ int main(int argc, char **argv)
     RUN(nonfinite_inputs);
     RUN(random_points);
     RUN(reference_rows);
+    RUN(structure_of_arrays);
     printf("     %ld points compared; worst |vector - scalar| / column scale (iKya aside) %.3g at "
            "%s\n",
            points_compared, worst_err, worst_where);

@@ -351,6 +351,26 @@ MFT_API mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode m
 MFT_API mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
                                   mft_output *out, mft_status *status);
 
+/// The inputs of mft_eval_soa as separate arrays of n values each (mft_input's fields). phit,
+/// P and omega may be NULL: 0 for every point (no turn slip; P and omega "not given").
+typedef struct mft_input_soa {
+    const double *Fz, *kappa, *alpha, *gamma, *phit, *Vx, *P, *omega;
+} mft_input_soa;
+
+/// The outputs of mft_eval_soa: col[i] receives output i (MFeval's column order, names via
+/// mft_output_name(i)) for the n points, or is NULL when that output is not wanted; limits
+/// (may be NULL) the MFT_LIM_* bits of each point.
+typedef struct mft_output_soa {
+    double *col[MFT_OUTPUT_COUNT];
+    unsigned *limits;
+} mft_output_soa;
+
+/// mft_eval_batch with inputs and outputs as separate arrays (structure of arrays): the same
+/// numbers, statuses and flags; only the wanted columns are written. A point with a non-finite
+/// input gets MFT_ERR_INPUT and zeros in every wanted column. status may be NULL.
+MFT_API mft_status mft_eval_soa(const mft_params *p, const mft_input_soa *in, size_t n,
+                                mft_mode mode, const mft_output_soa *out, mft_status *status);
+
 /// Output i (0..29) of o in MFeval's column order, CSV names via mft_output_name(i).
 MFT_API double mft_output_get(const mft_output *o, int i);
 MFT_API const char *mft_output_name(int i);

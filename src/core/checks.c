@@ -6,7 +6,7 @@
  * the structural values that make the evaluator divide by zero or take a square root of a
  * negative number. docs/checks.md lists every check with its equation and range.
  *
- * The factors are computed with the evaluator's equations (mf.c, MFeval's Solver.m), not
+ * The factors are computed with the evaluator's equations (mf_lanes.h, MFeval's Solver.m), not
  * with coefficientCheck's own copies where those differ (its Bt and its pressure reference);
  * docs/checks.md says where and why.
  *

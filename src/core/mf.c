@@ -14,7 +14,14 @@
 #define MF_LANES 1
 #define MF_LANES_KERNEL mf_eval_scalar
 #define MF_LANES_STORAGE static
+#define MF_LANES_KERNEL_SOA mf_eval_scalar_soa
 #include "mf_lanes.h"
+
+void mf_simd_kernel_soa_scalar(const mft_params *p, const mft_input_soa *in, size_t n,
+                               mft_mode mode, const mft_output_soa *out)
+{
+    mf_eval_scalar_soa(p, in, n, mode, out);
+}
 
 /* mft_output is MFT_OUTPUT_COUNT doubles in list order, then the flags: checked here once so
  * that the outputs can be read as an array (a copy, no aliasing tricks). */
@@ -67,6 +74,13 @@ mft_status mft_eval_batch(const mft_params *p, const mft_input *in, size_t n, mf
     /* the lane-parallel evaluator where the CPU has one, else this file's mft_eval point by
      * point (mf_simd.c; docs/simd.md): the same results to 1e-12, the same statuses */
     return mf_simd_eval_batch(mf_simd_level_default(), p, in, n, mode, out, status);
+}
+
+mft_status mft_eval_soa(const mft_params *p, const mft_input_soa *in, size_t n, mft_mode mode,
+                        const mft_output_soa *out, mft_status *status)
+{
+    /* as mft_eval_batch: the lanes where the CPU has them (mf_simd.c) */
+    return mf_simd_eval_soa(mf_simd_level_default(), p, in, n, mode, out, status);
 }
 
 double mft_output_get(const mft_output *o, int i)

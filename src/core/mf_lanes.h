@@ -70,6 +70,11 @@ typedef struct vpoint {
     vm flags;
 } vpoint;
 
+/* The inputs of W points, one vector per input (mft_input's fields). */
+typedef struct vinput {
+    vd Fz, kappa, alpha, gamma, phit, Vx, P, omega;
+} vinput;
+
 /* Lane loads from the array of structures. */
 #define V_LOAD(dst, in, field)                                                                     \
     do {                                                                                           \
@@ -147,18 +152,12 @@ static void v_turn_slip_spin(const mft_params *p, vpoint *c)
  * model: turn slip scaled by cos(alpha) (MFeval: empirically matches TNO), the reductions below
  * VXLOW, saturation of alpha, gamma, Fz, P and kappa to the file's ranges (FZMIN for the
  * moments), each flagged. in: W points, already mirrored. */
-static void v_prepare(const vctx *k, const mft_input *in, vpoint *c)
+static void v_prepare(const vctx *k, const vinput *in, vpoint *c)
 {
     const mft_params *p = k->p;
-    vd Fz, kappa, alpha, gamma, phit, Vcx, P, omega_in;
-    V_LOAD(Fz, in, Fz);
-    V_LOAD(kappa, in, kappa);
-    V_LOAD(alpha, in, alpha);
-    V_LOAD(gamma, in, gamma);
-    V_LOAD(phit, in, phit);
-    V_LOAD(Vcx, in, Vx);
-    V_LOAD(P, in, P);
-    V_LOAD(omega_in, in, omega);
+    vd Fz = in->Fz, kappa = in->kappa, alpha = in->alpha, gamma = in->gamma, phit = in->phit;
+    const vd Vcx = in->Vx, omega_in = in->omega;
+    vd P = in->P;
     c->flags = VM_NONE;
     Fz = vsel(VMASK(Fz < 0), vs(0), Fz);
     c->uFz = Fz;
@@ -805,7 +804,7 @@ static void v_relaxation(const vctx *k, const vpoint *c, vd Kxk, vd Kya, vd *o)
 
 /* One block of W points: inputs, forces (pure and combined slip), aligning moment, outputs in
  * MFeval's order with the vertical quantities, patch and relaxation; *flags_out the limit bits. */
-static void v_evaluate(const vctx *k, const mft_input *in, double Q_A1, double Q_A2, vd *o,
+static void v_evaluate(const vctx *k, const vinput *in, double Q_A1, double Q_A2, vd *o,
                        vm *flags_out)
 {
     const mft_params *p = k->p;
@@ -858,7 +857,7 @@ static void v_evaluate(const vctx *k, const mft_input *in, double Q_A1, double Q
 }
 
 /* Fy alone at W points, for iKya: no moments, radii or patch. */
-static vd v_lateral_only(const vctx *k, const mft_input *in)
+static vd v_lateral_only(const vctx *k, const vinput *in)
 {
     vpoint c;
     vfy0 f;
@@ -867,83 +866,139 @@ static vd v_lateral_only(const vctx *k, const mft_input *in)
     return v_lateral_force(k, &c, &f, &Gyk, &SVyk);
 }
 
-/* Replaces what is not finite by 0 and says so: MFeval returns NaN/Inf for some degenerate
- * parameter sets (zero stiffness, zero width); a simulation must never see those. */
-static void lane_sanitize(mft_output *o)
+/* Mirror for a tyre mounted on the other side than the file's: the lateral inputs flip (and
+ * the lateral outputs, v_finish). */
+static void v_mirror_inputs(vinput *x)
 {
-    double v[MFT_OUTPUT_COUNT];
-    memcpy(v, o, sizeof v);
-    for (int i = 0; i < MFT_OUTPUT_COUNT; ++i)
-        if (!isfinite(v[i]))
-            v[i] = 0;
-    memcpy(o, v, sizeof v);
-    o->limits |= MFT_LIM_NONFINITE;
+    x->alpha = -x->alpha;
+    x->gamma = -x->gamma;
+    x->phit = -x->phit;
 }
 
-/* n points (a multiple of W, finite inputs): mirrored for a tyre mounted on the other side
- * than the file's (lateral inputs flip, and so do the lateral outputs), evaluated W at a time,
- * iKya by a central difference of the lateral force alone when asked (MFeval's is a difference
- * between consecutive rows, meaningless for one point), sanitized. */
+/* W points: evaluated, iKya by a central difference of the lateral force alone when asked
+ * (MFeval's is a difference between consecutive rows, meaningless for one point), what is not
+ * finite replaced by 0 and flagged (MFeval returns NaN/Inf for some degenerate parameter sets:
+ * zero stiffness, zero width; a simulation must never see those), then the lateral outputs
+ * mirrored. x: already mirrored. */
+static void v_block(const vctx *k, mft_mode mode, int mirror, const vinput *x, double Q_A1,
+                    double Q_A2, vd *o, vm *flags)
+{
+    v_evaluate(k, x, Q_A1, Q_A2, o, flags);
+    if (mode.want_iKya) {
+        vinput xp = *x, xm = *x;
+        xp.alpha = x->alpha + IKYA_STEP;
+        xm.alpha = x->alpha - IKYA_STEP;
+        o[VO_iKya] = (v_lateral_only(k, &xp) - v_lateral_only(k, &xm)) / (2 * IKYA_STEP);
+    }
+    /* x - x is 0 for finite x; two partial sums (in registers) keep the chain short, and only
+     * a block with a non-finite output is looked at column by column */
+    vd fin0 = vs(0), fin1 = vs(0);
+    for (int j = 0; j + 1 < MFT_OUTPUT_COUNT; j += 2) {
+        fin0 += o[j] - o[j];
+        fin1 += o[j + 1] - o[j + 1];
+    }
+    const vm finite = VMASK(fin0 + fin1 == 0);
+    if (!vall(finite)) {
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+            o[j] = vsel(VMASK(o[j] - o[j] == 0), o[j], vs(0));
+        *flags |= ~finite & MFT_LIM_NONFINITE;
+    }
+    if (mirror) {
+        o[VO_Fy] = -o[VO_Fy];
+        o[VO_Mx] = -o[VO_Mx];
+        o[VO_Mz] = -o[VO_Mz];
+        o[VO_Mzr] = -o[VO_Mzr];
+        o[VO_alpha] = -o[VO_alpha];
+        o[VO_gamma] = -o[VO_gamma];
+        o[VO_phit] = -o[VO_phit];
+    }
+}
+
+/* What every block of a call shares: the parameter set's context, the side, MF 5.2's patch
+ * coefficients. */
+typedef struct vcall {
+    vctx k;
+    int mirror;
+    double Q_A1, Q_A2;
+} vcall;
+
+static void v_call_init(vcall *v, const mft_params *p, mft_mode mode)
+{
+    vctx_init(&v->k, p, mode);
+    v->mirror = mode.side != MFT_SIDE_ASIS && mode.side != p->tyreside;
+    v->Q_A1 = 0;
+    v->Q_A2 = 0;
+    if (v->k.mf52)
+        mf52_patch_coefficients(p, &v->Q_A1, &v->Q_A2);
+}
+
+/* n points (a multiple of W, finite inputs) as an array of structures. */
 MF_LANES_STORAGE void MF_LANES_KERNEL(const mft_params *p, const mft_input *in, size_t n,
                                       mft_mode mode, mft_output *out)
 {
-    vctx k;
-    vctx_init(&k, p, mode);
-    const int mirror = mode.side != MFT_SIDE_ASIS && mode.side != p->tyreside;
-    double Q_A1 = 0, Q_A2 = 0;
-    if (k.mf52)
-        mf52_patch_coefficients(p, &Q_A1, &Q_A2);
+    vcall v;
+    v_call_init(&v, p, mode);
     for (size_t i = 0; i < n; i += W) {
-        mft_input x[W];
-        memcpy(x, in + i, sizeof x);
-        if (mirror) {
-            for (int l = 0; l < W; ++l) {
-                x[l].alpha = -x[l].alpha;
-                x[l].gamma = -x[l].gamma;
-                x[l].phit = -x[l].phit;
-            }
-        }
+        const mft_input *x = in + i;
+        vinput xv;
+        V_LOAD(xv.Fz, x, Fz);
+        V_LOAD(xv.kappa, x, kappa);
+        V_LOAD(xv.alpha, x, alpha);
+        V_LOAD(xv.gamma, x, gamma);
+        V_LOAD(xv.phit, x, phit);
+        V_LOAD(xv.Vx, x, Vx);
+        V_LOAD(xv.P, x, P);
+        V_LOAD(xv.omega, x, omega);
+        if (v.mirror)
+            v_mirror_inputs(&xv);
         vd o[VO_COUNT];
         vm flags;
-        v_evaluate(&k, x, Q_A1, Q_A2, o, &flags);
-        if (mode.want_iKya) {
-            mft_input xp[W], xm[W];
-            for (int l = 0; l < W; ++l) {
-                xp[l] = x[l];
-                xm[l] = x[l];
-                xp[l].alpha += IKYA_STEP;
-                xm[l].alpha -= IKYA_STEP;
-            }
-            o[VO_iKya] = (v_lateral_only(&k, xp) - v_lateral_only(&k, xm)) / (2 * IKYA_STEP);
-        }
-        /* x - x is 0 for finite x; only a lane with a non-finite output is looked at again.
-         * Two partial sums (in registers) keep the chain short. */
-        vd fin0 = vs(0), fin1 = vs(0);
-        for (int j = 0; j + 1 < MFT_OUTPUT_COUNT; j += 2) {
-            fin0 += o[j] - o[j];
-            fin1 += o[j + 1] - o[j + 1];
-        }
-        const vm finite = VMASK(fin0 + fin1 == 0);
+        v_block(&v.k, mode, v.mirror, &xv, v.Q_A1, v.Q_A2, o, &flags);
         for (int l = 0; l < W; ++l) {
             mft_output *r = &out[i + (size_t)l];
 #define V_STORE_(field, csv, unit, doc) r->field = LANE(o[VO_##field], l);
             MFT_OUTPUT_LIST(V_STORE_)
 #undef V_STORE_
             r->limits = (unsigned)LANE(flags, l);
-            if (!LANE(finite, l))
-                lane_sanitize(r);
-            if (mirror) {
-                r->Fy = -r->Fy;
-                r->Mx = -r->Mx;
-                r->Mz = -r->Mz;
-                r->Mzr = -r->Mzr;
-                r->alpha = -r->alpha;
-                r->gamma = -r->gamma;
-                r->phit = -r->phit;
-            }
         }
     }
 }
+
+#ifdef MF_LANES_KERNEL_SOA
+/* n points (a multiple of W, finite inputs) as separate arrays (mft_eval_soa): phit, P and
+ * omega may be NULL (0), an output column that is NULL is not stored. */
+static inline vd v_load_column(const double *x, size_t i)
+{
+    vd r = vs(0);
+    if (x)
+        memcpy(&r, x + i, sizeof r);
+    return r;
+}
+
+MF_LANES_STORAGE void MF_LANES_KERNEL_SOA(const mft_params *p, const mft_input_soa *in, size_t n,
+                                          mft_mode mode, const mft_output_soa *out)
+{
+    vcall v;
+    v_call_init(&v, p, mode);
+    for (size_t i = 0; i < n; i += W) {
+        vinput xv = {v_load_column(in->Fz, i),    v_load_column(in->kappa, i),
+                     v_load_column(in->alpha, i), v_load_column(in->gamma, i),
+                     v_load_column(in->phit, i),  v_load_column(in->Vx, i),
+                     v_load_column(in->P, i),     v_load_column(in->omega, i)};
+        if (v.mirror)
+            v_mirror_inputs(&xv);
+        vd o[VO_COUNT];
+        vm flags;
+        v_block(&v.k, mode, v.mirror, &xv, v.Q_A1, v.Q_A2, o, &flags);
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+            if (out->col[j])
+                memcpy(out->col[j] + i, &o[j], sizeof o[j]);
+        if (out->limits)
+            for (int l = 0; l < W; ++l)
+                out->limits[i + (size_t)l] = (unsigned)LANE(flags, l);
+    }
+}
+#endif
 
 #ifdef MF_LANES_FLOOR
 /* The floor of mft-bench's batch-floor-ratio: the vector transcendental calls of n evaluations
@@ -954,10 +1009,11 @@ double MF_LANES_FLOOR(const mft_input *in, size_t n, const int *counts)
     vd acc = vs(0);
     for (size_t i = 0; i + W <= n; i += W) {
         vd a, k, g, f;
-        V_LOAD(a, in + i, alpha);
-        V_LOAD(k, in + i, kappa);
-        V_LOAD(g, in + i, gamma);
-        V_LOAD(f, in + i, Fz);
+        const mft_input *x = in + i;
+        V_LOAD(a, x, alpha);
+        V_LOAD(k, x, kappa);
+        V_LOAD(g, x, gamma);
+        V_LOAD(f, x, Fz);
         f = f * 1e-4;
         for (int j = 0; j < counts[0]; ++j)
             acc += v_sin(a + j * 0.01);

@@ -178,6 +178,157 @@ mft_status mf_simd_eval_batch(mf_simd_level level, const mft_params *p, const mf
     return first;
 }
 
+/* ---- structure of arrays (mft_eval_soa) ---------------------------------------------------- */
+
+static double soa_value(const double *x, size_t i)
+{
+    return x ? x[i] : 0;
+}
+
+static mft_input soa_point(const mft_input_soa *in, size_t i)
+{
+    const mft_input x = {soa_value(in->Fz, i),    soa_value(in->kappa, i), soa_value(in->alpha, i),
+                         soa_value(in->gamma, i), soa_value(in->phit, i),  soa_value(in->Vx, i),
+                         soa_value(in->P, i),     soa_value(in->omega, i)};
+    return x;
+}
+
+/* the same arrays from point i on */
+static mft_input_soa soa_from(const mft_input_soa *in, size_t i)
+{
+    mft_input_soa r = *in;
+    const double **f[] = {&r.Fz, &r.kappa, &r.alpha, &r.gamma, &r.phit, &r.Vx, &r.P, &r.omega};
+    for (size_t j = 0; j < sizeof f / sizeof f[0]; ++j)
+        if (*f[j])
+            *f[j] += i;
+    return r;
+}
+
+static mft_output_soa soa_out_from(const mft_output_soa *out, size_t i)
+{
+    mft_output_soa r = *out;
+    for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+        if (r.col[j])
+            r.col[j] += i;
+    if (r.limits)
+        r.limits += i;
+    return r;
+}
+
+/* one point through mft_eval (its status, its zeroed output for a non-finite input) */
+static mft_status soa_scalar_point(const mft_params *p, const mft_input_soa *in, size_t i,
+                                   mft_mode mode, const mft_output_soa *out)
+{
+    const mft_input x = soa_point(in, i);
+    mft_output o;
+    const mft_status s = mft_eval(p, &x, mode, &o, NULL);
+    for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+        if (out->col[j])
+            out->col[j][i] = mft_output_get(&o, j);
+    if (out->limits)
+        out->limits[i] = o.limits;
+    return s;
+}
+
+static void run_kernel_soa(mf_simd_level level, const mft_params *p, const mft_input_soa *in,
+                           size_t n, mft_mode mode, const mft_output_soa *out)
+{
+    if (level == MF_SIMD_AVX512)
+        mf_simd_kernel_soa_avx512(p, in, n, mode, out);
+    else if (level == MF_SIMD_AVX2)
+        mf_simd_kernel_soa_avx2(p, in, n, mode, out);
+    else
+        mf_simd_kernel_soa_scalar(p, in, n, mode, out);
+}
+
+mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_input_soa *in,
+                            size_t n, mft_mode mode, const mft_output_soa *out, mft_status *status)
+{
+    if (n > 0 && (!in || !out || !in->Fz || !in->kappa || !in->alpha || !in->gamma || !in->Vx))
+        return MFT_ERR_ARGUMENT;
+    level = lower_to_available(level);
+    const int covered = mf_simd_covers(p, mode);
+    const size_t w = (size_t)mf_simd_lanes(level);
+    mft_status first = MFT_OK;
+    size_t i = 0;
+    while (covered && i + w <= n) {
+        /* the longest run of whole blocks with finite inputs goes to the kernel in one call */
+        size_t j = i;
+        while (j + w <= n) {
+            int ok = 1;
+            for (size_t l = 0; l < w; ++l) {
+                const mft_input x = soa_point(in, j + l);
+                ok &= input_finite(&x);
+            }
+            if (!ok)
+                break;
+            j += w;
+        }
+        if (j > i) {
+            const mft_input_soa vi = soa_from(in, i);
+            const mft_output_soa vo = soa_out_from(out, i);
+            run_kernel_soa(level, p, &vi, j - i, mode, &vo);
+            if (status)
+                for (size_t l = i; l < j; ++l)
+                    status[l] = MFT_OK;
+            i = j;
+            continue;
+        }
+        /* a block with a non-finite input: mft_eval gives each point its status */
+        for (size_t l = i; l < i + w; ++l) {
+            const mft_status s = soa_scalar_point(p, in, l, mode, out);
+            if (status)
+                status[l] = s;
+            if (s != MFT_OK && first == MFT_OK)
+                first = s;
+        }
+        i += w;
+    }
+    if (covered && i < n && w > 1) {
+        /* the tail, as mft_eval_batch: padded with copies of its last point to a whole block */
+        const size_t m = n - i;
+        int ok = 1;
+        for (size_t l = 0; l < m; ++l) {
+            const mft_input x = soa_point(in, i + l);
+            ok &= input_finite(&x);
+        }
+        if (ok) {
+            double x[8][MF_SIMD_MAX_LANES], y[MFT_OUTPUT_COUNT][MF_SIMD_MAX_LANES];
+            unsigned lim[MF_SIMD_MAX_LANES];
+            for (size_t l = 0; l < w; ++l) {
+                const mft_input q = soa_point(in, i + (l < m ? l : m - 1));
+                const double v[8] = {q.Fz, q.kappa, q.alpha, q.gamma, q.phit, q.Vx, q.P, q.omega};
+                for (int f = 0; f < 8; ++f)
+                    x[f][l] = v[f];
+            }
+            const mft_input_soa pad = {x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]};
+            mft_output_soa res = {.limits = lim};
+            for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+                res.col[j] = out->col[j] ? y[j] : NULL;
+            run_kernel_soa(level, p, &pad, w, mode, &res);
+            for (size_t l = 0; l < m; ++l) {
+                for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+                    if (out->col[j])
+                        out->col[j][i + l] = y[j][l];
+                if (out->limits)
+                    out->limits[i + l] = lim[l];
+                if (status)
+                    status[i + l] = MFT_OK;
+            }
+            i = n;
+        }
+    }
+    /* what is left (a non-finite tail, a case the lanes do not cover): point by point */
+    for (; i < n; ++i) {
+        const mft_status s = soa_scalar_point(p, in, i, mode, out);
+        if (status)
+            status[i] = s;
+        if (s != MFT_OK && first == MFT_OK)
+            first = s;
+    }
+    return first;
+}
+
 double mf_simd_floor(mf_simd_level level, const mft_input *in, size_t n, const int *counts)
 {
     level = lower_to_available(level);

@@ -52,6 +52,19 @@ void mf_simd_kernel_avx2(const mft_params *p, const mft_input *in, size_t n, mft
 void mf_simd_kernel_avx512(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
                            mft_output *out);
 
+/// The same for inputs and outputs as separate arrays (mft_eval_soa); the scalar one is mf.c's
+/// W = 1 build.
+void mf_simd_kernel_soa_scalar(const mft_params *p, const mft_input_soa *in, size_t n,
+                               mft_mode mode, const mft_output_soa *out);
+void mf_simd_kernel_soa_avx2(const mft_params *p, const mft_input_soa *in, size_t n, mft_mode mode,
+                             const mft_output_soa *out);
+void mf_simd_kernel_soa_avx512(const mft_params *p, const mft_input_soa *in, size_t n,
+                               mft_mode mode, const mft_output_soa *out);
+
+/// mft_eval_soa at a given level (lowered to an available one).
+mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_input_soa *in,
+                            size_t n, mft_mode mode, const mft_output_soa *out, mft_status *status);
+
 /// The vector transcendental calls of n evaluations alone (mft-bench's floor): counts[8] =
 /// calls per point of sin, cos, tan, atan, exp, pow, sqrt, cbrt. Returns their sum.
 double mf_simd_floor_avx2(const mft_input *in, size_t n, const int *counts);
@@ -62,6 +75,11 @@ double mf_simd_floor_avx512(const mft_input *in, size_t n, const int *counts);
 #define MF_SIMD_NOT_COMPILED(isa)                                                                  \
     void mf_simd_kernel_##isa(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,   \
                               mft_output *out)                                                     \
+    {                                                                                              \
+        (void)p, (void)in, (void)n, (void)mode, (void)out;                                         \
+    }                                                                                              \
+    void mf_simd_kernel_soa_##isa(const mft_params *p, const mft_input_soa *in, size_t n,          \
+                                  mft_mode mode, const mft_output_soa *out)                        \
     {                                                                                              \
         (void)p, (void)in, (void)n, (void)mode, (void)out;                                         \
     }                                                                                              \

@@ -8,6 +8,7 @@
 
 #define MF_LANES 4
 #define MF_LANES_KERNEL mf_simd_kernel_avx2
+#define MF_LANES_KERNEL_SOA mf_simd_kernel_soa_avx2
 #define MF_LANES_FLOOR mf_simd_floor_avx2
 #define V_SQRT(x) ((vd)_mm256_sqrt_pd((__m256d)(x)))
 #define V_BLEND(m, a, b) ((vd)_mm256_blendv_pd((__m256d)(b), (__m256d)(a), (__m256d)(m)))

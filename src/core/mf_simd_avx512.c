@@ -8,6 +8,7 @@
 
 #define MF_LANES 8
 #define MF_LANES_KERNEL mf_simd_kernel_avx512
+#define MF_LANES_KERNEL_SOA mf_simd_kernel_soa_avx512
 #define MF_LANES_FLOOR mf_simd_floor_avx512
 #define V_SQRT(x) ((vd)_mm512_sqrt_pd((__m512d)(x)))
 #define V_MOVEMASK(m) ((int)_mm512_movepi64_mask((__m512i)(m))) /* AVX-512 DQ */
