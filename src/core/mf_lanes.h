@@ -980,6 +980,10 @@ MF_LANES_STORAGE void MF_LANES_KERNEL_SOA(const mft_params *p, const mft_input_s
 {
     vcall v;
     v_call_init(&v, p, mode);
+    int wanted[MFT_OUTPUT_COUNT], nw = 0; /* the columns to store */
+    for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+        if (out->col[j])
+            wanted[nw++] = j;
     for (size_t i = 0; i < n; i += W) {
         vinput xv = {v_load_column(in->Fz, i),    v_load_column(in->kappa, i),
                      v_load_column(in->alpha, i), v_load_column(in->gamma, i),
@@ -990,9 +994,8 @@ MF_LANES_STORAGE void MF_LANES_KERNEL_SOA(const mft_params *p, const mft_input_s
         vd o[VO_COUNT];
         vm flags;
         v_block(&v.k, mode, v.mirror, &xv, v.Q_A1, v.Q_A2, o, &flags);
-        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
-            if (out->col[j])
-                memcpy(out->col[j] + i, &o[j], sizeof o[j]);
+        for (int c = 0; c < nw; ++c)
+            memcpy(out->col[wanted[c]] + i, &o[wanted[c]], sizeof o[0]);
         if (out->limits)
             for (int l = 0; l < W; ++l)
                 out->limits[i + (size_t)l] = (unsigned)LANE(flags, l);

@@ -3,6 +3,7 @@
  * asks the CPU and calls the kernel of a level the CPU has. */
 #include <math.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,6 +11,9 @@
 
 /* Largest lane count of any level: the size of the tail buffer. */
 #define MF_SIMD_MAX_LANES 8
+/* mft_eval_soa checks and evaluates this many points at a time (a multiple of every lane
+ * count): short enough that a non-finite input costs little, long enough to hide the call. */
+#define SOA_CHUNK 512
 
 static const char *const level_names[MF_SIMD_LEVEL_COUNT] = {"scalar", "avx2", "avx512"};
 
@@ -215,6 +219,34 @@ static mft_output_soa soa_out_from(const mft_output_soa *out, size_t i)
     return r;
 }
 
+/* 1 when the n values from x are finite (NULL: zeros). Bit arithmetic that the compiler
+ * vectorises: the exponent field plus one carries into the sign bit only when it is all ones
+ * (inf, NaN). */
+static int column_finite(const double *x, size_t n)
+{
+    if (!x)
+        return 1;
+    const uint64_t exponent = 0x7ff0000000000000u, one = 0x0010000000000000u;
+    uint64_t carry = 0;
+    for (size_t k = 0; k < n; ++k) {
+        uint64_t b;
+        memcpy(&b, &x[k], sizeof b);
+        carry |= (b & exponent) + one;
+    }
+    return (carry >> 63) == 0;
+}
+
+/* 1 when every input of the points [i, i + n) is finite */
+static int soa_finite(const mft_input_soa *in, size_t i, size_t n)
+{
+    const double *f[] = {in->Fz,   in->kappa, in->alpha, in->gamma,
+                         in->phit, in->Vx,    in->P,     in->omega};
+    int ok = 1;
+    for (size_t j = 0; j < sizeof f / sizeof f[0]; ++j)
+        ok &= column_finite(f[j] ? f[j] + i : NULL, n);
+    return ok;
+}
+
 /* one point through mft_eval (its status, its zeroed output for a non-finite input) */
 static mft_status soa_scalar_point(const mft_params *p, const mft_input_soa *in, size_t i,
                                    mft_mode mode, const mft_output_soa *out)
@@ -252,29 +284,24 @@ mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_
     mft_status first = MFT_OK;
     size_t i = 0;
     while (covered && i + w <= n) {
-        /* the longest run of whole blocks with finite inputs goes to the kernel in one call */
-        size_t j = i;
-        while (j + w <= n) {
-            int ok = 1;
-            for (size_t l = 0; l < w; ++l) {
-                const mft_input x = soa_point(in, j + l);
-                ok &= input_finite(&x);
-            }
-            if (!ok)
-                break;
-            j += w;
-        }
-        if (j > i) {
+        /* chunks of whole blocks: one finiteness scan, one kernel call; a chunk with a
+         * non-finite input is taken block by block, and such a block point by point (mft_eval
+         * gives each point its status) */
+        size_t m = (n - i) / w * w;
+        if (m > SOA_CHUNK)
+            m = SOA_CHUNK;
+        const int all = soa_finite(in, i, m);
+        const size_t block = all ? m : w;
+        if (all || soa_finite(in, i, w)) {
             const mft_input_soa vi = soa_from(in, i);
             const mft_output_soa vo = soa_out_from(out, i);
-            run_kernel_soa(level, p, &vi, j - i, mode, &vo);
+            run_kernel_soa(level, p, &vi, block, mode, &vo);
             if (status)
-                for (size_t l = i; l < j; ++l)
+                for (size_t l = i; l < i + block; ++l)
                     status[l] = MFT_OK;
-            i = j;
+            i += block;
             continue;
         }
-        /* a block with a non-finite input: mft_eval gives each point its status */
         for (size_t l = i; l < i + w; ++l) {
             const mft_status s = soa_scalar_point(p, in, l, mode, out);
             if (status)
@@ -287,12 +314,7 @@ mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_
     if (covered && i < n && w > 1) {
         /* the tail, as mft_eval_batch: padded with copies of its last point to a whole block */
         const size_t m = n - i;
-        int ok = 1;
-        for (size_t l = 0; l < m; ++l) {
-            const mft_input x = soa_point(in, i + l);
-            ok &= input_finite(&x);
-        }
-        if (ok) {
+        if (soa_finite(in, i, m)) {
             double x[8][MF_SIMD_MAX_LANES], y[MFT_OUTPUT_COUNT][MF_SIMD_MAX_LANES];
             unsigned lim[MF_SIMD_MAX_LANES];
             for (size_t l = 0; l < w; ++l) {
