@@ -336,6 +336,71 @@ static void repeated(void)
     rig_free(&b);
 }
 
+/* Wheels that were grouped remember each other (wheel.c, mft_ode_wheel_same_tyre_). A wheel of
+ * the group destroyed and replaced by one of another tyre (the allocator usually hands the new
+ * wheel the old one's address) must not be taken for the old one: after the swap, the new
+ * wheel's outputs are those of stepping it one by one (as same_as_one_by_one; an MF 6.1 batch
+ * would give it another tyre's forces, percents off). */
+#define SWAP_WHEEL 1
+#define SWAP_AT 20
+static mft_ode_wheel *swap_wheel(rig *r, const mft_params *tyre)
+{
+    mft_ode_wheel_destroy(r->wheel[SWAP_WHEEL]);
+    mft_ode_wheel_def def = mft_ode_wheel_def_default();
+    def.body = r->body[SWAP_WHEEL];
+    def.params = tyre;
+    def.side = MFT_SIDE_RIGHT;
+    def.ground_space = r->space;
+    return r->wheel[SWAP_WHEEL] = mft_ode_wheel_create(&def, NULL);
+}
+
+static void replaced(void)
+{
+    mft_params t61, t62;
+    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF61, &t61));
+    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF62, &t62));
+    const int exact = mf_simd_level_default() == MF_SIMD_SCALAR;
+    rig a, b;
+    CHECK(rig_make(&a, &t61, &t62));
+    CHECK(rig_make(&b, &t61, &t62));
+    double diff[MFT_OUTPUT_COUNT] = {0}, scale[MFT_OUTPUT_COUNT] = {0};
+    int bits_differ = 0, reused = 0;
+    for (int s = 0; s < 3 * SWAP_AT; ++s) {
+        if (s == SWAP_AT) {
+            const mft_ode_wheel *old = a.wheel[SWAP_WHEEL];
+            CHECK(swap_wheel(&a, &t62) != NULL);
+            CHECK(swap_wheel(&b, &t62) != NULL);
+            reused = a.wheel[SWAP_WHEEL] == old;
+        }
+        CHECK_INT(mft_ode_wheels_step(a.wheel, NW, DT, NULL, NULL), MFT_OK);
+        for (int k = 0; k < NW; ++k)
+            CHECK_INT(mft_ode_wheel_step(b.wheel[k], DT, NULL), MFT_OK);
+        press(&a);
+        press(&b);
+        dWorldStep(a.world, DT);
+        dWorldStep(b.world, DT);
+        const mft_ode_wheel_state *x = mft_ode_wheel_get_state(a.wheel[SWAP_WHEEL]);
+        const mft_ode_wheel_state *y = mft_ode_wheel_get_state(b.wheel[SWAP_WHEEL]);
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j) {
+            const double u = mft_output_get(&x->out, j), v = mft_output_get(&y->out, j);
+            bits_differ += memcmp(&u, &v, sizeof u) != 0;
+            diff[j] = fmax(diff[j], fabs(u - v));
+            scale[j] = fmax(scale[j], fabs(v));
+        }
+    }
+    if (exact) {
+        CHECK_INT(bits_differ, 0);
+    } else {
+        for (int j = 0; j < MFT_OUTPUT_COUNT; ++j)
+            CHECK_MSG(diff[j] <= WHEELS_LANES_TOL * scale[j], "%s: %.3g of scale %.3g",
+                      mft_output_name(j), diff[j], scale[j]);
+    }
+    printf("     the new wheel %s the old one's address\n", reused ? "took" : "did not take");
+    CHECK(mft_ode_wheel_get_state(b.wheel[SWAP_WHEEL])->out.Fz > 100.0);
+    rig_free(&a);
+    rig_free(&b);
+}
+
 static void errors(void)
 {
     mft_params t61, t62;
@@ -385,6 +450,7 @@ int main(int argc, char **argv)
     RUN(scalar);
     RUN(many);
     RUN(repeated);
+    RUN(replaced);
     RUN(errors);
     dCloseODE();
     return check_report("test_ode_wheels");

@@ -4,6 +4,7 @@
  * Formula/Swift tyre model that can handle inflation pressure changes" (paper). Design notes:
  * docs/wheel.md. */
 #include <float.h>
+#include <stdbool.h>
 #include <math.h>
 #include <string.h>
 
@@ -216,18 +217,57 @@ static void advance(mft_transient *s, const mft_params *p, const mft_transient_i
     s->tan_alpha = ey * s->tan_alpha + gy * Vp[1]; /* (7.6), ISO signs */
 }
 
+/* The bounds of the lagged tan(alpha): the file's range ALPMIN..ALPMAX (within
+ * +-ALPHA_STATE_MAX) as tangents, or narrower at low speed (slip_bounds). The tangents are taken
+ * only where a clamp needs them (two tan calls were a fifth of the step's cost at speed). */
+typedef struct alpha_bounds {
+    double lo, hi;   /* the range, rad */
+    double tlo, thi; /* the bounds of tan(alpha), valid when have */
+    bool have;
+} alpha_bounds;
+
+static alpha_bounds alpha_range(const mft_params *p)
+{
+    alpha_bounds a;
+    a.lo = p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX;
+    a.hi = p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX;
+    a.tlo = a.thi = 0.0;
+    a.have = false;
+    return a;
+}
+
+static void alpha_tangents(alpha_bounds *a)
+{
+    if (a->have)
+        return;
+    a->tlo = tan(a->lo);
+    a->thi = tan(a->hi);
+    a->have = true;
+}
+
+/* clamp(t, tan(lo), tan(hi)). A t within [lo, hi] with lo <= 0 <= hi is inside without the
+ * tangents: tan(x) >= x on [0, pi/2) and tan(x) <= x on (-pi/2, 0], also for a faithfully
+ * rounded tan (the true value lies beyond x, and x is a double), so the clamp returns t; the
+ * same number as clamping it against the tangents. */
+static double clamp_tan_alpha(double t, alpha_bounds *a)
+{
+    if (!a->have && a->lo <= 0.0 && a->hi >= 0.0 && a->lo <= t && t <= a->hi)
+        return t;
+    alpha_tangents(a);
+    return clamp(t, a->tlo, a->thi);
+}
+
 /* Sliding bounds the deflection. At speed the state stays inside the file's slip ranges. At
  * standstill it is a real carcass deflection u = sigma*slip, which the patch cannot hold beyond
  * the friction limit C*u = mu*Fz, i.e. |slip| <= mu*Fz/K: without this a wheel that skids to a
  * stop would keep u = sigma*kappa' (7 cm at kappa' = -1) and spring the vehicle back at up to
- * 1 m/s. The bound opens with MFeval's low-speed weight up to VXLOW. bounds: kappa min, max,
- * tan(alpha) min, max. */
+ * 1 m/s. The bound opens with MFeval's low-speed weight up to VXLOW. kb: kappa min, max; *a: the
+ * bounds of tan(alpha). */
 static void slip_bounds(const mft_params *p, const mft_transient_input *in, const mft_output *model,
-                        double bounds[4])
+                        double kb[2], alpha_bounds *a)
 {
-    double amax = tan(p->ALPMAX < ALPHA_STATE_MAX ? p->ALPMAX : ALPHA_STATE_MAX);
-    double amin = tan(p->ALPMIN > -ALPHA_STATE_MAX ? p->ALPMIN : -ALPHA_STATE_MAX);
     double kmin = p->KPUMIN, kmax = p->KPUMAX;
+    *a = alpha_range(p);
     double wl = mft_low_speed_weight(p, in->Vx);
     if (wl < 1.0) {
         double Kx0 = fabs(model->Kxk), Ky0 = fabs(model->Kya);
@@ -236,16 +276,15 @@ static void slip_bounds(const mft_params *p, const mft_transient_input *in, cons
             kmin = open_bound(-ksat, kmin, wl);
             kmax = open_bound(ksat, kmax, wl);
         }
+        alpha_tangents(a);
         if (Ky0 > 0.0 && model->muy > 0.0) {
             double tsat = model->muy * in->Fz / Ky0;
-            amin = open_bound(-tsat, amin, wl);
-            amax = open_bound(tsat, amax, wl);
+            a->tlo = open_bound(-tsat, a->tlo, wl);
+            a->thi = open_bound(tsat, a->thi, wl);
         }
     }
-    bounds[0] = kmin;
-    bounds[1] = kmax;
-    bounds[2] = amin;
-    bounds[3] = amax;
+    kb[0] = kmin;
+    kb[1] = kmax;
 }
 
 static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode,
@@ -263,16 +302,17 @@ static mft_status step_core(mft_transient *s, const mft_params *p, mft_mode mode
         return MFT_OK;
     }
     const relax_use r = relaxation_in_use(s, model);
-    double Vp[2], d[2], b[4];
+    double Vp[2], d[2], kb[2];
+    alpha_bounds ab;
     advance(s, p, in, &r, Vp, d);
-    slip_bounds(p, in, model, b);
-    s->kappa = clamp(s->kappa, b[0], b[1]);
-    s->tan_alpha = clamp(s->tan_alpha, b[2], b[3]);
+    slip_bounds(p, in, model, kb, &ab);
+    s->kappa = clamp(s->kappa, kb[0], kb[1]);
+    s->tan_alpha = clamp_tan_alpha(s->tan_alpha, &ab);
     s->sigmax = r.sx;
     s->sigmay = r.sy;
     /* What the tyre is evaluated at: the state plus the low-speed damping. */
     s->fed_kappa = clamp(s->kappa - d[0] * Vp[0], p->KPUMIN, p->KPUMAX); /* damping may add */
-    s->fed_tan_alpha = clamp(s->tan_alpha + d[1] * Vp[1], b[2], b[3]);
+    s->fed_tan_alpha = clamp_tan_alpha(s->tan_alpha + d[1] * Vp[1], &ab);
     out->Vx = eval_speed(p, in->Vx, &s->direction);
     /* mft_eval negates Fx0 for Vx < 0 (MFeval's backward-speed rule): give it the slip whose
      * force has the sign of the deflection. */

@@ -1,6 +1,7 @@
 /* wheel.c: the ODE wheel: ground query, ISO-W contact kinematics, vertical model, transient
  * slip, mft_eval and the wrench on the body. Design notes: docs/wheel.md. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,6 +36,10 @@
  * as held in its stick steps, gained speed (0.98 instead of 0.46 m/s after 20 s at 105 N.m). */
 #define HOLD_ENTER_FRACTION 0.8
 
+/* Wheels a wheel remembers as having its parameter set (mft_ode_wheel_same_tyre_): the other
+ * wheels of a vehicle's tyre; more are compared again. */
+#define TWINS 7
+
 struct mft_ode_wheel {
     dBodyID body;
     double axis[3]; /* spin axis, body frame, unit */
@@ -55,10 +60,12 @@ struct mft_ode_wheel {
     dBodyID carrier;
     double hold_bound; /* N.m, set_spin_hold: friction torque the host holds the spin with */
     double k_vert;     /* N/m, vertical stiffness at FNOMIN (the dt limit) */
-    double dt_limit_mass, dt_limit; /* the dt limit at that mass of wheel and axle (a cache) */
-    unsigned long long tyre_hash;   /* of p with LMUX0, LMUY0: mft_ode_wheel_same_tyre_ */
-    int wrench_ok;                  /* the last update succeeded: apply may add its wrench */
-    double n_prev[3];               /* last road normal: first guess of the next query */
+    double dt_limit_mass, dt_limit;   /* the dt limit at that mass of wheel and axle (a cache) */
+    unsigned long long tyre_hash;     /* of p with LMUX0, LMUY0: mft_ode_wheel_same_tyre_ */
+    const mft_ode_wheel *twin[TWINS]; /* wheels whose p was found equal but for LMUX, LMUY */
+    int twin_next;                    /* the entry of twin written next */
+    int wrench_ok;                    /* the last update succeeded: apply may add its wrench */
+    double n_prev[3];                 /* last road normal: first guess of the next query */
     int have_sigma; /* sigmax/sigmay of the last evaluation are valid for this contact */
     mft_transient tr;
     mft_ode_wheel_state st;
@@ -876,14 +883,42 @@ const mft_params *mft_ode_wheel_tyre_(const mft_ode_wheel *w, mft_mode *mode)
     return &w->p;
 }
 
-int mft_ode_wheel_same_tyre_(const mft_ode_wheel *a, const mft_ode_wheel *b)
+static bool knows(const mft_ode_wheel *a, const mft_ode_wheel *b)
+{
+    for (int k = 0; k < TWINS; ++k)
+        if (a->twin[k] == b)
+            return true;
+    return false;
+}
+
+static void remember(mft_ode_wheel *a, const mft_ode_wheel *b)
+{
+    if (knows(a, b))
+        return;
+    a->twin[a->twin_next] = b;
+    a->twin_next = (a->twin_next + 1) % TWINS;
+}
+
+/* A wheel's p never changes but for LMUX and LMUY (set_mu), so two wheels whose bytes were
+ * found equal once stay equal in the rest: they remember each other, and later calls compare the
+ * friction scale and the modes, not 3 KB of bytes. An address may outlive its wheel (freed, then
+ * taken by a new wheel), hence both must remember: the newer of the two present wheels wrote its
+ * entry while the older one lived at that address, after comparing the bytes with it. */
+int mft_ode_wheel_same_tyre_(mft_ode_wheel *a, mft_ode_wheel *b)
 {
     const mft_mode ma = a->mode, mb = b->mode;
     /* the friction scale of this step first (it varies), the bytes last (they decide) */
-    return a->p.LMUX == b->p.LMUX && a->p.LMUY == b->p.LMUY && a->tyre_hash == b->tyre_hash &&
-           ma.limits == mb.limits && ma.alpha_star == mb.alpha_star &&
-           ma.turn_slip == mb.turn_slip && ma.want_iKya == mb.want_iKya &&
-           memcmp(&a->p, &b->p, sizeof a->p) == 0;
+    if (!(a->p.LMUX == b->p.LMUX && a->p.LMUY == b->p.LMUY && a->tyre_hash == b->tyre_hash &&
+          ma.limits == mb.limits && ma.alpha_star == mb.alpha_star &&
+          ma.turn_slip == mb.turn_slip && ma.want_iKya == mb.want_iKya))
+        return 0;
+    if (knows(a, b) && knows(b, a))
+        return 1;
+    if (memcmp(&a->p, &b->p, sizeof a->p) != 0)
+        return 0;
+    remember(a, b);
+    remember(b, a);
+    return 1;
 }
 
 mft_status mft_ode_wheel_finish_(mft_ode_wheel *w, mft_wheel_step *ws, mft_status eval)

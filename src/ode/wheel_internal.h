@@ -60,8 +60,9 @@ mft_status mft_ode_wheel_prepare_(mft_ode_wheel *w, double dt, mft_wheel_step *w
 const mft_params *mft_ode_wheel_tyre_(const mft_ode_wheel *w, mft_mode *mode);
 
 /// 1 when the tyres of a and b evaluate the same (equal parameter sets, friction scale
-/// included, and equal modes but for the side): one batch call can serve both.
-int mft_ode_wheel_same_tyre_(const mft_ode_wheel *a, const mft_ode_wheel *b);
+/// included, and equal modes but for the side): one batch call can serve both. a and b remember
+/// each other when their parameter sets are equal (the bytes are compared once per pair).
+int mft_ode_wheel_same_tyre_(mft_ode_wheel *a, mft_ode_wheel *b);
 
 /// The phases after the tyre, given the evaluation's status (its error already in err): on
 /// MFT_OK the wrench, else the update fails (no wrench). Returns the update's status.

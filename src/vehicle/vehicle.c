@@ -399,12 +399,14 @@ mft_status mft_vehicle_prestep(mft_vehicle *v, double dt, mft_error *err)
         set_steer_stops(v->hinge[c], target);
     }
 
-    /* Tyres. */
-    for (int c = 0; c < MFT_CORNERS; ++c) {
-        mft_status st = mft_ode_wheel_step(v->tyre_w[c], dt, err);
-        if (st != MFT_OK)
-            return st;
-    }
+    /* Tyres: the four in one call, one vector evaluation per tyre file (front and rear, left
+     * and right mirrored; the results of stepping them one by one, docs/simd.md). On a failure
+     * the others are still stepped (one by one, those after it were not; the caller abandons the
+     * step either way) and the first failing corner's status and message are returned, the rest
+     * of the prestep not done. */
+    mft_status tyres = mft_ode_wheels_step(v->tyre_w, MFT_CORNERS, dt, NULL, err);
+    if (tyres != MFT_OK)
+        return tyres;
 
     /* Suspension along each line, explicit forces: spring with preload, bump stop, bar and the
      * damper. The damper force is limited to what stops the travel rate within the step
