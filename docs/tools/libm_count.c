@@ -61,7 +61,7 @@ int main(int argc, char **argv)
         return 2;
     }
     int give_omega = argc > 3 ? atoi(argv[3]) : 1;
-    mode.want_iKya = argc > 4 ? atoi(argv[4]) : 0;
+    mode.want_iKya = argc > 4 && atoi(argv[4]) != 0;
     unsigned long long state = 20240611ULL;
     for (int i = 0; i < NPOINTS; ++i) {
         mft_input x;
