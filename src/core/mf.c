@@ -12,16 +12,9 @@
 #include "mf_simd.h"
 
 #define MF_LANES 1
-#define MF_LANES_KERNEL mf_eval_scalar
-#define MF_LANES_STORAGE static
-#define MF_LANES_KERNEL_SOA mf_eval_scalar_soa
+#define MF_LANES_KERNEL mf_simd_kernel_scalar
+#define MF_LANES_KERNEL_SOA mf_simd_kernel_soa_scalar
 #include "mf_lanes.h"
-
-void mf_simd_kernel_soa_scalar(const mft_params *p, const mft_input_soa *in, size_t n,
-                               mft_mode mode, const mft_output_soa *out)
-{
-    mf_eval_scalar_soa(p, in, n, mode, out);
-}
 
 /* mft_output is MFT_OUTPUT_COUNT doubles in list order, then the flags: checked here once so
  * that the outputs can be read as an array (a copy, no aliasing tricks). */
@@ -64,7 +57,7 @@ mft_status mft_eval(const mft_params *p, const mft_input *in, mft_mode mode, mft
             return MFT_ERR_INPUT;
         }
     }
-    mf_eval_scalar(p, in, 1, mode, out);
+    mf_simd_kernel_scalar(p, in, 1, mode, out);
     return MFT_OK;
 }
 

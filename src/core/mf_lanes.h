@@ -3,7 +3,8 @@
  * W = 1 (mft_eval, the scalar reference) and by mf_simd_avx2.c / mf_simd_avx512.c at W = 4 / 8
  * (mft_eval_batch). The including file defines
  *   MF_LANES           the width (lanes.h), and what lanes.h asks of it
- *   MF_LANES_KERNEL    the kernel's name; MF_LANES_STORAGE its storage class (static, or empty)
+ *   MF_LANES_KERNEL    the kernel's name (declared in mf_simd.h)
+ *   MF_LANES_KERNEL_SOA optional: the name of its structure-of-arrays kernel
  *   MF_LANES_FLOOR     optional: the name of its floor function (mft-bench)
  *
  * Equation numbers: (4.Exx) Pacejka, Tire and Vehicle Dynamics, 3rd ed. 2012, section 4.3.2;
@@ -19,9 +20,6 @@
 #ifndef MF_LANES_KERNEL
 #error "define MF_LANES_KERNEL (and MF_LANES) before including mf_lanes.h"
 #endif
-#ifndef MF_LANES_STORAGE
-#define MF_LANES_STORAGE
-#endif
 
 #include <float.h>
 #include <math.h>
@@ -31,6 +29,7 @@
 #include "mftyre/mftyre.h"
 #include "lanes.h"
 #include "mf_factors.h"
+#include "mf_mirror.h"
 #include "vertical.h"
 
 /* (4.E6a): small numbers that keep the low-speed and zero-load singularities away. */
@@ -866,13 +865,13 @@ static vd v_lateral_only(const vctx *k, const vinput *in)
     return v_lateral_force(k, &c, &f, &Gyk, &SVyk);
 }
 
-/* Mirror for a tyre mounted on the other side than the file's: the lateral inputs flip (and
- * the lateral outputs, v_finish). */
+/* Mirror for a tyre mounted on the other side than the file's (mf_mirror.h): the lateral
+ * inputs flip here, the lateral outputs at the end of v_block. */
 static void v_mirror_inputs(vinput *x)
 {
-    x->alpha = -x->alpha;
-    x->gamma = -x->gamma;
-    x->phit = -x->phit;
+#define V_NEGATE_(f) x->f = -x->f;
+    MF_MIRRORED_INPUTS(V_NEGATE_)
+#undef V_NEGATE_
 }
 
 /* W points: evaluated, iKya by a central difference of the lateral force alone when asked
@@ -904,13 +903,9 @@ static void v_block(const vctx *k, mft_mode mode, int mirror, const vinput *x, d
         *flags |= ~finite & MFT_LIM_NONFINITE;
     }
     if (mirror) {
-        o[VO_Fy] = -o[VO_Fy];
-        o[VO_Mx] = -o[VO_Mx];
-        o[VO_Mz] = -o[VO_Mz];
-        o[VO_Mzr] = -o[VO_Mzr];
-        o[VO_alpha] = -o[VO_alpha];
-        o[VO_gamma] = -o[VO_gamma];
-        o[VO_phit] = -o[VO_phit];
+#define V_NEGATE_(f) o[VO_##f] = -o[VO_##f];
+        MF_MIRRORED_OUTPUTS(V_NEGATE_)
+#undef V_NEGATE_
     }
 }
 
@@ -925,7 +920,7 @@ typedef struct vcall {
 static void v_call_init(vcall *v, const mft_params *p, mft_mode mode)
 {
     vctx_init(&v->k, p, mode);
-    v->mirror = mode.side != MFT_SIDE_ASIS && mode.side != p->tyreside;
+    v->mirror = mf_mode_mirrors(p, mode);
     v->Q_A1 = 0;
     v->Q_A2 = 0;
     if (v->k.mf52)
@@ -933,8 +928,8 @@ static void v_call_init(vcall *v, const mft_params *p, mft_mode mode)
 }
 
 /* n points (a multiple of W, finite inputs) as an array of structures. */
-MF_LANES_STORAGE void MF_LANES_KERNEL(const mft_params *p, const mft_input *in, size_t n,
-                                      mft_mode mode, mft_output *out)
+void MF_LANES_KERNEL(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
+                     mft_output *out)
 {
     vcall v;
     v_call_init(&v, p, mode);
@@ -975,8 +970,8 @@ static inline vd v_load_column(const double *x, size_t i)
     return r;
 }
 
-MF_LANES_STORAGE void MF_LANES_KERNEL_SOA(const mft_params *p, const mft_input_soa *in, size_t n,
-                                          mft_mode mode, const mft_output_soa *out)
+void MF_LANES_KERNEL_SOA(const mft_params *p, const mft_input_soa *in, size_t n, mft_mode mode,
+                         const mft_output_soa *out)
 {
     vcall v;
     v_call_init(&v, p, mode);

@@ -106,17 +106,22 @@ static void run_kernel(mf_simd_level level, const mft_params *p, const mft_input
         mf_simd_kernel_avx2(p, in, n, mode, out);
 }
 
+/* Point i's status into status[i] (status may be NULL), and into *first when it is the first
+ * failure. */
+static void note_status(mft_status *status, size_t i, mft_status s, mft_status *first)
+{
+    if (status)
+        status[i] = s;
+    if (s != MFT_OK && *first == MFT_OK)
+        *first = s;
+}
+
 static mft_status scalar_batch(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
                                mft_output *out, mft_status *status)
 {
     mft_status first = MFT_OK;
-    for (size_t i = 0; i < n; ++i) {
-        const mft_status s = mft_eval(p, &in[i], mode, &out[i], NULL);
-        if (status)
-            status[i] = s;
-        if (s != MFT_OK && first == MFT_OK)
-            first = s;
-    }
+    for (size_t i = 0; i < n; ++i)
+        note_status(status, i, mft_eval(p, &in[i], mode, &out[i], NULL), &first);
     return first;
 }
 
@@ -302,13 +307,8 @@ mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_
             i += block;
             continue;
         }
-        for (size_t l = i; l < i + w; ++l) {
-            const mft_status s = soa_scalar_point(p, in, l, mode, out);
-            if (status)
-                status[l] = s;
-            if (s != MFT_OK && first == MFT_OK)
-                first = s;
-        }
+        for (size_t l = i; l < i + w; ++l)
+            note_status(status, l, soa_scalar_point(p, in, l, mode, out), &first);
         i += w;
     }
     if (covered && i < n && w > 1) {
@@ -341,13 +341,8 @@ mft_status mf_simd_eval_soa(mf_simd_level level, const mft_params *p, const mft_
         }
     }
     /* what is left (a non-finite tail, a case the lanes do not cover): point by point */
-    for (; i < n; ++i) {
-        const mft_status s = soa_scalar_point(p, in, i, mode, out);
-        if (status)
-            status[i] = s;
-        if (s != MFT_OK && first == MFT_OK)
-            first = s;
-    }
+    for (; i < n; ++i)
+        note_status(status, i, soa_scalar_point(p, in, i, mode, out), &first);
     return first;
 }
 

@@ -52,8 +52,11 @@ void mf_simd_kernel_avx2(const mft_params *p, const mft_input *in, size_t n, mft
 void mf_simd_kernel_avx512(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
                            mft_output *out);
 
-/// The same for inputs and outputs as separate arrays (mft_eval_soa); the scalar one is mf.c's
-/// W = 1 build.
+/// mf.c's W = 1 build of the same evaluator: mft_eval is the first for one point.
+void mf_simd_kernel_scalar(const mft_params *p, const mft_input *in, size_t n, mft_mode mode,
+                           mft_output *out);
+
+/// The same for inputs and outputs as separate arrays (mft_eval_soa).
 void mf_simd_kernel_soa_scalar(const mft_params *p, const mft_input_soa *in, size_t n,
                                mft_mode mode, const mft_output_soa *out);
 void mf_simd_kernel_soa_avx2(const mft_params *p, const mft_input_soa *in, size_t n, mft_mode mode,

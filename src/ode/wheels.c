@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "mftyre/ode.h"
+#include "mf_mirror.h" /* the core's mounting-side rule, written once */
 #include "wheel_internal.h"
 
 /* Wheels prepared and evaluated together; more are taken in further chunks of this many (the
@@ -36,27 +37,6 @@ static void failed(fail_log *f, int i)
         f->first = i;
 }
 
-/* What mft_eval's mounting side does (mf.c): the lateral inputs flip, and after the
- * evaluation the lateral outputs (Fy, Mx, Mz, Mzr and the echoed inputs). */
-static int mirrored(const mft_params *p, mft_mode mode)
-{
-    return mode.side != MFT_SIDE_ASIS && mode.side != p->tyreside;
-}
-
-static void mirror_input(mft_input *x)
-{
-    x->alpha = -x->alpha;
-    x->gamma = -x->gamma;
-    x->phit = -x->phit;
-}
-
-static void mirror_output(mft_output *o)
-{
-    double *const lateral[] = {&o->Fy, &o->Mx, &o->Mz, &o->Mzr, &o->alpha, &o->gamma, &o->phit};
-    for (size_t i = 0; i < sizeof lateral / sizeof lateral[0]; ++i)
-        *lateral[i] = -*lateral[i];
-}
-
 /* Evaluates the tyres of the wheels idx[0..m) (one group) into their steps' outputs; each
  * wheel's status in ev. */
 static void evaluate_group(mft_ode_wheel *const *wheels, mft_wheel_step *ws, const int *idx, int m,
@@ -76,10 +56,10 @@ static void evaluate_group(mft_ode_wheel *const *wheels, mft_wheel_step *ws, con
     for (int k = 0; k < m; ++k) {
         mft_mode own;
         mft_ode_wheel_tyre_(wheels[idx[k]], &own);
-        flip[k] = mirrored(p, own);
+        flip[k] = mf_mode_mirrors(p, own);
         in[k] = ws[idx[k]].in;
         if (flip[k])
-            mirror_input(&in[k]);
+            mf_mirror_input(&in[k]);
     }
     mode.side = MFT_SIDE_ASIS; /* the mirroring is done here, wheel by wheel */
     mft_eval_batch(p, in, (size_t)m, mode, out, st);
@@ -93,7 +73,7 @@ static void evaluate_group(mft_ode_wheel *const *wheels, mft_wheel_step *ws, con
             continue;
         }
         if (flip[k])
-            mirror_output(&out[k]);
+            mf_mirror_output(&out[k]);
         ws[i].o = out[k];
         ev[i] = MFT_OK;
     }
