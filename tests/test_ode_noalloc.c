@@ -28,15 +28,23 @@ static bool flat_ground(void *user, double x, double y, double *z, double normal
 static mft_params tyre;
 static long steps;
 
+/* A world with gravity and a space with the plane z = 0. */
+static void flat_world(dWorldID *world, dSpaceID *space)
+{
+    *world = dWorldCreate();
+    *space = dSimpleSpaceCreate(0);
+    dWorldSetGravity(*world, 0, 0, -FIXTURE_RIG_GRAVITY);
+    dCreatePlane(*space, 0, 0, 1, 0);
+}
+
 /* 300 wheel steps in each dynamics over a plane (ground = 0) or the callback (1). */
 static void steps_on(int ground)
 {
     mft_error err;
     for (int dyn = MFT_DYN_STEADY; dyn <= MFT_DYN_NONLINEAR; ++dyn) {
-        dWorldID world = dWorldCreate();
-        dSpaceID space = dSimpleSpaceCreate(0);
-        dWorldSetGravity(world, 0, 0, -FIXTURE_RIG_GRAVITY);
-        dCreatePlane(space, 0, 0, 1, 0);
+        dWorldID world;
+        dSpaceID space;
+        flat_world(&world, &space);
         dBodyID body = dBodyCreate(world);
         dMass m;
         dMassSetCylinderTotal(&m, 20.0, 2, 0.3, 0.2);
@@ -83,10 +91,9 @@ static void wheels_steps_on(int ground)
 {
     mft_error err;
     for (int dyn = MFT_DYN_STEADY; dyn <= MFT_DYN_NONLINEAR; ++dyn) {
-        dWorldID world = dWorldCreate();
-        dSpaceID space = dSimpleSpaceCreate(0);
-        dWorldSetGravity(world, 0, 0, -FIXTURE_RIG_GRAVITY);
-        dCreatePlane(space, 0, 0, 1, 0);
+        dWorldID world;
+        dSpaceID space;
+        flat_world(&world, &space);
         mft_ode_wheel *w[NWHEELS] = {NULL};
         dBodyID b[NWHEELS];
         int made = 1;

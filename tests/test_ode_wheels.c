@@ -133,6 +133,15 @@ static void repair(rig *r, int s, const double pos[3])
     press(r);
 }
 
+/* Two identical rigs with both tyres: one stepped by mft_ode_wheels_step, one by one. */
+static void twin_rigs(rig *a, rig *b, mft_params *t61, mft_params *t62)
+{
+    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF61, t61));
+    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF62, t62));
+    CHECK(rig_make(a, t61, t62));
+    CHECK(rig_make(b, t61, t62));
+}
+
 static int same3(const dReal *a, const dReal *b)
 {
     return memcmp(a, b, 3 * sizeof(dReal)) == 0;
@@ -141,12 +150,9 @@ static int same3(const dReal *a, const dReal *b)
 static void same_as_one_by_one(void)
 {
     mft_params t61, t62;
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF61, &t61));
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF62, &t62));
-    const int exact = mf_simd_level_default() == MF_SIMD_SCALAR;
     rig a, b;
-    CHECK(rig_make(&a, &t61, &t62));
-    CHECK(rig_make(&b, &t61, &t62));
+    twin_rigs(&a, &b, &t61, &t62);
+    const int exact = mf_simd_level_default() == MF_SIMD_SCALAR;
     /* per output: worst |difference| and largest |value| over the run and the wheels */
     double diff[MFT_OUTPUT_COUNT] = {0}, scale[MFT_OUTPUT_COUNT] = {0};
     int bits_differ = 0, status_differ = 0, flags_differ = 0;
@@ -303,11 +309,8 @@ static void many(void)
 static void repeated(void)
 {
     mft_params t61, t62;
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF61, &t61));
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF62, &t62));
     rig a, b;
-    CHECK(rig_make(&a, &t61, &t62));
-    CHECK(rig_make(&b, &t61, &t62));
+    twin_rigs(&a, &b, &t61, &t62);
     mft_ode_wheel *w[3] = {a.wheel[0], a.wheel[0], a.wheel[1]};
     int differ = 0;
     for (int s = 0; s < 20; ++s) {
@@ -357,12 +360,9 @@ static mft_ode_wheel *swap_wheel(rig *r, const mft_params *tyre)
 static void replaced(void)
 {
     mft_params t61, t62;
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF61, &t61));
-    CHECK(fixture_load_tyre(FIXTURE_TYRE_MF62, &t62));
-    const int exact = mf_simd_level_default() == MF_SIMD_SCALAR;
     rig a, b;
-    CHECK(rig_make(&a, &t61, &t62));
-    CHECK(rig_make(&b, &t61, &t62));
+    twin_rigs(&a, &b, &t61, &t62);
+    const int exact = mf_simd_level_default() == MF_SIMD_SCALAR;
     double diff[MFT_OUTPUT_COUNT] = {0}, scale[MFT_OUTPUT_COUNT] = {0};
     int bits_differ = 0, reused = 0;
     for (int s = 0; s < 3 * SWAP_AT; ++s) {
