@@ -154,15 +154,19 @@ int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
                 "\nset output \"path.png\"\nset title \"%s: path of the mass centre\"\n"
                 "%sset xlabel \"x (m)\"\nset ylabel \"y (m)\"\n",
                 name, kind == MFT_MAN_SKIDPAD ? "set size ratio -1\n" : "");
-        fputs("plot \"trajectory.csv\" using \"x\":\"y\" with lines lw 2 title \"mass centre\"", g);
+        fputs("plot \"trajectory.csv\" using \"x\":\"y\" with lines lw 1.5 lc rgb \"dark-violet\" "
+              "title \"mass centre\"",
+              g);
         if (kind == MFT_MAN_SKIDPAD) {
             /* The manoeuvre's circle: from the start point (the origin, heading +x), centre on
-             * the side of the turn. */
+             * the side of the turn; drawn over the path, black and dashed, so that it shows where
+             * the two coincide. */
             double R = param(m, "radius", 40.0);
-            fprintf(g,
-                    ", \\\n     [0:2*pi] '+' using (%.17g*sin($1)):(%.17g*(1-cos($1))) "
-                    "with lines dt 2 lc rgb \"gray40\" title \"circle R = %g m\"",
-                    R, cfg->turn * R, R);
+            fprintf(
+                g,
+                ", \\\n     [0:2*pi] '+' using (%.17g*sin($1)):(%.17g*(1-cos($1))) "
+                "with lines dt (8,6) lw 2 lc rgb \"black\" title \"circle R = %g m (the course)\"",
+                R, cfg->turn * R, R);
         }
         if (cones && tcol(cones, "x") && tcol(cones, "y")) {
             fputs(", \\\n     \"cones.csv\" using \"x\":\"y\" with points pt 9 ps 1.2 lc rgb "
@@ -186,13 +190,15 @@ int sim_plots(const char *dir, const sim_config *cfg, const mft_manoeuvre *m,
                 name, R, cfg->turn > 0 ? "left" : "right");
         /* The curves run up or down to the right depending on the turn: keys beside them. */
         fputs("set key outside right top\n", g);
+        /* margins, so that the points at the ends of the range are not cut by the frame */
+        fputs("set offsets 0, graph 0.03, graph 0.05, graph 0.05\n", g);
         if (tcol(steady, "steer"))
             steady_panel(g, steady, "steady.csv", "steer", "steering-wheel angle");
         if (tcol(steady, "beta"))
             steady_panel(g, steady, "steady.csv", "beta", "sideslip angle");
         if (tcol(steady, "roll"))
             steady_panel(g, steady, "steady.csv", "roll", "roll angle");
-        fputs("unset multiplot\nset key inside top left\n", g);
+        fputs("unset multiplot\nset key inside top left\nset offsets 0, 0, 0, 0\n", g);
     }
     if (traj && kind == MFT_MAN_STEP_STEER) {
         fputs("\nset output \"step_response.png\"\nset multiplot layout 2,2 title \"step-steer: "
